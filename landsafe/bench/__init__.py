@@ -1,0 +1,1 @@
+"""Benchmarks of the compute-heavy stages; run ``python -m landsafe.bench``."""

@@ -1,0 +1,31 @@
+"""Building blocks of the configuration schema.
+
+Every configuration key is declared once, in a pydantic model, with its default, its unit and
+a description; the JSON Schema in ``workflow/schemas/config.schema.json`` is generated from
+these models (``python -m landsafe.config --schema``), so defaults live in one place.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from pydantic import BaseModel, ConfigDict, Field
+
+
+class StrictModel(BaseModel):
+    """Base of every config section: unknown keys are rejected, defaults are validated."""
+
+    model_config = ConfigDict(extra="forbid", validate_default=True, frozen=True)
+
+
+def field(default: Any = ..., *, unit: str, description: str, **constraints: Any) -> Any:
+    """A model field that carries its physical unit and description into the JSON Schema.
+
+    ``unit`` is a UDUNITS-style string (``"m s-1"``, ``"deg"``, ``"1"`` for dimensionless);
+    ``constraints`` are pydantic's (``gt``, ``ge``, ``le``, ``min_length`` ...).
+    """
+    extra = {"unit": unit}
+    if callable(default):  # a model class or factory: each config gets its own instance
+        return Field(default_factory=default, description=description,
+                     json_schema_extra=extra, **constraints)
+    return Field(default, description=description, json_schema_extra=extra, **constraints)
