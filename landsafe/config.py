@@ -45,7 +45,8 @@ class Config(StrictModel):
 
     run: RunConfig = field(RunConfig, unit="1", description="Case-study identity and seed.")
     landers: dict[str, str] = field(
-        lambda: {"LEM-4C": "config/landers/lem4c.yaml", "RLL": "config/landers/rll.yaml"},
+        lambda: {"LEM-4C": "config/landers/lem4c.yaml", "RLL": "config/landers/rll.yaml",
+                 "LEM-3C": "config/landers/lem3c.yaml", "LEM-4IT": "config/landers/lem4it.yaml"},
         unit="1", description="Lander name -> lander specification file (relative to the workflow directory).")
     touchdown: TouchdownConfig = field(TouchdownConfig, unit="1", description="Touchdown simulation settings (ch. 3).")
     validation: ValidationConfig = field(ValidationConfig, unit="1", description="LEM-4C drop-test validation (ch. 4-5).")
@@ -114,7 +115,12 @@ def _check_lander_files(config: Config, base_dir: Path) -> None:
         file = Path(path) if Path(path).is_absolute() else base_dir / path
         if not file.is_file():
             raise ConfigError(f"config key 'landers.{name}': lander file {file} does not exist")
-        load_lander_spec(file)
+        try:
+            spec = load_lander_spec(file)
+        except ValueError as exc:
+            raise ConfigError(f"config key 'landers.{name}': {exc}") from None
+        if spec.name != name:
+            raise ConfigError(f"config key 'landers.{name}': {file} describes lander {spec.name!r}, not {name!r}")
 
 
 def config_dict(config: Config) -> dict[str, Any]:

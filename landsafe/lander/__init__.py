@@ -1,0 +1,16 @@
+"""Lander specifications and their analytic mass properties (thesis 3.2-3.3.1, Annex A2).
+
+API (stable)::
+
+    from landsafe.lander import LanderSpec, load_lander_spec, mass_properties, leg_points
+    spec = load_lander_spec("config/landers/lem4c.yaml")
+    mp = mass_properties(spec)       # mass, com, inertia (about COM), com_height, ground_clearance, footprint_diameter
+    legs = leg_points(spec)          # body-frame points of every leg (deployed, unstroked)
+"""
+
+from landsafe.lander.geometry import LegPoints, leg_points, secondary_strut_length
+from landsafe.lander.mass_properties import MassProperties, body_list, mass_properties
+from landsafe.lander.spec import LanderSpec, load_lander_spec
+
+__all__ = ["LanderSpec", "LegPoints", "MassProperties", "body_list", "leg_points", "load_lander_spec",
+           "mass_properties", "secondary_strut_length"]
