@@ -66,9 +66,10 @@ class Config(StrictModel):
             if lander is not None and lander not in self.landers:
                 raise ValueError(f"analysis_groups.{i}.lander: unknown lander {lander!r}; "
                                  f"known: {sorted(self.landers)}")
-        lander = getattr(self.assessment, "lander", None)
-        if lander is not None and lander not in self.landers:
-            raise ValueError(f"assessment.lander: unknown lander {lander!r}; known: {sorted(self.landers)}")
+        for section in ("assessment", "terrain"):
+            lander = getattr(getattr(self, section), "lander", None)
+            if lander is not None and lander not in self.landers:
+                raise ValueError(f"{section}.lander: unknown lander {lander!r}; known: {sorted(self.landers)}")
         return self
 
 

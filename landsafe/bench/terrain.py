@@ -1,0 +1,73 @@
+"""Benchmark of the slope/roughness filter: ``python -m landsafe.bench terrain [options]``.
+
+Generates the default synthetic site (5 x 5 km at 2 m/px = 6.25 Mpx, ``SyntheticSiteConfig()``)
+and times ``characterize`` (all five outputs, eq. 7.1-7.13) on one core, numba compilation
+excluded (warmed up on a small raster first); prints Mpx/s per footprint. The default footprint
+list starts with the RLL's 5.6 m (n = 3 at 2 m/px) and adds larger ones on a crop of the site to
+show the cost per pixel per window node (O(n^2) per pixel: the last column stays ~constant).
+It also prints the slope/roughness statistics of the site (Fig. 7-15 style quantiles).
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+
+def _timed(fn, repeat: int) -> tuple[float, float]:
+    """Best wall time and best CPU time of this process (s); on a shared machine the CPU time is
+    the better measure of single-core speed."""
+    wall = cpu = float("inf")
+    for _ in range(repeat):
+        w0, c0 = time.perf_counter(), time.process_time()
+        fn()
+        wall, cpu = min(wall, time.perf_counter() - w0), min(cpu, time.process_time() - c0)
+    return wall, cpu
+
+
+def main(argv: list[str] | None = None) -> int:
+    from landsafe.terrain.characterize import characterize, characterize_array, window_size
+    from landsafe.terrain.config import SyntheticSiteConfig
+    from landsafe.terrain.synthetic import generate_site
+
+    parser = argparse.ArgumentParser(prog="python -m landsafe.bench terrain", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--size", type=float, default=5000.0, help="site edge in m (default 5000)")
+    parser.add_argument("--pixel-size", type=float, default=2.0, help="DTM resolution in m (default 2)")
+    parser.add_argument("--footprints", type=float, nargs="+", default=[5.6, 9.6, 17.6, 33.6],
+                        help="footprints d_FP in m; the first runs on the whole site, the others on --crop")
+    parser.add_argument("--crop", type=int, default=500, help="edge in px of the crop for the larger footprints")
+    parser.add_argument("--repeat", type=int, default=2, help="timing repetitions (best is reported)")
+    args = parser.parse_args(argv)
+
+    start = time.perf_counter()
+    dem = generate_site(SyntheticSiteConfig(size=args.size, pixel_size=args.pixel_size))
+    print(f"synthetic site {dem.shape[0]} x {dem.shape[1]} px ({dem.size / 1e6:.2f} Mpx) generated in "
+          f"{time.perf_counter() - start:.1f} s: {dem.attrs['n_craters']} craters, {dem.attrs['n_boulders']} "
+          f"boulders, {100 * dem.attrs['nodata_fraction']:.1f} % nodata")
+    p = args.pixel_size
+    print(f"{'d_FP [m]':>9} {'n':>3} {'pixels':>10} {'wall [s]':>9} {'cpu [s]':>8} {'Mpx/s':>7} {'Mpx/s cpu':>9} "
+          f"{'ns/px/n^2':>10}")
+    for k, d_fp in enumerate(args.footprints):
+        n = window_size(d_fp, p)
+        characterize_array(np.zeros((2 * n, 2 * n)), p, d_fp)          # compile / load the cache
+        if k == 0:
+            z = dem
+            wall, cpu = _timed(lambda: characterize(dem, d_fp), args.repeat)
+            result = characterize(dem, d_fp)
+        else:
+            z = dem.values[:args.crop, :args.crop]
+            wall, cpu = _timed(lambda: characterize_array(z, p, d_fp), args.repeat)
+        pixels = z.size
+        print(f"{d_fp:9.2f} {n:3d} {pixels:10d} {wall:9.3f} {cpu:8.3f} {pixels / wall / 1e6:7.2f} "
+              f"{pixels / cpu / 1e6:9.2f} {cpu / pixels / n ** 2 * 1e9:10.1f}")
+    print(f"statistics of the site at d_FP = {args.footprints[0]} m (all valid nodes):")
+    for name in ("slope", "slope_sigma", "roughness", "roughness_sigma", "n_inliers"):
+        v = result[name].values
+        v = v[np.isfinite(v)]
+        q = np.percentile(v, [5, 50, 90, 95])
+        print(f"  {name:16s} [{result[name].attrs['units']}]: valid {v.size / result[name].size:.3f}, "
+              f"p05 {q[0]:.3g}, median {q[1]:.3g}, p90 {q[2]:.3g}, p95 {q[3]:.3g}")
+    return 0

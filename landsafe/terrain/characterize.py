@@ -1,0 +1,174 @@
+"""Slope, roughness and their standard deviations on the lander's footprint (thesis 7.2, Fig. 7-5).
+
+``characterize(dem, footprint_m)`` moves an n x n window, n = the next odd integer >= d_FP /
+r_DTM, over the DTM and applies the robust plane fit of :mod:`landsafe.terrain.robust_plane`
+(eq. 7.1-7.13) at every node. ``characterize_file`` does the same block by block with a halo
+of (n - 1) / 2 rows, reading and writing GeoTIFF windows, for rasters larger than memory; both
+call the same kernel on the same padded neighbourhoods, so their outputs are identical.
+
+Outputs (on the DTM grid, NaN where the window touches nodata or leaves the raster):
+``slope`` (deg, eq. 7.7), ``slope_sigma`` (deg, eq. 7.8), ``roughness`` (m, eq. 7.10; positive =
+above the mean plane), ``roughness_sigma`` (m, eq. 7.13), ``n_inliers`` (eta, nodes used by the
+least-squares fit of eq. 7.4).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+from landsafe.terrain.robust_plane import kernel_tables, robust_filter
+
+__all__ = ["window_size", "characterize", "characterize_array", "characterize_file", "OUTPUTS"]
+
+# name -> (units, long_name); slope outputs in degrees at the edge (SPEC-INDEX, 7.8).
+OUTPUTS = {
+    "slope": ("deg", "terrain slope of the robust mean plane (eq. 7.7)"),
+    "slope_sigma": ("deg", "standard deviation of the slope (eq. 7.8)"),
+    "roughness": ("m", "dominant roughness under the footprint, z - z0 at p* (eq. 7.9-7.11)"),
+    "roughness_sigma": ("m", "standard deviation of the roughness (eq. 7.13)"),
+    "n_inliers": ("1", "number of inlier nodes eta of the least-squares plane (eq. 7.4-7.6)"),
+}
+
+
+def window_size(footprint_m: float, pixel_size: float) -> int:
+    """n of 7.2: the next odd natural number >= d_FP / r_DTM (at least 3 for a plane fit)."""
+    d, r = float(footprint_m), float(pixel_size)
+    if not (math.isfinite(d) and d > 0):
+        raise ValueError(f"footprint diameter must be a positive length in m, got {footprint_m!r}")
+    if not (math.isfinite(r) and r > 0):
+        raise ValueError(f"DTM pixel size must be a positive length in m, got {pixel_size!r}")
+    ratio = d / r
+    if ratio <= 1.0 + 1e-9:
+        raise ValueError(f"footprint {d} m is not larger than the DTM pixel {r} m: the footprint window "
+                         "would hold a single node and no plane can be fitted; use a finer DTM")
+    n = math.ceil(ratio - 1e-9)  # tolerate d / r = integer up to rounding
+    return n if n % 2 == 1 else n + 1
+
+
+def characterize_array(z: np.ndarray, pixel_size: float, footprint_m: float, reject_outliers: bool = True,
+                       outlier_threshold: float = 1.0, halo_padded: bool = False) -> dict[str, np.ndarray]:
+    """The five outputs (SI: slope in rad, roughness in m) of a 2-D height array in m.
+
+    ``halo_padded``: ``z`` already carries (n - 1) / 2 extra rows/columns on each side (block path).
+    """
+    n = window_size(footprint_m, pixel_size)
+    h = (n - 1) // 2
+    z = np.asarray(z, dtype=np.float64)
+    zpad = z if halo_padded else np.pad(z, h, mode="constant", constant_values=np.nan)
+    shape = (zpad.shape[0] - 2 * h, zpad.shape[1] - 2 * h)
+    outs = {name: np.empty(shape) for name in OUTPUTS}
+    robust_filter(np.ascontiguousarray(zpad), float(pixel_size), n, *kernel_tables(n, pixel_size, footprint_m),
+                  bool(reject_outliers), float(outlier_threshold), *outs.values())
+    return outs
+
+
+def _check_dem(dem) -> tuple[float, str]:
+    from landsafe.terrain.dem import pixel_size_of
+
+    wkt = dem.attrs.get("crs_wkt")
+    if not wkt:
+        raise ValueError("DTM has no CRS (attrs['crs_wkt'] empty): read it with landsafe.terrain.dem.read_dem "
+                         "from a georeferenced file")
+    if "transform" not in dem.attrs:
+        raise ValueError("DTM has no affine transform (attrs['transform'])")
+    p = pixel_size_of(dem.attrs["transform"], dem.attrs.get("source", "DTM"))
+    units = dem.attrs.get("units", "m")
+    if units not in ("m", "metre", "meter", "metres", "meters"):
+        raise ValueError(f"DTM {dem.attrs.get('source', '')}: heights must be in m, got units {units!r}")
+    if dem.ndim != 2:
+        raise ValueError(f"DTM must be 2-D, got dims {dem.dims}")
+    if not np.isfinite(dem.values).any():
+        raise ValueError(f"DTM {dem.attrs.get('source', '')} holds no valid height (all NaN)")
+    return p, wkt
+
+
+def characterize(dem, footprint_m: float, reject_outliers: bool = True, outlier_threshold: float = 1.0):
+    """Slope/roughness Dataset of a DTM DataArray (from ``read_dem``) for footprint d_FP in m."""
+    import xarray as xr
+
+    p, _ = _check_dem(dem)
+    n = window_size(footprint_m, p)
+    if min(dem.shape) < n:
+        raise ValueError(f"DTM of {dem.shape[0]} x {dem.shape[1]} px is smaller than the {n} x {n} footprint window")
+    outs = characterize_array(dem.values, p, footprint_m, reject_outliers, outlier_threshold)
+    if not np.isfinite(outs["slope"]).any():
+        warnings.warn(f"no window of {n} x {n} nodes is free of nodata: every output is NaN", stacklevel=2)
+    data = {}
+    for name, (units, long_name) in OUTPUTS.items():
+        values = outs[name]
+        if units == "deg":
+            values = np.degrees(values)
+        data[name] = xr.DataArray(values, dims=dem.dims, coords={d: dem.coords[d] for d in dem.dims},
+                                  attrs={"units": units, "long_name": long_name})
+    attrs = {k: dem.attrs[k] for k in ("crs_wkt", "transform") if k in dem.attrs}
+    attrs.update(footprint_m=float(footprint_m), window_size=n, pixel_size=p, outlier_rejection=int(reject_outliers),
+                 outlier_threshold=float(outlier_threshold))
+    return xr.Dataset(data, attrs=attrs)
+
+
+def characterize_file(dem_path: str | Path, out_paths: dict[str, str | Path], footprint_m: float, *,
+                      provenance: dict, block_rows: int = 512, reject_outliers: bool = True,
+                      outlier_threshold: float = 1.0, threads: int = 1, progress=None) -> dict:
+    """Block-wise ``characterize`` of a DTM file into one GeoTIFF per output (atomic, windowed writes).
+
+    ``out_paths`` maps each name of :data:`OUTPUTS` to a file; ``threads`` blocks run concurrently
+    (same numbers for any value). Returns the window size and pixel size.
+    The GeoTIFF layout is that of ``landsafe.io.write_raster`` (float32, LZW, tiled 256, NaN nodata).
+    """
+    import contextlib
+
+    import rasterio
+    from rasterio.crs import CRS
+    from rasterio.windows import Window
+
+    from landsafe.io import atomic_output
+    from landsafe.terrain.dem import DemSource
+
+    missing = set(OUTPUTS) - set(out_paths)
+    if missing:
+        raise ValueError(f"characterize_file: no output path for {sorted(missing)}")
+    if block_rows < 1 or threads < 1:
+        raise ValueError(f"block_rows and threads must be >= 1, got {block_rows}, {threads}")
+    with DemSource(dem_path) as src, contextlib.ExitStack() as stack:
+        p = src.pixel_size
+        n = window_size(footprint_m, p)
+        h = (n - 1) // 2
+        profile = dict(driver="GTiff", height=src.height, width=src.width, count=1, dtype="float32",
+                       crs=CRS.from_wkt(src.crs_wkt), transform=src.transform, nodata=float("nan"),
+                       compress="lzw", tiled=True, blockxsize=256, blockysize=256)
+        dsts = {}
+        for name, (units, long_name) in OUTPUTS.items():
+            tmp = stack.enter_context(atomic_output(out_paths[name]))
+            dst = stack.enter_context(rasterio.open(tmp, "w", **profile))
+            dst.set_band_description(1, long_name)
+            dst.update_tags(1, units=units, description=long_name)
+            dst.update_tags(**{k: str(v) for k, v in {**provenance, "footprint_m": footprint_m, "window_size": n}.items()})
+            dsts[name] = dst
+        def run(zpad):
+            return characterize_array(zpad, p, footprint_m, reject_outliers, outlier_threshold, halo_padded=True)
+
+        any_valid = False
+        starts = list(range(0, src.height, block_rows))
+        with ThreadPoolExecutor(max_workers=threads) as pool:
+            # read/write stay in this thread (GDAL handles are not shared); only the kernel runs in
+            # the pool, `threads` blocks at a time, so memory stays bounded
+            for k in range(0, len(starts), threads):
+                batch = [(r0, min(r0 + block_rows, src.height)) for r0 in starts[k:k + threads]]
+                pads = [src.read_rows(r0, r1, halo=h) for r0, r1 in batch]
+                any_valid = any_valid or any(bool(np.isfinite(zp).any()) for zp in pads)
+                for (row0, row1), outs in zip(batch, pool.map(run, pads)):
+                    for name, (units, _) in OUTPUTS.items():
+                        values = np.degrees(outs[name]) if units == "deg" else outs[name]
+                        dsts[name].write(values.astype("float32"), 1, window=Window(0, row0, src.width, row1 - row0))
+                    if progress is not None:
+                        progress.update(row1 - row0)
+        if not any_valid:
+            raise ValueError(f"{src.path}: the DTM holds no valid height (all pixels are nodata)")
+        for dst in dsts.values():
+            dst.close()
+    return {"window_size": n, "pixel_size": p}

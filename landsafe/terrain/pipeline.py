@@ -1,0 +1,162 @@
+"""The terrain stage's workflow steps, called by the thin scripts of ``workflow/rules/terrain.smk``.
+
+Each function takes the validated config sections (plain dicts, as Snakemake passes them),
+reads its inputs, calls the package and writes its outputs with the ``landsafe.io`` writers
+and provenance. Output layout: ``results/terrain/{site}/`` (README, "Results").
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+
+import numpy as np
+
+from landsafe.io import write_raster, write_table
+from landsafe.provenance import provenance
+from landsafe.terrain.config import SiteConfig, TerrainConfig
+
+__all__ = ["prepare_synthetic_site", "prepare_user_site", "footprint_of", "characterize_site", "site_statistics",
+           "site_illumination"]
+
+_LOG = logging.getLogger("landsafe.terrain")
+
+
+def prepare_synthetic_site(site: dict, dem_out, quality_out, config: dict, name: str) -> dict:
+    """Generate the synthetic site of ``site['synthetic']`` into ``dem.tif`` and ``quality.tif``."""
+    from landsafe.terrain.dem import QUALITY_MEANINGS
+    from landsafe.terrain.synthetic import generate_site
+
+    cfg = SiteConfig.model_validate(site)
+    da = generate_site(cfg.synthetic)
+    counts = {k: da.attrs[k] for k in ("n_craters", "n_fresh_craters", "n_boulders", "nodata_fraction")}
+    prov = provenance(config, site=name, stage="terrain", **counts)
+    write_raster(dem_out, da.values, crs_wkt=da.attrs["crs_wkt"], transform=da.attrs["transform"], provenance=prov,
+                 units="m", description="synthetic terrain height relative to the 1737.4 km sphere")
+    write_raster(quality_out, da.quality.values, crs_wkt=da.attrs["crs_wkt"], transform=da.attrs["transform"],
+                 provenance={**prov, "meanings": QUALITY_MEANINGS}, units="1", nodata=None, dtype="uint8",
+                 description=f"DTM quality code (Fig. 8-4): {QUALITY_MEANINGS}")
+    return {"shape": da.shape, **counts}
+
+
+def prepare_user_site(site: dict, dem_out, quality_out, config: dict, name: str) -> dict:
+    """Ingest the user DTM of ``site['dtm']`` into ``dem.tif``; its quality raster (or all 'matched')."""
+    from landsafe.terrain.dem import QUALITY_MATCHED, QUALITY_MEANINGS, QUALITY_NODATA, DemSource, ingest_dem
+
+    cfg = SiteConfig.model_validate(site)
+    prov = provenance(config, site=name, stage="terrain", dtm=cfg.dtm)
+    info = ingest_dem(cfg.dtm, dem_out, provenance=prov, quality=cfg.quality, quality_out=quality_out)
+    if cfg.quality is None:  # no ancillary confidence: every valid node counts as image matched
+        with DemSource(dem_out) as src:
+            z = src.read_rows(0, src.height)
+            q = np.where(np.isfinite(z), QUALITY_MATCHED, QUALITY_NODATA).astype("uint8")
+            write_raster(quality_out, q, crs_wkt=src.crs_wkt, transform=src.transform, provenance=prov, units="1",
+                         nodata=None, dtype="uint8", description=f"DTM quality code (Fig. 8-4): {QUALITY_MEANINGS}")
+    return info
+
+
+def footprint_of(terrain: dict, lander_file) -> float:
+    """d_FP (m): ``terrain.footprint`` or the pad-circle diameter of the configured lander."""
+    cfg = TerrainConfig.model_validate(terrain)
+    if cfg.footprint is not None:
+        return cfg.footprint
+    from landsafe.lander import load_lander_spec
+
+    return float(load_lander_spec(lander_file).footprint_diameter)
+
+
+def characterize_site(dem_path, out_paths: dict, terrain: dict, lander_file, config: dict, name: str,
+                      threads: int = 1, log: logging.Logger = _LOG) -> dict:
+    """The five rasters of 7.2 for a site's ``dem.tif``, block by block."""
+    import time
+
+    from landsafe.logs import Progress
+    from landsafe.terrain.characterize import OUTPUTS, characterize_file
+    from landsafe.terrain.dem import DemSource
+
+    cfg = TerrainConfig.model_validate(terrain)
+    d_fp = footprint_of(terrain, lander_file)
+    with DemSource(dem_path) as src:
+        rows, cols = src.height, src.width
+    prov = provenance(config, site=name, stage="terrain", lander=cfg.lander, footprint_m=d_fp,
+                      outlier_rejection=int(cfg.outlier_rejection), outlier_threshold=cfg.outlier_threshold)
+    start = time.perf_counter()
+    info = characterize_file(dem_path, {k: out_paths[k] for k in OUTPUTS}, d_fp, provenance=prov,
+                             block_rows=cfg.block_rows, reject_outliers=cfg.outlier_rejection,
+                             outlier_threshold=cfg.outlier_threshold, threads=threads,
+                             progress=Progress(rows, log, "DTM rows"))
+    elapsed = time.perf_counter() - start
+    log.info("site %s: d_FP = %.3f m, r_DTM = %.3f m -> n = %d; %d x %d px in %.1f s (%.2f Mpx/s)", name, d_fp,
+             info["pixel_size"], info["window_size"], rows, cols, elapsed, rows * cols / elapsed / 1e6)
+    return info
+
+
+def _read(path):
+    import rasterio
+
+    with rasterio.open(path) as f:
+        data = f.read(1).astype(np.float64)
+        if f.nodata is not None and not math.isnan(f.nodata):
+            data[data == f.nodata] = np.nan
+        return data, f.transform, f.crs.to_wkt()
+
+
+def site_statistics(inputs: dict, table_out, maps_out, distributions_out, site: dict, terrain: dict,
+                    config: dict, name: str, log: logging.Logger = _LOG) -> list[dict]:
+    """statistics.csv (site and landing zone) and the plots of Figs. 7-13..7-15 / 8-3."""
+    from landsafe.terrain.characterize import OUTPUTS
+    from landsafe.terrain.statistics import (STATISTICS_DESCRIPTIONS, STATISTICS_UNITS, landing_zone_window,
+                                             plot_distributions, plot_maps, raster_statistics)
+
+    scfg, tcfg = SiteConfig.model_validate(site), TerrainConfig.model_validate(terrain)
+    arrays, transform = {}, None
+    for key, (units, _) in OUTPUTS.items():
+        values, transform, _ = _read(inputs[key])
+        arrays[key] = (values, units)
+    shape = arrays["slope"][0].shape
+    lz = landing_zone_window(transform, shape, scfg.landing_zone.center, scfg.landing_zone.size)
+    regions = {"site": (slice(None), slice(None)), "landing_zone": lz}
+    rows = raster_statistics(arrays, regions, tcfg.quantile)
+    write_table(table_out, rows, units=STATISTICS_UNITS, descriptions=STATISTICS_DESCRIPTIONS,
+                provenance=provenance(config, site=name, stage="terrain"))
+    for row in rows:
+        if row["quantity"] in ("slope", "roughness"):
+            log.info("%s %s: p05 %.3g, median %.3g, p%02d %.3g %s", row["region"], row["quantity"], row["p05"],
+                     row["p50"], round(100 * tcfg.quantile), row["at_quantile"], row["units"])
+    plot_maps(maps_out, arrays, transform, lz, f"site {name}: slope and roughness (eq. 7.7, 7.10) and sigmas")
+    plot_distributions(distributions_out, arrays, regions, tcfg.quantile,
+                       f"site {name}: magnitude-frequency distributions (cf. Fig. 7-15)")
+    return rows
+
+
+def site_illumination(dem_path, illumination_out, hillshade_out, site: dict, config: dict, name: str,
+                      log: logging.Logger = _LOG) -> None:
+    """illumination.tif (a user image on the DTM grid, or computed: shadow + incidence) and hillshade.tif."""
+    import rasterio
+
+    from landsafe.terrain.dem import read_dem
+    from landsafe.terrain.illumination import ILLUMINATION_SHADOW, hillshade, illumination_map
+
+    cfg = SiteConfig.model_validate(site)
+    dem = read_dem(dem_path)
+    t, wkt, p = dem.attrs["transform"], dem.attrs["crs_wkt"], dem.attrs["pixel_size"]
+    prov = provenance(config, site=name, stage="terrain", sun_azimuth_deg=cfg.sun_azimuth,
+                      sun_elevation_deg=cfg.sun_elevation)
+    if cfg.illumination is not None:
+        with rasterio.open(cfg.illumination) as img:
+            if (img.height, img.width) != dem.shape or not img.transform.almost_equals(t):
+                raise ValueError(f"illumination image {cfg.illumination}: its grid differs from the DTM of site {name}")
+            if img.dtypes[0] != "uint8":
+                raise ValueError(f"illumination image {cfg.illumination}: expected 8-bit (uint8), got {img.dtypes[0]}")
+            image = img.read(1)
+        desc = f"illumination image supplied by the user ({cfg.illumination})"
+        log.info("site %s: illumination from %s", name, cfg.illumination)
+    else:
+        image = illumination_map(dem.values, p, cfg.sun_azimuth, cfg.sun_elevation)
+        desc = (f"illumination at sun azimuth {cfg.sun_azimuth} deg, elevation {cfg.sun_elevation} deg: "
+                f"0 shadow or no DTM height, 1-255 lit (1 + 254 cos i)")
+        log.info("site %s: %.1f %% of the nodes without light", name, 100 * float((image == ILLUMINATION_SHADOW).mean()))
+    write_raster(illumination_out, image, crs_wkt=wkt, transform=t, provenance=prov, units="1",
+                 description=desc, nodata=None, dtype="uint8")
+    write_raster(hillshade_out, hillshade(dem.values, p), crs_wkt=wkt, transform=t, provenance=prov, units="1",
+                 description="hillshade (sun azimuth 315 deg, elevation 45 deg), 0 = nodata", nodata=0, dtype="uint8")

@@ -1,0 +1,407 @@
+"""Robust mean plane of an n x n DTM window by deterministic consensus (thesis 7.2, eq. 7.1-7.13).
+
+The moving-window filter of 7.2 in one numba kernel, :func:`robust_filter`, that for every
+window
+
+1. fits the plane through each of a fixed set of node *triplets* (the deterministic version of
+   RANSAC, Fig. 7-6) and keeps the one with the least median of squared distances of the other
+   nodes (LMedS, *Johnson et al. 2002*);
+2. classifies node i as an outlier if its deviation from that reference plane exceeds the
+   standard deviation of the deviations of all n^2 nodes, |e_i| > sigma_w;
+3. fits the mean plane z = g_x x + g_y y + b by least squares on the inliers (eq. 7.2-7.4), with
+   the residual variance of eq. 7.6 (SPEC-INDEX reading: divided by eta - phi, phi = 3) and the
+   gradient covariance of eq. 7.5;
+4. turns it into slope and sigma_S (eq. 7.7, 7.8) and the dominant roughness at p* among the
+   nodes inside the footprint circle with its sigma_R (eq. 7.9-7.13; SPEC-INDEX reading: the
+   design row of p* is (x, y, 1)).
+
+Triplets (reading of Fig. 7-6, whose drawing the text does not reproduce). For a 3 x 3 window
+the N = 12 triplets are the three families of triangles of the grid that are each closed under
+the square's 8 symmetries and avoid the centre node (where the feature that a window is centred
+on sits): the 4 triangles of three window corners, the 4 triangles of three edge midpoints and
+the 4 corner triangles (a corner and its two adjacent edge midpoints). Generalisation to
+n = 2h + 1 > 3: the same 12 triangles on the coarse 3 x 3 lattice {-s, 0, s}^2 of node offsets,
+for the spacings s = h and s = ceil(h / 2) (24 triplets for n >= 5). N stays bounded, so the
+consensus costs O(N n^2) = O(n^2) per window, as does the least-squares step; eq. 7.1 gives the
+probability that at least one triplet is outlier-free.
+
+Numerical conventions: heights are taken relative to the window's centre node (so a constant
+offset cancels and a flat window gives exactly zero), node coordinates are in pixels inside the
+kernel (x east = column offset, y north = minus the row offset) and converted to metres at the
+end. Deviations below ``PLANAR_TOLERANCE`` are rounding noise of an exactly planar window and
+never make an outlier. When fewer than phi + 1 = 4 inliers remain (or they are collinear), eq.
+7.6 is undefined; the window is then fitted on all n^2 nodes and ``n_inliers`` reports n^2.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+
+__all__ = ["triplets", "triplet_spacings", "footprint_mask", "outlier_free_probability", "robust_filter",
+           "fit_window", "kernel_tables", "WindowFit", "PLANAR_TOLERANCE", "N_PLANE_PARAMETERS"]
+
+N_PLANE_PARAMETERS = 3      # phi of eq. 7.6: g_x, g_y, b
+PLANAR_TOLERANCE = 1e-9     # m; deviations from the reference plane below this are rounding noise
+
+# The 12 triplets of Fig. 7-6 on the 3 x 3 lattice, as (row, column) offsets in units of s.
+_CORNERS = [(-1, -1), (-1, 1), (1, 1), (1, -1)]
+_MIDPOINTS = [(-1, 0), (0, 1), (1, 0), (0, -1)]
+_UNIT_TRIPLETS = (
+    [tuple(c for k, c in enumerate(_CORNERS) if k != skip) for skip in range(4)]            # 3 corners
+    + [tuple(m for k, m in enumerate(_MIDPOINTS) if k != skip) for skip in range(4)]       # 3 midpoints
+    + [(c, (c[0], 0), (0, c[1])) for c in _CORNERS]                                         # corner triangles
+)
+
+
+def _check_window(n: int) -> int:
+    n = int(n)
+    if n < 3 or n % 2 == 0:
+        raise ValueError(f"window size n must be an odd integer >= 3, got {n}")
+    return n
+
+
+def triplet_spacings(n: int) -> list[int]:
+    """Lattice spacings s (nodes) on which the 12 unit triplets are laid out for window size n."""
+    h = (_check_window(n) - 1) // 2
+    return sorted({h, (h + 1) // 2}, reverse=True)
+
+
+def triplets(n: int) -> np.ndarray:
+    """Flat node indices (row-major in the n x n window), shape (N, 3), of the consensus triplets."""
+    n = _check_window(n)
+    h = (n - 1) // 2
+    out = [[(h + a * s) * n + (h + b * s) for a, b in tri] for s in triplet_spacings(n) for tri in _UNIT_TRIPLETS]
+    return np.asarray(out, dtype=np.int64)
+
+
+def footprint_mask(n: int, pixel_size: float, footprint_m: float) -> np.ndarray:
+    """Nodes {m} of eq. 7.9: inside the footprint circle of diameter d_FP about the window centre."""
+    n = _check_window(n)
+    h = (n - 1) // 2
+    off = np.arange(-h, h + 1) * float(pixel_size)
+    return (np.hypot(off[:, None], off[None, :]) <= 0.5 * float(footprint_m) * (1 + 1e-12)).ravel()
+
+
+def outlier_free_probability(outlier_ratio: float, n_triplets: int) -> float:
+    """Eq. 7.1: P ~ 1 - (1 - (1 - eps)^3)^N that at least one triplet is free of outliers."""
+    return 1.0 - (1.0 - (1.0 - outlier_ratio) ** 3) ** n_triplets
+
+
+def _triplet_tables(n: int):
+    """Per triplet: the inverse of its 3 x 3 design matrix and the indices of the other nodes."""
+    h = (n - 1) // 2
+    idx = triplets(n)
+    di, dj = np.divmod(np.arange(n * n), n)
+    x = (dj - h).astype(float)
+    y = -(di - h).astype(float)
+    mats = np.empty((len(idx), 3, 3))
+    others = np.empty((len(idx), n * n - 3), dtype=np.int64)
+    for t, tri in enumerate(idx):
+        design = np.column_stack([x[tri], y[tri], np.ones(3)])
+        mats[t] = np.linalg.inv(design)
+        others[t] = np.setdiff1d(np.arange(n * n), tri)
+    return idx, mats, others, x, y
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _kth_smallest(buf, m, k):
+    """k-th smallest (0-based) of buf[:m], partially reordering buf (Hoare quickselect)."""
+    lo, hi = 0, m - 1
+    while lo < hi:
+        pivot = buf[(lo + hi) // 2]
+        i, j = lo, hi
+        while i <= j:
+            while buf[i] < pivot:
+                i += 1
+            while buf[j] > pivot:
+                j -= 1
+            if i <= j:
+                buf[i], buf[j] = buf[j], buf[i]
+                i += 1
+                j -= 1
+        if k <= j:
+            hi = j
+        elif k >= i:
+            lo = i
+        else:
+            return buf[k]
+    return buf[k]
+
+
+@numba.njit(cache=True, nogil=True, inline="always", error_model="numpy")
+def _median6_values(a0, a1, a2, a3, a4, a5):
+    """Median of six values by a 12-comparator sorting network (the n = 3 case; branch-free)."""
+    a0, a5 = min(a0, a5), max(a0, a5)
+    a1, a3 = min(a1, a3), max(a1, a3)
+    a2, a4 = min(a2, a4), max(a2, a4)
+    a1, a2 = min(a1, a2), max(a1, a2)
+    a3, a4 = min(a3, a4), max(a3, a4)
+    a0, a3 = min(a0, a3), max(a0, a3)
+    a2, a5 = min(a2, a5), max(a2, a5)
+    # last two stages, (0,1)(2,3)(4,5) then (1,2)(3,4), kept only for the middle pair
+    lo = max(max(a0, a1), min(a2, a3))
+    hi = min(max(a2, a3), min(a4, a5))
+    return 0.5 * (lo + hi)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _median(buf, m):
+    """Median of buf[:m] (general n; the n = 3 consensus uses :func:`_median6_values`)."""
+    upper = _kth_smallest(buf, m, m // 2)
+    if m % 2 == 1:
+        return upper
+    lower = buf[0]
+    for q in range(1, m // 2):  # after selection buf[:m//2] holds the m//2 smallest values
+        if buf[q] > lower:
+            lower = buf[q]
+    return 0.5 * (lower + upper)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _solve_normal(sxx, sxy, sx, syy, sy, s1, sxz, syz, sz, inv):
+    """Inverse of the symmetric X^T X (eq. 7.4) into ``inv``; returns k = (g_x, g_y, b) or NaNs."""
+    c00 = syy * s1 - sy * sy
+    c01 = sy * sx - sxy * s1
+    c02 = sxy * sy - syy * sx
+    c11 = sxx * s1 - sx * sx
+    c12 = sxy * sx - sxx * sy
+    c22 = sxx * syy - sxy * sxy
+    det = sxx * c00 + sxy * c01 + sx * c02
+    scale = sxx * syy * s1
+    if not (det > 1e-9 * scale):  # collinear or too few nodes
+        return math.nan, math.nan, math.nan
+    f = 1.0 / det
+    inv[0, 0], inv[0, 1], inv[0, 2] = c00 * f, c01 * f, c02 * f
+    inv[1, 0], inv[1, 1], inv[1, 2] = c01 * f, c11 * f, c12 * f
+    inv[2, 0], inv[2, 1], inv[2, 2] = c02 * f, c12 * f, c22 * f
+    gx = inv[0, 0] * sxz + inv[0, 1] * syz + inv[0, 2] * sz
+    gy = inv[1, 0] * sxz + inv[1, 1] * syz + inv[1, 2] * sz
+    b = inv[2, 0] * sxz + inv[2, 1] * syz + inv[2, 2] * sz
+    return gx, gy, b
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _least_squares(w, x, y, use, inv):
+    sxx = sxy = sx = syy = sy = s1 = sxz = syz = sz = 0.0
+    for k in range(w.size):
+        if use[k]:
+            xk, yk, zk = x[k], y[k], w[k]
+            sxx += xk * xk
+            sxy += xk * yk
+            sx += xk
+            syy += yk * yk
+            sy += yk
+            s1 += 1.0
+            sxz += xk * zk
+            syz += yk * zk
+            sz += zk
+    return _solve_normal(sxx, sxy, sx, syy, sy, s1, sxz, syz, sz, inv)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _lmeds_row3(zpad, i, mats, tri, others, x, y, inv_p2, best, bgx, bgy, bb):
+    """LMedS reference planes of every 3 x 3 window of output row ``i`` (the hot n = 3 case).
+
+    The same arithmetic as the general per-window loop of :func:`robust_filter`, reordered to run
+    the triplets in the outer loop and the pixels of the row in a branch-free inner loop (the
+    compiler vectorises it); first minimum wins, as there.
+    """
+    cols = best.size
+    for j in range(cols):
+        best[j] = math.inf
+        bgx[j] = bgy[j] = bb[j] = 0.0
+    for t in range(tri.shape[0]):
+        m00, m01, m02 = mats[t, 0, 0], mats[t, 0, 1], mats[t, 0, 2]
+        m10, m11, m12 = mats[t, 1, 0], mats[t, 1, 1], mats[t, 1, 2]
+        m20, m21, m22 = mats[t, 2, 0], mats[t, 2, 1], mats[t, 2, 2]
+        ka, kb, kc = tri[t, 0], tri[t, 1], tri[t, 2]
+        ra, ca, rb, cb, rc, cc = ka // 3, ka % 3, kb // 3, kb % 3, kc // 3, kc % 3
+        o0, o1, o2, o3, o4, o5 = others[t, 0], others[t, 1], others[t, 2], others[t, 3], others[t, 4], others[t, 5]
+        x0, x1, x2, x3, x4, x5 = x[o0], x[o1], x[o2], x[o3], x[o4], x[o5]
+        y0, y1, y2, y3, y4, y5 = y[o0], y[o1], y[o2], y[o3], y[o4], y[o5]
+        p0, p1, p2, p3, p4, p5 = o0 // 3, o1 // 3, o2 // 3, o3 // 3, o4 // 3, o5 // 3
+        q0, q1, q2, q3, q4, q5 = o0 % 3, o1 % 3, o2 % 3, o3 % 3, o4 % 3, o5 % 3
+        for j in range(cols):
+            zc = zpad[i + 1, j + 1]
+            za = zpad[i + ra, j + ca] - zc
+            zb = zpad[i + rb, j + cb] - zc
+            zt = zpad[i + rc, j + cc] - zc
+            gx = m00 * za + m01 * zb + m02 * zt
+            gy = m10 * za + m11 * zb + m12 * zt
+            b0 = m20 * za + m21 * zb + m22 * zt
+            r0 = (zpad[i + p0, j + q0] - zc) - (gx * x0 + gy * y0 + b0)
+            r1 = (zpad[i + p1, j + q1] - zc) - (gx * x1 + gy * y1 + b0)
+            r2 = (zpad[i + p2, j + q2] - zc) - (gx * x2 + gy * y2 + b0)
+            r3 = (zpad[i + p3, j + q3] - zc) - (gx * x3 + gy * y3 + b0)
+            r4 = (zpad[i + p4, j + q4] - zc) - (gx * x4 + gy * y4 + b0)
+            r5 = (zpad[i + p5, j + q5] - zc) - (gx * x5 + gy * y5 + b0)
+            med = _median6_values(r0 * r0, r1 * r1, r2 * r2, r3 * r3, r4 * r4, r5 * r5) / (
+                1.0 + (gx * gx + gy * gy) * inv_p2)
+            better = med < best[j]
+            best[j] = med if better else best[j]
+            bgx[j] = gx if better else bgx[j]
+            bgy[j] = gy if better else bgy[j]
+            bb[j] = b0 if better else bb[j]
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_sigma, slope, slope_sigma,
+                  rough, rough_sigma, n_inliers):
+    """Eq. 7.1-7.13 on every window of ``zpad`` (the output grid padded by h = (n-1)/2 nodes).
+
+    Outputs (shape of ``zpad`` minus 2h per axis, float64, NaN where the window touches NaN):
+    slope and slope_sigma in rad, rough and rough_sigma in m, n_inliers (eta). ``reject=False``
+    skips the outlier detection (ordinary least squares on all nodes, the "w/o" of Table 7-1);
+    ``k_sigma`` is the outlier threshold in units of sigma_w (the thesis: 1).
+    """
+    h = (n - 1) // 2
+    nn = n * n
+    rows, cols = slope.shape
+    w = np.empty(nn)
+    e = np.empty(nn)
+    buf = np.empty(nn)
+    use = np.empty(nn, dtype=np.bool_)
+    inv = np.empty((3, 3))
+    n_tri = tri.shape[0]
+    m_other = nn - 3
+    k_lo = (m_other - 1) // 2
+    inv_p2 = 1.0 / (pixel_size * pixel_size)
+    row3 = reject and n == 3
+    best_row, bgx_row, bgy_row, bb_row = np.empty(cols), np.empty(cols), np.empty(cols), np.empty(cols)
+    for i in range(rows):
+        if row3:
+            _lmeds_row3(zpad, i, mats, tri, others, x, y, inv_p2, best_row, bgx_row, bgy_row, bb_row)
+        for j in range(cols):
+            zc = zpad[i + h, j + h]
+            bad = not math.isfinite(zc)
+            k = 0
+            for a in range(n):
+                for c in range(n):
+                    v = zpad[i + a, j + c] - zc
+                    bad = bad or not math.isfinite(v)
+                    w[k] = v
+                    k += 1
+            if bad:
+                slope[i, j] = math.nan
+                slope_sigma[i, j] = math.nan
+                rough[i, j] = math.nan
+                rough_sigma[i, j] = math.nan
+                n_inliers[i, j] = math.nan
+                continue
+            for k in range(nn):
+                use[k] = True
+            if reject:
+                # LMedS over the predefined triplets; distances are vertical residuals scaled by
+                # cos(slope of the candidate plane), i.e. point-to-plane distances (in m).
+                best = math.inf
+                bgx, bgy, bb = bgx_row[j], bgy_row[j], bb_row[j]
+                for t in range(0 if row3 else n_tri):
+                    za, zb, zt = w[tri[t, 0]], w[tri[t, 1]], w[tri[t, 2]]
+                    gx = mats[t, 0, 0] * za + mats[t, 0, 1] * zb + mats[t, 0, 2] * zt
+                    gy = mats[t, 1, 0] * za + mats[t, 1, 1] * zb + mats[t, 1, 2] * zt
+                    b0 = mats[t, 2, 0] * za + mats[t, 2, 1] * zb + mats[t, 2, 2] * zt
+                    norm = 1.0 + (gx * gx + gy * gy) * inv_p2
+                    thr = best * norm
+                    below = 0
+                    for q in range(m_other):
+                        k = others[t, q]
+                        r = w[k] - (gx * x[k] + gy * y[k] + b0)
+                        buf[q] = r * r
+                        below += buf[q] < thr
+                    if below <= k_lo:  # the lower middle value is >= best: this median cannot win
+                        continue
+                    med = _median(buf, m_other) / norm
+                    if med < best:
+                        best, bgx, bgy, bb = med, gx, gy, b0
+                mean = 0.0
+                for k in range(nn):
+                    e[k] = w[k] - (bgx * x[k] + bgy * y[k] + bb)
+                    mean += e[k]
+                mean /= nn
+                var = 0.0
+                for k in range(nn):
+                    var += (e[k] - mean) ** 2
+                # the comparison |e_i| <= sigma_w is the same for vertical and normal distances
+                sigma_w = max(k_sigma * math.sqrt(var / nn), PLANAR_TOLERANCE)
+                for k in range(nn):
+                    use[k] = abs(e[k]) <= sigma_w
+            eta = 0
+            for k in range(nn):
+                eta += use[k]
+            gx, gy, b0 = math.nan, math.nan, math.nan
+            if eta > N_PLANE_PARAMETERS:
+                gx, gy, b0 = _least_squares(w, x, y, use, inv)
+            if not math.isfinite(gx):
+                for k in range(nn):
+                    use[k] = True
+                eta = nn
+                gx, gy, b0 = _least_squares(w, x, y, use, inv)
+            rss = 0.0
+            for k in range(nn):
+                if use[k]:
+                    r = w[k] - (gx * x[k] + gy * y[k] + b0)
+                    rss += r * r
+            s2 = rss / (eta - N_PLANE_PARAMETERS)                 # eq. 7.6 (reading: eta - phi)
+            mx, my = gx / pixel_size, gy / pixel_size             # m/m
+            g = math.sqrt(mx * mx + my * my)
+            s = math.atan(g)                                      # eq. 7.7
+            if g > 0.0:
+                ux, uy = mx / g, my / g
+                qg = ux * ux * inv[0, 0] + 2.0 * ux * uy * inv[0, 1] + uy * uy * inv[1, 1]
+            else:
+                qg = 0.5 * (inv[0, 0] + inv[1, 1])
+            var_g = s2 * qg / (pixel_size * pixel_size)          # eq. 7.5 along the fall line
+            cs = math.cos(s)
+            slope[i, j] = s
+            slope_sigma[i, j] = math.sqrt(var_g) * cs * cs        # eq. 7.8
+            pbest = -1.0
+            rbest = 0.0
+            kbest = h * n + h
+            for k in range(nn):                                   # eq. 7.9-7.11
+                if foot[k]:
+                    r = w[k] - (gx * x[k] + gy * y[k] + b0)
+                    if abs(r) > pbest:
+                        pbest, rbest, kbest = abs(r), r, k
+            xs, ys = x[kbest], y[kbest]
+            quad = (xs * (inv[0, 0] * xs + inv[0, 1] * ys + inv[0, 2])
+                    + ys * (inv[1, 0] * xs + inv[1, 1] * ys + inv[1, 2])
+                    + (inv[2, 0] * xs + inv[2, 1] * ys + inv[2, 2]))  # eq. 7.12, row (x, y, 1)
+            rough[i, j] = rbest
+            rough_sigma[i, j] = math.sqrt((1.0 + quad) * s2)      # eq. 7.13
+            n_inliers[i, j] = eta
+
+
+@dataclass(frozen=True)
+class WindowFit:
+    """Result of eq. 7.1-7.13 for one window (SI: rad, m)."""
+
+    slope: float
+    slope_sigma: float
+    roughness: float
+    roughness_sigma: float
+    n_inliers: int
+
+
+def kernel_tables(n: int, pixel_size: float, footprint_m: float):
+    """Constant inputs of :func:`robust_filter` for window size n: (mats, tri, others, x, y, foot)."""
+    tri, mats, others, x, y = _triplet_tables(_check_window(n))
+    return mats, tri, others, x, y, footprint_mask(n, pixel_size, footprint_m)
+
+
+def fit_window(window, pixel_size: float, footprint_m: float | None = None, reject_outliers: bool = True,
+               outlier_threshold: float = 1.0) -> WindowFit:
+    """Robust plane, slope and roughness of one n x n window (n odd); footprint default: n pixels."""
+    z = np.asarray(window, dtype=float)
+    if z.ndim != 2 or z.shape[0] != z.shape[1]:
+        raise ValueError(f"window must be a square 2-D array, got shape {z.shape}")
+    n = _check_window(z.shape[0])
+    d_fp = n * float(pixel_size) if footprint_m is None else float(footprint_m)
+    outs = [np.empty((1, 1)) for _ in range(5)]
+    robust_filter(z, float(pixel_size), n, *kernel_tables(n, pixel_size, d_fp), bool(reject_outliers),
+                  float(outlier_threshold), *outs)
+    s, ss, r, rs, eta = (float(o[0, 0]) for o in outs)
+    return WindowFit(s, ss, r, rs, int(eta) if math.isfinite(eta) else 0)
