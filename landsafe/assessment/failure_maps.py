@@ -1,0 +1,222 @@
+"""Per-pixel failure maps from fitted failure models and terrain rasters (thesis 8.2, Fig. 8-9).
+
+Each failure mode's map holds P_fail | land in pixel i on the DTM grid:
+
+- ``instability``: the P_fail(slope) CDF (lognormal eq. 8.1, or Weibull) at S_ub (eq. 8.2);
+- ``ground_contact``: eq. 8.7 with the flat-ground clearance N(mu_gc, sigma_gc^2) (eq. 8.4)
+  and the roughness N(R, sigma_R^2) (eq. 8.5, 8.6);
+- ``primary_stroke``, ``secondary_compression``: the trend eq. 8.3 at S_ub;
+  ``secondary_tension``: the trend eq. 8.3 at S_lb.
+
+The composite map is the probability of *any* failure, 1 - prod_m (1 - P_m), which assumes the
+modes independent given the pixel (stated assumption: the thesis maps them separately, Fig.
+8-9 (f), and gives no joint model; independence under-states the composite when modes are
+negatively dependent and over-states it when they share causes, e.g. steep ground driving
+instability and primary stroke together). A pixel where any modelled mode is NaN (terrain
+nodata) is NaN in the composite: nodata is never read as safe.
+
+Failure-model JSON (results/failure_models/{group}.json, CONTRACT interface 4): a mode is one
+of ``{"kind": "cdf", "family": "lognormal"|"weibull", "params": {...}}``,
+``{"kind": "trend", "a": .., "b": ..}``, ``{"kind": "clearance_normal", "mean": .., "std": ..}``
+or ``{"kind": "none", "reason": ..}`` (not fitted -> an all-NaN map, i.e. unassessed).
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Mapping
+
+import numpy as np
+
+from landsafe.assessment.contact import contact_probability
+from landsafe.assessment.instability import instability_probability, weibull_instability_probability
+from landsafe.assessment.stroke import BOUND_OF_MODE, stroke_probability_map
+
+__all__ = [
+    "MODES",
+    "MODE_LABELS",
+    "FIGURE_8_9_ORDER",
+    "TerrainLayers",
+    "load_failure_model",
+    "failure_map",
+    "failure_maps",
+    "composite_map",
+    "classify",
+]
+
+#: Failure modes in the row order of Table 8-8.
+MODES = ("instability", "ground_contact", "primary_stroke", "secondary_compression", "secondary_tension")
+
+MODE_LABELS = {
+    "instability": "Instability",
+    "ground_contact": "Inadvertent ground contact",
+    "primary_stroke": "Exceedance of primary strut stroke limit",
+    "secondary_compression": "Exceedance of secondary strut stroke limit (compression)",
+    "secondary_tension": "Exceedance of secondary strut stroke limit (tension)",
+    "any": "Any failure (composite, modes independent)",
+}
+
+#: Panel order of Fig. 8-9 (a)-(e); (f) is the composite.
+FIGURE_8_9_ORDER = ("instability", "ground_contact", "secondary_tension", "secondary_compression",
+                    "primary_stroke")
+
+_KINDS = {
+    "instability": {"cdf"},
+    "ground_contact": {"clearance_normal"},
+    "primary_stroke": {"trend"},
+    "secondary_compression": {"trend"},
+    "secondary_tension": {"trend"},
+}
+
+
+@dataclass(frozen=True)
+class TerrainLayers:
+    """The terrain rasters of one site on the DTM grid (CONTRACT interface 3).
+
+    slope_deg, slope_sigma_deg (deg), roughness_m, roughness_sigma_m (m), n_inliers (count, eta
+    of eq. 8.2); NaN = nodata. All five must have the same shape.
+    """
+
+    slope_deg: np.ndarray
+    slope_sigma_deg: np.ndarray
+    roughness_m: np.ndarray
+    roughness_sigma_m: np.ndarray
+    n_inliers: np.ndarray
+
+    def __post_init__(self) -> None:
+        shapes = {name: np.shape(getattr(self, name)) for name in
+                  ("slope_deg", "slope_sigma_deg", "roughness_m", "roughness_sigma_m", "n_inliers")}
+        if len(set(shapes.values())) != 1:
+            raise ValueError(f"terrain rasters differ in shape: {shapes}")
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        return np.shape(self.slope_deg)
+
+
+def _require(model: Mapping, key: str, where: str) -> float:
+    if key not in model:
+        raise ValueError(f"{where}: missing key {key!r}")
+    value = float(model[key])
+    if not np.isfinite(value):
+        raise ValueError(f"{where}: {key} = {model[key]!r} is not finite")
+    return value
+
+
+def validate_mode_model(mode: str, model: Mapping, where: str = "failure model") -> None:
+    """Raise ValueError naming the file/mode/key if ``model`` cannot drive ``mode``'s map."""
+    where = f"{where}: mode {mode!r}"
+    if mode not in _KINDS:
+        raise ValueError(f"{where}: unknown failure mode; known: {list(MODES)}")
+    kind = model.get("kind")
+    if kind == "none":
+        return
+    if kind not in _KINDS[mode]:
+        raise ValueError(f"{where}: kind {kind!r} cannot be mapped; expected one of "
+                         f"{sorted(_KINDS[mode] | {'none'})}")
+    if kind == "cdf":
+        family = model.get("family")
+        params = model.get("params", {})
+        if family == "lognormal":
+            _require(params, "mu", where + " params")
+            if _require(params, "sigma", where + " params") <= 0:
+                raise ValueError(f"{where}: lognormal sigma must be > 0")
+        elif family == "weibull":
+            if _require(params, "k", where + " params") <= 0 or _require(params, "lambda", where + " params") <= 0:
+                raise ValueError(f"{where}: Weibull k and lambda must be > 0")
+        else:
+            raise ValueError(f"{where}: family {family!r} unsupported; expected 'lognormal' or 'weibull'")
+        if model.get("slope_unit", "deg") != "deg":
+            raise ValueError(f"{where}: slope_unit {model.get('slope_unit')!r}; the fits are in deg")
+    elif kind == "trend":
+        if _require(model, "a", where) < 0:
+            raise ValueError(f"{where}: trend a must be >= 0")
+        _require(model, "b", where)
+        if model.get("slope_unit", "deg") != "deg":
+            raise ValueError(f"{where}: slope_unit {model.get('slope_unit')!r}; the fits are in deg")
+    elif kind == "clearance_normal":
+        _require(model, "mean", where)
+        if _require(model, "std", where) < 0:
+            raise ValueError(f"{where}: std must be >= 0")
+        if model.get("units", "m") != "m":
+            raise ValueError(f"{where}: units {model.get('units')!r}; expected 'm'")
+
+
+def load_failure_model(path: str | Path, mode: str) -> dict:
+    """Read mode ``mode`` of a failure-model JSON and validate it (CONTRACT interface 4)."""
+    path = Path(path)
+    try:
+        doc = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError) as exc:
+        raise ValueError(f"cannot read failure model {path}: {exc}") from exc
+    modes = doc.get("modes")
+    if not isinstance(modes, dict) or mode not in modes:
+        raise ValueError(f"failure model {path}: no mode {mode!r} (has {sorted(modes or {})})")
+    model = dict(modes[mode])
+    validate_mode_model(mode, model, where=f"failure model {path}")
+    model.setdefault("group", doc.get("group"))
+    model.setdefault("lander", doc.get("lander"))
+    return model
+
+
+def failure_map(mode: str, model: Mapping, terrain: TerrainLayers, confidence: float = 0.95) -> np.ndarray:
+    """P_fail | land in pixel for one failure mode on the DTM grid (float64, NaN = unassessed)."""
+    validate_mode_model(mode, model)
+    kind = model["kind"]
+    if kind == "none":
+        return np.full(terrain.shape, np.nan)
+    if mode == "instability":
+        p = model["params"]
+        if model["family"] == "lognormal":
+            out = instability_probability(terrain.slope_deg, terrain.slope_sigma_deg, terrain.n_inliers,
+                                          float(p["mu"]), float(p["sigma"]), confidence)
+        else:
+            out = weibull_instability_probability(terrain.slope_deg, terrain.slope_sigma_deg, terrain.n_inliers,
+                                                  float(p["k"]), float(p["lambda"]), confidence)
+    elif mode == "ground_contact":
+        out = contact_probability(terrain.roughness_m, terrain.roughness_sigma_m,
+                                  float(model["mean"]), float(model["std"]))
+    else:
+        assert mode in BOUND_OF_MODE
+        out = stroke_probability_map(mode, terrain.slope_deg, terrain.slope_sigma_deg, terrain.n_inliers,
+                                     float(model["a"]), float(model["b"]), confidence)
+    return np.asarray(out, dtype=float)
+
+
+def failure_maps(models: Mapping[str, Mapping], terrain: TerrainLayers,
+                 confidence: float = 0.95) -> dict[str, np.ndarray]:
+    """Maps of every mode in :data:`MODES` (``models`` must hold all five)."""
+    missing = [m for m in MODES if m not in models]
+    if missing:
+        raise ValueError(f"failure models missing for modes {missing}")
+    return {mode: failure_map(mode, models[mode], terrain, confidence) for mode in MODES}
+
+
+def composite_map(maps: Mapping[str, np.ndarray], modelled: list[str] | None = None) -> np.ndarray:
+    """Probability of any failure, 1 - prod (1 - P_m), modes independent (see module doc).
+
+    ``modelled`` = the modes that have a fitted model (default: all in ``maps``); a pixel where
+    any of them is NaN is NaN.
+    """
+    modes = list(maps) if modelled is None else list(modelled)
+    if not modes:
+        raise ValueError("composite of no failure mode")
+    survive = np.ones(np.shape(maps[modes[0]]))
+    for m in modes:
+        survive = survive * (1.0 - np.asarray(maps[m], dtype=float))
+    return 1.0 - survive
+
+
+def classify(p_fail: np.ndarray, thresholds) -> np.ndarray:
+    """Classes of Fig. 8-9 as uint8: 0 = no data, k = 1 + number of thresholds exceeded.
+
+    With the thesis's thresholds (0.005, 0.010): 1 = P <= 0.005, 2 = P <= 0.010, 3 = P > 0.010.
+    """
+    th = np.asarray(thresholds, dtype=float)
+    if th.ndim != 1 or th.size == 0 or np.any(np.diff(th) <= 0):
+        raise ValueError(f"class thresholds must be a strictly increasing list, got {list(th)}")
+    p = np.asarray(p_fail, dtype=float)
+    classes = 1 + np.searchsorted(th, np.where(np.isnan(p), 0.0, p), side="left")
+    return np.where(np.isnan(p), 0, classes).astype(np.uint8)

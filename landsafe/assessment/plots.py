@@ -1,0 +1,141 @@
+"""Figures of the assessment: failure-class overlays (Fig. 8-9) and eq. 1.3 contributions."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Mapping
+
+import numpy as np
+from affine import Affine
+
+from landsafe.assessment.failure_maps import FIGURE_8_9_ORDER, MODE_LABELS, classify
+
+__all__ = ["zone_window", "plot_failure_maps", "plot_contributions"]
+
+_MAX_PLOT_PX = 1200  # display decimation only; the GeoTIFFs keep full resolution
+
+
+def _extent(transform: Affine, shape) -> list[float]:
+    left, top = transform.c, transform.f
+    right, bottom = left + transform.a * shape[1], top + transform.e * shape[0]
+    return [left, right, bottom, top]
+
+
+def _stride(shape) -> int:
+    return max(1, int(np.ceil(max(shape) / _MAX_PLOT_PX)))
+
+
+def zone_window(transform: Affine, shape, center, size: float) -> tuple[slice, slice]:
+    """Rows/columns of the DTM covered by the square landing zone (``center`` None = DTM centre).
+
+    Same convention as the dispersion stage's zone grid (site ``landing_zone``, thesis 8.1).
+    """
+    ny, nx = shape
+    if center is None:
+        center = (transform.c + transform.a * nx / 2.0, transform.f + transform.e * ny / 2.0)
+    cx, cy = float(center[0]), float(center[1])
+    inv = ~transform
+    c0, r0 = inv.a * (cx - size / 2) + inv.b * (cy + size / 2) + inv.c, inv.d * (cx - size / 2) + inv.e * (cy + size / 2) + inv.f
+    c1, r1 = inv.a * (cx + size / 2) + inv.b * (cy - size / 2) + inv.c, inv.d * (cx + size / 2) + inv.e * (cy - size / 2) + inv.f
+    rows = slice(max(0, int(np.floor(min(r0, r1)))), min(ny, int(np.ceil(max(r0, r1)))))
+    cols = slice(max(0, int(np.floor(min(c0, c1)))), min(nx, int(np.ceil(max(c0, c1)))))
+    if rows.stop <= rows.start or cols.stop <= cols.start:
+        raise ValueError(f"landing zone centred at {center} (size {size} m) lies outside the DTM")
+    return rows, cols
+
+
+def _class_colors(n_classes: int):
+    """RGBA per class: 0 magenta (no data), 1 transparent, then yellow .. red (Fig. 8-9)."""
+    from matplotlib import colormaps
+
+    colors = np.zeros((n_classes + 1, 4))
+    colors[0] = (1.0, 0.0, 1.0, 0.85)
+    if n_classes >= 2:
+        ramp = colormaps["autumn_r"](np.linspace(0.0, 1.0, n_classes - 1))  # yellow -> red
+        colors[2:] = ramp
+        colors[2:, 3] = 0.75
+    return colors
+
+
+def plot_failure_maps(maps: Mapping[str, np.ndarray], transform: Affine, thresholds, path: str | Path, *,
+                      hillshade: np.ndarray | None = None, window: tuple[slice, slice] | None = None,
+                      title: str = "", dpi: int = 150) -> None:
+    """Fig. 8-9: classes of P_fail per mode (a)-(e) and composite (f) over the hillshade.
+
+    ``window`` (rows, cols), e.g. from :func:`zone_window`, crops to the landing zone as the
+    thesis's figure does; the GeoTIFFs keep the whole DTM.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Patch
+
+    names = [m for m in FIGURE_8_9_ORDER if m in maps] + (["any"] if "any" in maps else [])
+    rows, cols = window if window is not None else (slice(None), slice(None))
+    maps = {n: np.asarray(maps[n])[rows, cols] for n in names}
+    if hillshade is not None:
+        hillshade = np.asarray(hillshade)[rows, cols]
+    transform = transform @ Affine.translation(cols.start or 0, rows.start or 0)
+    shape = np.shape(maps[names[0]])
+    k = _stride(shape)
+    ext = _extent(transform, shape)
+    colors = _class_colors(len(thresholds) + 1)
+    fig, axes = plt.subplots(2, 3, figsize=(13, 8.6), constrained_layout=True)
+    for ax, name, letter in zip(axes.ravel(), names, "abcdef"):
+        if hillshade is not None:
+            ax.imshow(hillshade[::k, ::k], cmap="gray", extent=ext, interpolation="nearest")
+        cls = classify(maps[name][::k, ::k], thresholds)
+        ax.imshow(colors[cls], extent=ext, interpolation="nearest")
+        ax.set_title(f"({letter}) {MODE_LABELS[name]}", fontsize=9)
+        ax.set_xlabel("easting [m]", fontsize=8)
+        ax.set_ylabel("northing [m]", fontsize=8)
+        ax.tick_params(labelsize=7)
+    for ax in axes.ravel()[len(names):]:
+        ax.set_axis_off()
+    labels = [f"P_fail <= {thresholds[0]:g} (no colour)"]
+    labels += [f"P_fail <= {t:g}" for t in thresholds[1:]] + [f"P_fail > {thresholds[-1]:g}"]
+    handles = [Patch(facecolor=colors[i + 1] if i else (1, 1, 1, 0), edgecolor="k", label=lab)
+               for i, lab in enumerate(labels)] + [Patch(facecolor=colors[0], label="no elevation data")]
+    fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=8, bbox_to_anchor=(0.5, -0.04))
+    if title:
+        fig.suptitle(title)
+    fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    plt.close(fig)
+
+
+def plot_contributions(p_fail_cells: np.ndarray, assessed: np.ndarray, dispersions: Mapping[str, np.ndarray],
+                       transform: Affine, path: str | Path, *, title: str = "", dpi: int = 150) -> None:
+    """Per-cell terms P_land,i * P_fail|i of eq. 1.3 for P0 and P1, and the unassessed mass."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import LogNorm
+
+    ext = _extent(transform, np.shape(p_fail_cells))
+    f = np.where(assessed > 0, p_fail_cells, 0.0)
+    fig, axes = plt.subplots(1, len(dispersions), figsize=(6 * len(dispersions), 5.2), constrained_layout=True,
+                             squeeze=False)
+    terms = {k: p * assessed * f for k, p in dispersions.items()}
+    positive = np.concatenate([t[t > 0] for t in terms.values()] + [np.array([1e-12])])
+    vmax = float(positive.max())
+    vmin = max(vmax * 1e-6, float(positive.min()))
+    for ax, (name, term) in zip(axes.ravel(), terms.items()):
+        im = ax.imshow(np.where(term > 0, term, np.nan), extent=ext, norm=LogNorm(vmin=vmin, vmax=vmax),
+                       cmap="inferno_r", interpolation="nearest")
+        unassessed = dispersions[name] * (1.0 - assessed) > 0
+        if unassessed.any():  # landing mass on cells without terrain data, never counted safe
+            overlay = np.zeros(unassessed.shape + (4,))
+            overlay[unassessed] = (1.0, 0.0, 1.0, 0.6)
+            ax.imshow(overlay, extent=ext, interpolation="nearest")
+        label = "without HDA (P0)" if name == "p0" else "with HDA (P1)" if name == "p1" else name
+        ax.set_title(f"P_land x P_fail (any failure), {label}\nsum = {term.sum():.3g}; "
+                     f"magenta: landing mass without terrain data", fontsize=9)
+        ax.set_xlabel("easting [m]", fontsize=8)
+        ax.set_ylabel("northing [m]", fontsize=8)
+        fig.colorbar(im, ax=ax, shrink=0.8, label="probability per cell")
+    if title:
+        fig.suptitle(title)
+    fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    plt.close(fig)

@@ -1,0 +1,138 @@
+"""File chain of the stage on a synthetic site: rasters + models -> maps -> Table 8-8."""
+
+import json
+
+import numpy as np
+import pytest
+import rasterio
+from affine import Affine
+from rasterio.crs import CRS
+
+pytest.importorskip("landsafe.terrain.dem", reason="terrain reader (landsafe.terrain.dem) not present")
+
+from landsafe.assessment.contact import contact_probability  # noqa: E402
+from landsafe.assessment.failure_maps import MODES  # noqa: E402
+from landsafe.assessment.plots import plot_contributions, plot_failure_maps  # noqa: E402
+from landsafe.assessment.run import TERRAIN_LAYERS, build_failure_maps, build_safety, safety_markdown  # noqa: E402
+from landsafe.io import write_raster  # noqa: E402
+
+MOON_SPS = CRS.from_proj4("+proj=stere +lat_0=-90 +lon_0=0 +k=1 +x_0=0 +y_0=0 +R=1737400 +units=m +no_defs").to_wkt()
+PIX = Affine(2.0, 0.0, 1000.0, 0.0, -2.0, -2000.0)
+CELL = Affine(10.0, 0.0, 1000.0, 0.0, -10.0, -2000.0)
+MODELS = {
+    "instability": {"kind": "cdf", "family": "lognormal", "params": {"mu": 3.3158, "sigma": 0.2081}, "slope_unit": "deg"},
+    "primary_stroke": {"kind": "trend", "a": 5.4e-5, "b": 0.2369, "slope_unit": "deg"},
+    "secondary_compression": {"kind": "trend", "a": 1.5e-3, "b": 0.1618, "slope_unit": "deg"},
+    "secondary_tension": {"kind": "trend", "a": 7.4e-3, "b": -0.1414, "slope_unit": "deg"},
+    "ground_contact": {"kind": "clearance_normal", "mean": 0.523, "std": 0.0134, "units": "m"},
+}
+
+
+@pytest.fixture
+def site(tmp_path):
+    n = 40
+    slope = np.tile(np.linspace(0.0, 30.0, n), (n, 1))
+    rough = np.zeros((n, n))
+    rough[30:35, 0:5] = 0.6                       # a rough spot in cell (6, 0)
+    slope[0:5, 0:5] = np.nan                      # a hole in cell (0, 0)
+    rough[0:5, 0:5] = np.nan
+    layers = {"slope": slope, "slope_sigma": np.full((n, n), 1.0), "roughness": rough,
+              "roughness_sigma": np.full((n, n), 0.05), "n_inliers": np.full((n, n), 9.0)}
+    paths = {}
+    for name, arr in layers.items():
+        paths[name] = tmp_path / f"{name}.tif"
+        write_raster(paths[name], arr, crs_wkt=MOON_SPS, transform=PIX, provenance={}, units="1", description=name)
+    models = {}
+    for mode in MODES:
+        models[mode] = tmp_path / f"{mode}.json"
+        models[mode].write_text(json.dumps({"group": "g", "lander": "RLL", "modes": {mode: MODELS[mode]}}))
+    p0 = np.zeros((8, 8))
+    p0[0, 0] = 0.25                               # lands on the hole
+    p0[6, 0] = 0.25                               # lands on the rough spot
+    p0[3, 7] = 0.5                                # lands on 28 deg
+    p1 = np.zeros((8, 8))
+    p1[3, 1] = 1.0                                # HDA: a gentle cell
+    disp = {}
+    for name, arr in (("p0", p0), ("p1", p1)):
+        disp[name] = tmp_path / f"{name}.tif"
+        write_raster(disp[name], arr, crs_wkt=MOON_SPS, transform=CELL, provenance={}, units="1",
+                     description=name, dtype="float64")
+    return tmp_path, paths, models, disp
+
+
+def test_chain(site):
+    tmp, terrain, models, disp = site
+    out = {m: tmp / f"failure_{m}.tif" for m in MODES}
+    out["any"] = tmp / "composite.tif"
+    res = build_failure_maps(terrain, models, out, tmp / "classes.tif", lander="RLL", confidence=0.95,
+                             thresholds=[0.005, 0.01], provenance={"config_hash": "x"})
+    for path in [*out.values(), tmp / "classes.tif"]:
+        with rasterio.open(path) as src:
+            assert src.shape == (40, 40) and src.crs == CRS.from_wkt(MOON_SPS)
+            assert src.transform.almost_equals(PIX)
+            data = src.read(1).astype(float)
+        finite = data[np.isfinite(data)]
+        assert finite.min() >= 0 and finite.max() <= 3  # classes <= 3, probabilities <= 1
+    comp = res["maps"]["any"]
+    assert np.isnan(comp[0:5, 0:5]).all() and np.isfinite(comp[5:, :]).all()
+    assert res["summary"]["classes"]["any"][0] == pytest.approx(25 / 1600)
+
+    rows, agg = build_safety(out, disp)
+    by = {r["mode"]: r for r in rows}
+    anyr = by["any"]
+    assert anyr["p_nodata_p0"] == pytest.approx(0.25)
+    assert anyr["p_outside_p0"] == pytest.approx(0.0)
+    assert anyr["p_safe_p0"] + anyr["p_fail_p0"] + anyr["p_nodata_p0"] == pytest.approx(1.0)
+    p_rough = float(contact_probability(0.6, 0.05, 0.523, 0.0134))   # the rough spot, eq. 8.7
+    assert by["ground_contact"]["p_fail_p0"] == pytest.approx(0.25 * p_rough, rel=1e-5)
+    assert anyr["p_safe_p1"] > anyr["p_safe_p0"] and anyr["p_nodata_p1"] == 0.0
+    cells = agg["cells"]["any"]
+    assert cells.p_fail[3, 7] == pytest.approx(comp[15:20, 35:40].mean())
+    md = safety_markdown(rows, "test", "RLL")
+    assert "| Instability |" in md and "99.85" in md
+
+    plot_failure_maps(res["maps"], PIX, [0.005, 0.01], tmp / "maps.png", hillshade=np.ones((40, 40)), dpi=40)
+    plot_contributions(cells.p_fail, cells.assessed, {k: r.data for k, r in agg["dispersion"].items()}, CELL,
+                       tmp / "contrib.png", dpi=40)
+    assert (tmp / "maps.png").stat().st_size > 5_000 and (tmp / "contrib.png").stat().st_size > 5_000
+
+
+def test_wrong_lander_and_crs(site):
+    tmp, terrain, models, disp = site
+    models["instability"].write_text(json.dumps({"group": "g", "lander": "LEM-4C",
+                                                 "modes": {"instability": MODELS["instability"]}}))
+    out = {m: tmp / f"failure_{m}.tif" for m in [*MODES, "any"]}
+    with pytest.raises(ValueError, match="lander 'LEM-4C'"):
+        build_failure_maps(terrain, models, out, tmp / "c.tif", lander="RLL", confidence=0.95,
+                           thresholds=[0.005, 0.01], provenance={})
+    assert set(TERRAIN_LAYERS) == set(terrain)
+
+
+def test_dispersion_in_other_crs_is_refused(site):
+    tmp, terrain, models, disp = site
+    out = {m: tmp / f"failure_{m}.tif" for m in [*MODES, "any"]}
+    build_failure_maps(terrain, models, out, tmp / "c.tif", lander="RLL", confidence=0.95,
+                       thresholds=[0.005, 0.01], provenance={})
+    other = CRS.from_proj4("+proj=stere +lat_0=90 +lon_0=0 +R=1737400 +units=m +no_defs").to_wkt()
+    for name in ("p0", "p1"):
+        write_raster(disp[name], np.full((8, 8), 1 / 64), crs_wkt=other, transform=CELL, provenance={},
+                     units="1", description=name, dtype="float64")
+    with pytest.raises(ValueError, match="different CRS"):
+        build_safety(out, disp)
+
+
+def test_unfitted_mode_is_unassessed_not_safe(site):
+    tmp, terrain, models, disp = site
+    models["primary_stroke"].write_text(json.dumps({"group": "g", "lander": "RLL", "modes": {
+        "primary_stroke": {"kind": "none", "reason": "fewer than 2 points"}}}))
+    out = {m: tmp / f"failure_{m}.tif" for m in [*MODES, "any"]}
+    res = build_failure_maps(terrain, models, out, tmp / "c.tif", lander="RLL", confidence=0.95,
+                             thresholds=[0.005, 0.01], provenance={})
+    assert res["summary"]["unfitted"] == {"primary_stroke": "fewer than 2 points"}
+    assert "primary_stroke" not in res["summary"]["composite_modes"]
+    rows, _ = build_safety(out, disp)
+    by = {r["mode"]: r for r in rows}
+    assert by["primary_stroke"]["p_safe_p1"] == 0.0 and by["primary_stroke"]["p_nodata_p1"] == 1.0
+    assert by["any"]["p_nodata_p1"] == 0.0
+    md = safety_markdown(rows, "t", "RLL", res["summary"]["unfitted"])
+    assert "excludes unfitted primary_stroke" in md and "fewer than 2 points" in md
