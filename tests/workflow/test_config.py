@@ -49,8 +49,13 @@ def test_unknown_top_level_section_is_rejected():
 
 
 def test_missing_lander_file_is_named(tmp_path):
-    with pytest.raises(ConfigError, match="landers.XYZ"):
-        load_config({"landers": {"XYZ": "nowhere.yaml"}, "assessment": {"lander": "XYZ"}}, base_dir=tmp_path)
+    with pytest.raises(ConfigError, match="landers.RLL"):
+        load_config({"landers": {"RLL": "nowhere.yaml"}}, base_dir=tmp_path)
+
+
+def test_lander_name_must_match_its_key(tmp_path):
+    with pytest.raises(ConfigError, match="describes lander 'LEM-4C'"):
+        load_config({"landers": {"RLL": str(REPO / "config/landers/lem4c.yaml")}}, base_dir=tmp_path)
 
 
 def test_yaml_file_errors_name_the_file(tmp_path):

@@ -87,10 +87,14 @@ rule terrain_statistics:
     input:
         **{name: f"results/terrain/{{site}}/{name}.tif" for name in TERRAIN_RASTERS},
     output:
-        table="results/terrain/{site}/statistics.csv",
+        table=report("results/terrain/{site}/statistics.csv", caption="../report/terrain_statistics.rst",
+                     category="4 Terrain", labels={"site": "{site}", "figure": "statistics table"}),
         table_json="results/terrain/{site}/statistics.json",
-        maps="results/terrain/{site}/plots/maps.png",
-        distributions="results/terrain/{site}/plots/distributions.png",
+        maps=report("results/terrain/{site}/plots/maps.png", caption="../report/terrain_maps.rst",
+                    category="4 Terrain", labels={"site": "{site}", "figure": "maps"}),
+        distributions=report("results/terrain/{site}/plots/distributions.png",
+                             caption="../report/terrain_statistics.rst", category="4 Terrain",
+                             labels={"site": "{site}", "figure": "distributions"}),
     params:
         site=partial(terrain_files.site_params, config),
         terrain=config["terrain"],

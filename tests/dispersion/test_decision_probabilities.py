@@ -1,0 +1,147 @@
+"""Decision probabilities of Annex A5 against brute-force oracles and the thesis's examples."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+from landsafe.dispersion import decision_probabilities as dp
+
+
+def enumerated_q(c: np.ndarray) -> np.ndarray:
+    """The thesis's Q matrix (Fig. 6) by brute-force enumeration of eq. (12)-(14).
+
+    q_ij = sum over the subsets of the other active alternatives k <= j that are drawn from I_j
+    (the rest drawn below it) of P(a_i in I_j) prod P(a_k in I_j) prod P(a_k not in I_j) / (1 + |subset|).
+    """
+    lam = c.size
+    tau = np.append(1.0 - c, 0.0)
+    q = np.zeros((lam, lam))
+    for j in range(1, lam + 1):
+        p_in = tau[j - 1] - tau[j]                     # eq. 12, in units of 2 eps
+        for i in range(j):
+            others = [k for k in range(j) if k != i]
+            total = 0.0
+            for n_in in range(len(others) + 1):
+                for subset in itertools.combinations(others, n_in):
+                    term = p_in ** (n_in + 1) / (n_in + 1)
+                    for k in others:
+                        if k not in subset:
+                            term *= tau[j] + c[k]      # eq. 13
+                    total += term
+            q[i, j - 1] = total
+    return q
+
+
+def offsets(scores: np.ndarray, eps: float) -> np.ndarray:
+    idx = dp.candidates(scores, eps)
+    return dp.normalised_offsets(scores[idx], eps)
+
+
+@pytest.mark.parametrize("lam", [1, 2, 3, 5, 8, 10])
+@pytest.mark.parametrize("seed", [0, 1])
+def test_exact_equals_enumerated_q_matrix(lam, seed):
+    rng = np.random.default_rng(100 * lam + seed)
+    c = np.sort(np.r_[0.0, rng.uniform(0.0, rng.uniform(0.05, 1.0), lam - 1)])
+    q = enumerated_q(c)
+    p = dp.exact_probabilities(c)
+    np.testing.assert_allclose(p, q.sum(axis=1), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(dp.q_matrix(c), q, rtol=0, atol=1e-13)
+    assert abs(p.sum() - 1.0) < 1e-12
+
+
+def test_exact_with_ties_and_extreme_gaps():
+    c = np.array([0.0, 0.0, 0.0, 0.3, 0.3, 0.999999, 1.0])
+    q = enumerated_q(c)
+    np.testing.assert_allclose(dp.exact_probabilities(c), q.sum(axis=1), atol=1e-12)
+    assert dp.exact_probabilities(np.array([0.0, 1.0]))[1] == 0.0
+    np.testing.assert_allclose(dp.exact_probabilities(np.zeros(3600)), 1 / 3600, rtol=1e-12)
+
+
+@pytest.mark.parametrize("lam,width", [(20, 0.5), (50, 0.1), (50, 1.0)])
+def test_exact_matches_monte_carlo(lam, width):
+    rng = np.random.default_rng(lam)
+    eps = 0.7
+    scores = rng.uniform(0.0, 2 * eps * width, lam)
+    idx = dp.candidates(scores, eps)
+    assert idx.size == lam
+    p = dp.exact_probabilities(dp.normalised_offsets(scores[idx], eps))
+    n = 1_000_000
+    counts = np.zeros(lam)
+    for block in range(10):  # 10 x 1e5 draws keeps the memory small
+        draws = scores[None, idx] + rng.uniform(-eps, eps, (n // 10, lam))
+        counts += np.bincount(np.argmax(draws, axis=1), minlength=lam)
+    freq = counts / n
+    se = np.sqrt(np.maximum(p * (1 - p), 1e-12) / n)
+    assert np.all(np.abs(freq - p) <= 4 * se + 1e-6), np.max(np.abs(freq - p) / se)
+    assert abs(p.sum() - 1.0) < 1e-12
+
+
+def test_exact_matches_exact_degree_q_matrix_for_large_lambda():
+    rng = np.random.default_rng(5)
+    for lam, width in [(160, 0.05), (160, 0.4), (100, 1.0)]:
+        c = np.sort(np.r_[0.0, rng.uniform(0.0, width, lam - 1)])
+        np.testing.assert_allclose(dp.exact_probabilities(c), dp.q_matrix(c).sum(axis=1), atol=1e-14)
+
+
+def thesis_example():
+    """Annex A5 Fig. 7: 10 alternatives, evenly spaced by 0.4, eps = 2.0."""
+    scores = 10.0 - 0.4 * np.arange(10)
+    return scores, 2.0
+
+
+def test_thesis_ten_alternatives_and_magnitude_estimate():
+    scores, eps = thesis_example()
+    idx, p = dp.decision_probabilities(scores, eps)
+    assert list(idx) == list(range(10))
+    assert np.all(np.diff(p) < 0)                    # decreasing with the rank (Fig. 7)
+    assert dp.magnitude_index(-4, 10) == 10          # eq. 20 worked example
+    assert p[9] < 1e-4 < p[8]                        # ... and it holds for the exact values
+    assert abs(p.sum() - 1.0) < 1e-14
+
+
+def test_thesis_accuracy_estimate_and_hybrid():
+    scores, eps = thesis_example()
+    c = offsets(scores, eps)
+    exact = dp.exact_probabilities(c)
+    i_err = dp.accuracy_index(-3, 10)
+    assert i_err == 9                                # eq. 21 worked example
+    hybrid = dp.hybrid_probabilities(c, i_err)
+    assert abs(hybrid[0] - exact[0]) < 1e-3          # accuracy 1e-3 reached (Fig. 8)
+    errors = [abs(dp.hybrid_probabilities(c, b)[0] - exact[0]) for b in range(1, 11)]
+    assert errors[-1] < 1e-15                        # lambda_break = lambda: exact Q
+    for p in (hybrid, dp.approximate_probabilities(c)):
+        assert abs(p.sum() - 1.0) < 1e-12
+
+
+def test_approximation_exact_for_two_and_order_of_magnitude_beyond():
+    c = np.array([0.0, 0.37])
+    np.testing.assert_allclose(dp.approximate_probabilities(c), enumerated_q(c).sum(axis=1), atol=1e-14)
+    m = dp.approximation_matrix(c)
+    np.testing.assert_allclose(m, enumerated_q(c), atol=1e-14)
+    scores, eps = thesis_example()
+    c = offsets(scores, eps)
+    approx, exact = dp.approximate_probabilities(c), dp.exact_probabilities(c)
+    ratio = approx[:9] / exact[:9]
+    assert np.all((ratio > 0.5) & (ratio < 2.0))     # an order-of-magnitude estimate
+
+
+def test_binomial_closed_form_equals_eq16_sum():
+    for j, p_in, p_t in [(1, 0.3, 0.9), (5, 0.1, 0.7), (12, 0.02, 0.95)]:
+        literal = sum(math.comb(j, v) * p_in ** v * p_t ** (j - v) for v in range(1, j + 1)) / j
+        assert float(dp._binomial_term(j, p_in, np.array(p_t))) == pytest.approx(literal, rel=1e-13)
+
+
+def test_pruning_and_small_eps_recovers_greedy():
+    scores = np.array([0.2, 0.9, np.nan, 0.899, 0.5])
+    idx, p = dp.decision_probabilities(scores, 1e-9)
+    assert list(idx) == [1] and p[0] == 1.0
+    idx = dp.candidates(scores, 0.01)
+    assert list(idx) == [1, 3]                       # 0.5 and 0.2 can never be the maximum
+    with pytest.raises(ValueError, match="half-width"):
+        dp.decision_probabilities(scores, 0.0)
+    with pytest.raises(ValueError, match="unknown"):
+        dp.decision_probabilities(scores, 0.1, method="greedy")

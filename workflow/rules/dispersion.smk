@@ -1,0 +1,43 @@
+# Rules of the dispersion stage (thesis 8.3, Annex A5): initial dispersion P0 (eq. 8.8), the HDA
+# decision gates (eq. 8.9, A5 eq. 7), the encounter curves of Fig. 8-14 and Figs. 8-12/8-13.
+
+from functools import partial
+
+from landsafe.dispersion import targets as dispersion_files
+
+
+dispersion_targets = partial(dispersion_files.dispersion_targets, config)
+
+
+rule dispersion:
+    wildcard_constraints:
+        site="[A-Za-z0-9][A-Za-z0-9_.-]*",
+    input:
+        slope="results/terrain/{site}/slope.tif",
+        roughness="results/terrain/{site}/roughness.tif",
+        illumination="results/terrain/{site}/illumination.tif",
+        hillshade="results/terrain/{site}/hillshade.tif",
+    output:
+        p0="results/dispersion/{site}/p0.tif",
+        p1="results/dispersion/{site}/p1.tif",
+        encounter="results/dispersion/{site}/encounter.csv",
+        encounter_json="results/dispersion/{site}/encounter.json",
+        summary="results/dispersion/{site}/summary.json",
+        cells_png="results/dispersion/{site}/cells.png",
+        contours_png="results/dispersion/{site}/contours.png",
+        encounter_png="results/dispersion/{site}/encounter.png",
+    params:
+        dispersion=config["dispersion"],
+        landing_zone=lambda wildcards: config["sites"][wildcards.site]["landing_zone"],
+    log:
+        "logs/dispersion/{site}.log",
+    benchmark:
+        "benchmarks/dispersion/{site}.tsv"
+    resources:
+        mem_mb=4000,
+        runtime=30,
+    threads: 1
+    conda:
+        "../../envs/landsafe.yaml"
+    script:
+        "../../scripts/dispersion.py"
