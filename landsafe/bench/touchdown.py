@@ -1,0 +1,113 @@
+"""Touchdown benchmark: ``python -m landsafe.bench touchdown [-n N] [--dt DT] [--convergence]``.
+
+Runs N touchdowns of LEM-4C in lunar gravity on flat rigid ground, on a 15 deg rigid slope and
+on flat lunar regolith (Table 6-1 ranges, fixed seed) and prints, per terrain, the median wall
+time per touchdown and per simulated second (one core; the plant is built once and reused), and
+the process CPU time (the wall figure includes waiting for the CPU on a shared machine).
+``--convergence`` prints the time-step study of docs/touchdown.md: the validation drop tests 1
+and 3 and a lunar sample at dt, dt/2, dt/4 with the relative change of peak primary stroke,
+minimum stability distance and minimum ground clearance.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import statistics
+import time
+from pathlib import Path
+
+import numpy as np
+
+from landsafe.lander import load_lander_spec
+from landsafe.touchdown import TouchdownConditions, simulate_touchdown
+from landsafe.touchdown.config import TouchdownConfig
+from landsafe.touchdown.terrain import plane_terrain
+
+LEM4C = Path(__file__).resolve().parents[2] / "config" / "landers" / "lem4c.yaml"
+CASES = (("flat rigid", 0.0, "R"), ("15 deg slope rigid", 15.0, "R"), ("flat regolith", 0.0, "S"))
+CONVERGENCE_KEYS = ("primary_stroke", "stability_distance", "ground_clearance")
+
+
+def sample_conditions(n: int, seed: int = 1) -> list[TouchdownConditions]:
+    """Uniform samples over the pre-processing ranges of Table 6-1."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(n):
+        out.append(TouchdownConditions(
+            v_vertical=rng.uniform(1.0, 3.0), v_horizontal=rng.uniform(0.0, 1.5),
+            azimuth=rng.uniform(-math.pi, math.pi), roll=rng.uniform(-math.pi, math.pi),
+            pitch=math.radians(rng.uniform(-5, 5)), yaw=math.radians(rng.uniform(-5, 5))))
+    return out
+
+
+def run_speed(n: int, settings: TouchdownConfig) -> list[dict]:
+    spec = load_lander_spec(LEM4C)
+    simulate_touchdown(spec, plane_terrain(0.0), TouchdownConditions(v_vertical=2.0), "R", "L", settings)  # warm-up
+    rows = []
+    for name, slope, soil in CASES:
+        terrain = plane_terrain(slope)
+        walls, per_sim_s, cpus, cpu_per_sim_s, sim_s, statuses = [], [], [], [], [], []
+        for cond in sample_conditions(n):
+            t0, c0 = time.perf_counter(), time.process_time()
+            res = simulate_touchdown(spec, terrain, cond, soil, "L", settings)
+            wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+            walls.append(wall)
+            cpus.append(cpu)
+            sim_s.append(res.simulated_time)
+            per_sim_s.append(wall / max(res.simulated_time, 1e-9))
+            cpu_per_sim_s.append(cpu / max(res.simulated_time, 1e-9))
+            statuses.append(res.status)
+        rows.append({"case": name, "n": n, "median_wall_s": statistics.median(walls),
+                     "median_wall_per_sim_s": statistics.median(per_sim_s),
+                     "median_cpu_s": statistics.median(cpus), "median_cpu_per_sim_s": statistics.median(cpu_per_sim_s),
+                     "median_sim_s": statistics.median(sim_s),
+                     "stable": statuses.count("stable"), "unstable": statuses.count("unstable"),
+                     "failed": statuses.count("failed")})
+    return rows
+
+
+def run_convergence(dt: float) -> list[dict]:
+    from landsafe.touchdown.validation import run_drop_test
+
+    spec = load_lander_spec(LEM4C)
+    lunar = sample_conditions(1, seed=3)[0]
+    rows = []
+    for label in ("drop test 1", "drop test 3", "lunar 10 deg sample"):
+        previous = None
+        for k in range(3):
+            step = dt / 2 ** k
+            settings = TouchdownConfig(dt=step)
+            if label.startswith("drop"):
+                res = run_drop_test(spec, int(label[-1]), settings=settings)
+            else:
+                res = simulate_touchdown(spec, plane_terrain(10.0), lunar, "R", "L", settings)
+            row = {"case": label, "dt": step, **{key: res.measures[key] for key in CONVERGENCE_KEYS}}
+            if previous is not None:
+                for key in CONVERGENCE_KEYS:
+                    row[f"change_{key}"] = abs(row[key] - previous[key]) / max(abs(previous[key]), 1e-9)
+            rows.append(row)
+            previous = row
+    return rows
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m landsafe.bench touchdown", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("-n", type=int, default=20, help="touchdowns per case (default 20)")
+    parser.add_argument("--dt", type=float, default=TouchdownConfig().dt, help="time step [s]")
+    parser.add_argument("--convergence", action="store_true", help="print the time-step study instead")
+    args = parser.parse_args(argv)
+    if args.convergence:
+        for row in run_convergence(args.dt):
+            changes = " ".join(f"{k[7:]}={100 * v:.1f}%" for k, v in row.items() if k.startswith("change_"))
+            print(f"{row['case']:22s} dt={row['dt']:.2e} s  s_p={1e3 * row['primary_stroke']:.1f} mm  "
+                  f"d_stab={row['stability_distance']:.4f} m  d_gc={row['ground_clearance']:.4f} m  {changes}")
+        return 0
+    settings = TouchdownConfig(dt=args.dt)
+    for row in run_speed(args.n, settings):
+        print(f"{row['case']:20s} n={row['n']}  median per touchdown: wall {row['median_wall_s']:.3f} s, "
+              f"CPU {row['median_cpu_s']:.3f} s, simulated {row['median_sim_s']:.2f} s;  per simulated second: "
+              f"wall {row['median_wall_per_sim_s']:.3f} s, CPU {row['median_cpu_per_sim_s']:.3f} s  "
+              f"(stable {row['stable']}, unstable {row['unstable']}, failed {row['failed']})")
+    return 0

@@ -1,0 +1,979 @@
+"""One touchdown: the Drake plant of ``plant.py`` stepped by a linearly implicit integrator.
+
+``simulate_touchdown(spec, terrain, initial, soil, gravity, settings, record)`` -> TouchdownResult.
+
+Integrator (docs/touchdown.md). Each step of length dt the Drake plant supplies the mass matrix
+M(q), the bias C(q, v) v and the unit-gravity forces; a numba kernel evaluates every force law
+of chapter 3 (A1's pure laws ``honeycomb``, ``bending_rod``, ``footpad_contact``,
+``bendix_soil``, ``strut_friction``, compiled unchanged with numba; ``engine_thrust`` per step in
+Python) at (q_n, v_n), together with their tangent stiffness K and damping D in generalised
+coordinates (J^T k J per element), and solves for the theta-point velocity w
+
+    (M / theta + dt D + theta dt^2 K) w = M v_n / theta + dt (D v_n + tau_n),
+    q_n+1 = q_n + dt w,   v_n+1 = (w - (1 - theta) v_n) / theta
+
+(theta = 1: linearly implicit Euler, the default; theta = 0.5: trapezoidal, energy-conserving).
+Stiff springs (contact penalty, k_ps, k_ss, stick friction) are integrated implicitly; dt is
+chosen by the convergence study. Unilateral contacts (pad on ground, pad rim against the
+obstacle face) are resolved by a monotone active-set iteration on the same linear system, so
+there is no explicit penetration impulse at contact onset and identical pads take identical
+branches.
+
+Why the planning prototype slid and hopped downhill on a 15 deg slope, and the fix: its
+friction did not act in the step of an impact (lagged or regularised friction), so every pad
+impact or chatter bounce -- whose normal impulse on a tilted plane points partly downhill --
+pushed the lander downhill; the pads chattered (undamped penalty contact on the lower strut and
+pad against the honeycomb spring) and rolled (contact sphere on a free pad joint). Here the
+contact force acts at the pad joint (no rolling), the contact is implicit and damped, and the
+pad friction is A1's elastic-plastic stick-slip law (true stiction, no creep) evaluated with
+this step's normal force: a first unilateral solve gives the normal forces, the friction (its
+sticking spring implicit) is added, the system is solved again.
+``tests/touchdown/test_verification.py::test_gentle_set_down_on_15_deg_slope`` proves it: set
+down on a 15 deg slope with mu = 0.5 the lander drifts < 1 mm in 3 s; with mu = 0.2 it slides.
+
+Measures (3.4, 6.12-6.16) are taken every step; the run stops when d_stab < 0 (unstable), at
+rest, or at t_max. Any exception, non-finite state or runaway speed returns ``failed``.
+"""
+
+from __future__ import annotations
+
+import math
+import types
+from dataclasses import dataclass, field
+
+import numba
+import numpy as np
+
+from landsafe.lander.spec import LanderSpec
+from landsafe.touchdown.bending_rod import BendingRodParams, BendingRodState, bending_rod_force
+from landsafe.touchdown.bendix_soil import SOIL_VIRGIN, SoilContactParams, SoilState, bendix_soil_force
+from landsafe.touchdown.config import TouchdownConfig
+from landsafe.touchdown.engine_thrust import EngineParams, engine_thrust
+from landsafe.touchdown.footpad_contact import critical_damping, stick_slip_friction
+from landsafe.touchdown.ground_clearance import clearance_radius, footprint_offsets, ground_clearance_kernel
+from landsafe.touchdown.honeycomb import HoneycombParams, honeycomb_force
+from landsafe.touchdown.plant import (I_Q0, I_Q1, I_QS, I_V0, I_V1, I_VS, L_CL, L_CU, L_HIP, L_JLOW, L_JUNC,
+                                      L_LEN, L_ML, L_MU, L_RPF, L_SECA, L_SECB, L_SECL, LanderModel,
+                                      build_model)
+from landsafe.touchdown.soils import GRAVITY, LUNAR_REGOLITH, SOILS, Soil
+from landsafe.touchdown.stability_distance import stability_distance_kernel
+from landsafe.touchdown.strut_friction import normal_force_on_axis, strut_friction_force
+from landsafe.touchdown.terrain import Terrain
+
+MEASURES: dict[str, tuple[str, str]] = {
+    "stability_distance": ("m", "minimum stability distance over leg-pair planes and time (eq. 3.10, 6.12)"),
+    "ground_clearance": ("m", "minimum ground clearance of the belly envelope (eq. 3.11, 6.13)"),
+    "primary_stroke": ("m", "maximum primary-strut compression stroke over legs and time (eq. 6.14)"),
+    "secondary_tension": ("m", "maximum secondary-strut extension magnitude (eq. 6.15, positive)"),
+    "secondary_compression": ("m", "maximum secondary-strut shortening magnitude (eq. 6.16)"),
+    "peak_acceleration": ("m s-2", "peak platform acceleration magnitude, low-pass filtered, gravity excluded"),
+    "final_tilt": ("rad", "angle between the platform thrust axis and the vertical at the end of the run"),
+    "time_to_rest": ("s", "time from first contact until the lander is at rest (NaN if never)"),
+    "max_tilt": ("rad", "maximum angle between the platform thrust axis and the vertical"),
+    "final_drift": ("m", "horizontal displacement of the platform from first contact to the end of the run"),
+}
+"""Measure name -> (units, long_name); ``TouchdownResult.measures`` has exactly these keys."""
+
+_FD = 1.0e-7          # m (or m/s): step of the finite-difference tangents of the force laws
+_MAX_SPEED = 100.0    # m/s: any generalised speed above this is a diverged run
+_ACTIVE_SET_ITER = 8
+_STOP_TOL = 1.0e-7    # m: the end stop engages beyond round-off of the deployed stroke (s = 0), so
+                      # that identical legs take identical branches (symmetric drops stay symmetric)
+_OUT_LEG = 20         # out[]: first per-leg slot (0-19: step scalars, see _step)
+_OUT_PER_LEG = 12
+
+def _jit_with_helpers(func, helpers: tuple[str, ...]):
+    """numba-compile one of A1's pure force laws together with the module-level helpers it calls.
+
+    The laws are plain Python (readable, unit-tested by A1); numba compiles them unchanged. A law
+    that calls helpers of its module gets a copy of its globals in which those helpers are the
+    compiled versions (the helpers' own globals are shared the same way)."""
+    glb = dict(func.__globals__)
+    for name in helpers:
+        helper = glb[name]
+        glb[name] = numba.njit(cache=True)(types.FunctionType(helper.__code__, glb, name, helper.__defaults__))
+    compiled = numba.njit(cache=True)(types.FunctionType(func.__code__, glb, func.__name__, func.__defaults__))
+    glb[func.__name__] = compiled  # a law may call itself (bendix_soil's branch switch)
+    return compiled
+
+
+_hc = numba.njit(cache=True)(honeycomb_force)
+_br = numba.njit(cache=True)(bending_rod_force)
+_soil = _jit_with_helpers(bendix_soil_force, ("relative_density", "strength_coefficient", "drag_coefficient",
+                                               "strength_rate", "drag_factor", "bearing_capacity", "drag_force"))
+_stick = numba.njit(cache=True)(stick_slip_friction)
+_strut_fric = numba.njit(cache=True)(strut_friction_force)
+_normal_on_axis = numba.njit(cache=True)(normal_force_on_axis)
+
+
+@dataclass(frozen=True)
+class TouchdownConditions:
+    """Touchdown state at first contact (Table 6-1; SI: m/s, rad, m).
+
+    ``v_vertical`` is the sink speed (> 0 downwards); the horizontal velocity has magnitude
+    ``v_horizontal`` along the ground-track ``azimuth`` chi (rad from world +x towards +y; the
+    terrain's downhill azimuth is measured the same way). Attitude (SPEC-INDEX body frame x up,
+    order: :func:`attitude_matrix`): ``roll`` Phi about the vertical axis (Phi = 0: leg 1 towards
+    +x; Phi = -45 deg is the 2-2 mode with legs 1, 2 leading into +x), ``pitch`` Theta and
+    ``yaw`` Psi the tilts about the body y (towards leg 1) and z axes.
+    ``x_offset``, ``y_offset``: horizontal position of the platform axis relative to the
+    terrain origin (feature centre). Optional body rates p, q, r (rad/s, body frame).
+    """
+
+    v_vertical: float = 0.0
+    v_horizontal: float = 0.0
+    azimuth: float = 0.0
+    roll: float = 0.0
+    pitch: float = 0.0
+    yaw: float = 0.0
+    x_offset: float = 0.0
+    y_offset: float = 0.0
+    rate_p: float = 0.0
+    rate_q: float = 0.0
+    rate_r: float = 0.0
+
+
+@dataclass
+class TouchdownResult:
+    """Outcome of one touchdown: status, reason, measures (keys of MEASURES) and optional series."""
+
+    status: str
+    reason: str
+    measures: dict[str, float]
+    simulated_time: float = 0.0
+    steps: int = 0
+    timeseries: object = None  # xarray.Dataset when record=True
+    final_state: np.ndarray | None = field(default=None, repr=False)
+
+
+# ---------------------------------------------------------------------------------------------
+# numba kernel
+# ---------------------------------------------------------------------------------------------
+@numba.njit(cache=True)
+def _quat_rot(w, x, y, z):
+    r = np.empty((3, 3))
+    r[0, 0] = 1 - 2 * (y * y + z * z)
+    r[0, 1] = 2 * (x * y - w * z)
+    r[0, 2] = 2 * (x * z + w * y)
+    r[1, 0] = 2 * (x * y + w * z)
+    r[1, 1] = 1 - 2 * (x * x + z * z)
+    r[1, 2] = 2 * (y * z - w * x)
+    r[2, 0] = 2 * (x * z - w * y)
+    r[2, 1] = 2 * (y * z + w * x)
+    r[2, 2] = 1 - 2 * (x * x + y * y)
+    return r
+
+
+@numba.njit(cache=True)
+def _cross(a, b):
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+@numba.njit(cache=True)
+def _dot(a, b):
+    acc = 0.0
+    for k in range(a.shape[0]):
+        acc += a[k] * b[k]
+    return acc
+
+
+@numba.njit(cache=True)
+def _leg_kinematics(q, legs, index, r_wp, p_p, i):
+    """World hip point, upper-tube rotation, universal axes a0, a1 and strut axis e_z of leg i."""
+    r_pf = legs[i, L_RPF:L_RPF + 9].copy().reshape(3, 3)
+    r_wf = r_wp @ r_pf
+    hip = p_p + r_wp @ legs[i, L_HIP:L_HIP + 3]
+    c0, s0 = math.cos(q[index[i, I_Q0]]), math.sin(q[index[i, I_Q0]])
+    c1, s1 = math.cos(q[index[i, I_Q1]]), math.sin(q[index[i, I_Q1]])
+    r_wi = np.empty((3, 3))  # r_wf R_x(q0)
+    r_wu = np.empty((3, 3))  # r_wi R_y(q1)
+    for k in range(3):
+        r_wi[k, 0] = r_wf[k, 0]
+        r_wi[k, 1] = c0 * r_wf[k, 1] + s0 * r_wf[k, 2]
+        r_wi[k, 2] = -s0 * r_wf[k, 1] + c0 * r_wf[k, 2]
+        r_wu[k, 0] = c1 * r_wi[k, 0] - s1 * r_wi[k, 2]
+        r_wu[k, 1] = r_wi[k, 1]
+        r_wu[k, 2] = s1 * r_wi[k, 0] + c1 * r_wi[k, 2]
+    return hip, r_wu, r_wf[:, 0].copy(), r_wi[:, 1].copy(), r_wu[:, 2].copy()
+
+
+@numba.njit(cache=True)
+def _row(nv, p, e, body, p_p, hip, a0, a1, ez, iv):
+    """e^T J(p): the generalised-velocity row of point p on body (0 platform, 1 upper, 2 lower)."""
+    row = np.zeros(nv)
+    r = p - p_p
+    rc = _cross(r, e)
+    row[0] = rc[0]
+    row[1] = rc[1]
+    row[2] = rc[2]
+    row[3] = e[0]
+    row[4] = e[1]
+    row[5] = e[2]
+    if body >= 1:
+        d = p - hip
+        row[iv[0]] = _dot(_cross(a0, d), e)
+        row[iv[1]] = _dot(_cross(a1, d), e)
+        if body == 2:
+            row[iv[2]] = _dot(ez, e)
+    return row
+
+
+@numba.njit(cache=True)
+def _terrain_at(tp, th, tgx, tgy, x, y):
+    """(height, dh/dx, dh/dy) of the pad-dilated terrain at (x, y) (see terrain.py)."""
+    h = tp[0] * x + tp[1] * y
+    hx = tp[0]
+    hy = tp[1]
+    if tp[7] != 0.0:
+        fx = (x - tp[2]) / tp[4]
+        fy = (y - tp[3]) / tp[4]
+        nx = int(tp[5])
+        ny = int(tp[6])
+        if fx >= 0.0 and fy >= 0.0 and fx <= nx - 1 and fy <= ny - 1:
+            i = min(int(fx), nx - 2)
+            j = min(int(fy), ny - 2)
+            tx = fx - i
+            ty = fy - j
+            w00 = (1 - tx) * (1 - ty)
+            w10 = tx * (1 - ty)
+            w01 = (1 - tx) * ty
+            w11 = tx * ty
+            h += w00 * th[j, i] + w10 * th[j, i + 1] + w01 * th[j + 1, i] + w11 * th[j + 1, i + 1]
+            hx += w00 * tgx[j, i] + w10 * tgx[j, i + 1] + w01 * tgx[j + 1, i] + w11 * tgx[j + 1, i + 1]
+            hy += w00 * tgy[j, i] + w10 * tgy[j, i + 1] + w01 * tgy[j + 1, i] + w11 * tgy[j + 1, i + 1]
+    if tp[8] != 0.0:
+        # beyond the obstacle face: on top of the block (its top is parallel to the ramp)
+        if (x - tp[12]) * tp[9] + (y - tp[13]) * tp[10] + (h - tp[14]) * tp[11] < 0.0:
+            h += tp[16]
+    return h, hx, hy
+
+
+@numba.njit(cache=True)
+def _solve_unilateral(a_base, rhs_base, v, dt, theta, c_used, c_on, c_rows, c_gap, c_k, c_c, c_kind, c_f0, n_solves):
+    """Active-set solve of the step's linear system with unilateral contacts: rigid contacts
+    f+ = -k (gap + dt J v+) - c J v+ kept while compressive, added when predicted to penetrate;
+    soil contacts linearised about their law's force f0, dropped when they would pull. The unknown
+    is the theta-point velocity w (= v+ for theta = 1), see ``_step``."""
+    n_c = c_used.shape[0]
+    f_new = np.zeros(n_c)
+    v_new = v.copy()
+    c_released = np.zeros(n_c, dtype=np.bool_)
+    for _ in range(_ACTIVE_SET_ITER):
+        a_mat = a_base.copy()
+        rhs = rhs_base.copy()
+        for c in range(n_c):
+            if c_used[c] and c_on[c]:
+                jr = c_rows[c]
+                _add_outer(a_mat, jr, jr, dt * (theta * dt * c_k[c] + c_c[c]))
+                if c_kind[c] == 0:
+                    rhs -= dt * c_k[c] * c_gap[c] * jr
+                else:
+                    rhs += dt * (c_f0[c] + c_c[c] * _dot(jr, v)) * jr
+        v_new = _spd_solve(a_mat, rhs)
+        n_solves[0] += 1
+        changed = False
+        for c in range(n_c):
+            if not c_used[c]:
+                continue
+            rate = _dot(c_rows[c], v_new)
+            if c_kind[c] == 0:
+                f = -c_k[c] * (c_gap[c] + theta * dt * rate) - c_c[c] * rate
+                want = f > 0.0 if c_on[c] else c_gap[c] + dt * rate < 0.0
+            else:
+                f = c_f0[c] - (theta * dt * c_k[c] + c_c[c]) * rate + c_c[c] * _dot(c_rows[c], v)
+                want = c_on[c] and f > 0.0
+            # monotone switching, so that the iteration ends and identical pads take identical
+            # branches: a closing gap, once added, stays for this step; a penetrating contact
+            # that would pull is released and stays released
+            if want and not c_on[c] and not c_released[c]:
+                c_on[c] = True
+                changed = True
+            elif not want and c_on[c] and c_gap[c] < 0.0:
+                c_on[c] = False
+                c_released[c] = True
+                changed = True
+            f_new[c] = f if (c_on[c] and f > 0.0) else 0.0
+        if not changed:
+            break
+    return v_new, f_new
+
+
+@numba.njit(cache=True)
+def _spd_solve(a_mat, rhs):
+    """Solve a_mat x = rhs for the symmetric positive definite step matrix (in-place Cholesky;
+    a hand-written kernel is several times faster than LAPACK's call overhead at n = 18).
+    Returns a vector of NaN if the matrix is not positive definite."""
+    n = a_mat.shape[0]
+    lo = a_mat.copy()
+    for j in range(n):
+        d = lo[j, j]
+        for k in range(j):
+            d -= lo[j, k] * lo[j, k]
+        if not d > 0.0:
+            return np.full(n, np.nan)
+        d = math.sqrt(d)
+        lo[j, j] = d
+        for i in range(j + 1, n):
+            acc = lo[i, j]
+            for k in range(j):
+                acc -= lo[i, k] * lo[j, k]
+            lo[i, j] = acc / d
+    y = rhs.copy()
+    for i in range(n):
+        acc = y[i]
+        for k in range(i):
+            acc -= lo[i, k] * y[k]
+        y[i] = acc / lo[i, i]
+    for i in range(n - 1, -1, -1):
+        acc = y[i]
+        for k in range(i + 1, n):
+            acc -= lo[k, i] * y[k]
+        y[i] = acc / lo[i, i]
+    return y
+
+
+@numba.njit(cache=True)
+def _add_outer(a_mat, u, w, scale):
+    """a_mat += scale * u w^T, skipping the zero entries of the sparse Jacobian rows."""
+    nv = u.shape[0]
+    for a in range(nv):
+        if u[a] != 0.0:
+            for b in range(nv):
+                if w[b] != 0.0:
+                    a_mat[a, b] += scale * u[a] * w[b]
+
+
+@numba.njit(cache=True)
+def _tangent_basis(n):
+    if abs(n[0]) < 0.9:
+        t1 = _cross(n, np.array([1.0, 0.0, 0.0]))
+    else:
+        t1 = _cross(n, np.array([0.0, 1.0, 0.0]))
+    t1 /= math.sqrt(_dot(t1, t1))
+    t2 = _cross(n, t1)
+    return t1, t2
+
+
+@numba.njit(cache=True)
+def _com(q, legs, index, r_wp, p_p, g_par, n):
+    mtot = g_par[17]
+    c = g_par[2] * (p_p + r_wp @ g_par[3:6])
+    for i in range(n):
+        hip, r_wu, a0, a1, ez = _leg_kinematics(q, legs, index, r_wp, p_p, i)
+        c += legs[i, L_MU] * (hip + r_wu @ legs[i, L_CU:L_CU + 3])
+        c += legs[i, L_ML] * (hip + q[index[i, I_QS]] * ez + r_wu @ legs[i, L_CL:L_CL + 3])
+    return c / mtot
+
+
+@numba.njit(cache=True)
+def _step(x, m_mat, cv, tg1, grav, legs, index, g_par, hcp, brp, soilp, tp, th, tgx, tgy, traw,
+          belly, offsets, st_hc, st_br, st_anchor, st_fn, st_soil, st_wall, out):
+    """Advance x = [q; v] by one step in place; update force-law states and ``out``. Returns 0
+    on success, 1 if the state became non-finite or ran away, 2 if the linear solve failed."""
+    n = legs.shape[0]
+    nv = m_mat.shape[0]
+    nq = x.shape[0] - nv
+    q = x[:nq]
+    v = x[nq:]
+    dt = g_par[0]
+    r_pad = g_par[6]
+    d_sole = g_par[7]
+    k_n = g_par[8]
+    c_n = g_par[9]
+    k_t = g_par[10]
+    c_t = g_par[11]
+    mu = g_par[12]
+    on_soil = g_par[13] != 0.0
+    mu_ps = g_par[14]
+    v_reg = g_par[15]
+    k_stop = g_par[16]
+    v_reg_wall = g_par[19]
+    c_ps = g_par[20]
+    r_wp = _quat_rot(q[0], q[1], q[2], q[3])
+    p_p = q[4:7].copy()
+
+    tau = tg1 * grav - cv
+    thrust = g_par[22]
+    if thrust != 0.0:  # main engine (eq. 3.9) along the thrust axis through the platform origin
+        for kk in range(3):
+            tau[3 + kk] += thrust * r_wp[kk, 2]
+    kmat = np.zeros((nv, nv))
+    dmat = np.zeros((nv, nv))
+    # unilateral contacts: rows, gap, stiffness, damping, kind (0 rigid, 1 soil), soil force
+    n_c = 2 * n
+    c_rows = np.zeros((n_c, nv))
+    c_gap = np.zeros(n_c)
+    c_k = np.zeros(n_c)
+    c_c = np.zeros(n_c)
+    c_kind = np.zeros(n_c, dtype=np.int64)
+    c_f0 = np.zeros(n_c)
+    c_on = np.zeros(n_c, dtype=np.bool_)
+    c_used = np.zeros(n_c, dtype=np.bool_)
+    fr_j1 = np.zeros((n, nv))
+    fr_j2 = np.zeros((n, nv))
+    fr_t1 = np.zeros((n, 3))
+    fr_t2 = np.zeros((n, 3))
+    fr_u = np.zeros((n, 2))
+    pads = np.zeros((n, 3))
+    max_pad_speed = 0.0
+
+    com = g_par[2] * (p_p + r_wp @ g_par[3:6])
+    for i in range(n):
+        iv = index[i, 3:6]
+        hip, r_wu, a0, a1, ez = _leg_kinematics(q, legs, index, r_wp, p_p, i)
+        s = q[index[i, I_QS]]
+        com += legs[i, L_MU] * (hip + r_wu @ legs[i, L_CU:L_CU + 3])
+        com += legs[i, L_ML] * (hip + s * ez + r_wu @ legs[i, L_CL:L_CL + 3])
+        sdot = v[index[i, I_VS]]
+        base = _OUT_LEG + _OUT_PER_LEG * i
+        # --- primary strut: staged honeycomb (Table 3-2), compression only --------------------
+        plastic0 = st_hc[i]
+        f_ps, plastic = _hc(s, plastic0, hcp)
+        f_ps2, _ = _hc(s + _FD, plastic0, hcp)
+        st_hc[i] = plastic
+        tau[iv[2]] -= f_ps
+        kmat[iv[2], iv[2]] += max(f_ps2 - f_ps, 0.0) / _FD
+        if f_ps > 0.0 and c_ps > 0.0:  # structural damping of the loaded honeycomb stack
+            tau[iv[2]] -= c_ps * sdot
+            dmat[iv[2], iv[2]] += c_ps
+        if s < -_STOP_TOL:  # mechanical end stop of the deployed strut
+            tau[iv[2]] -= k_stop * s
+            kmat[iv[2], iv[2]] += k_stop
+        out[base + 0] = s
+        out[base + 1] = f_ps
+        # --- secondary struts: bending rods (Table 3-3), massless two-force members -------------
+        if legs[i, L_JLOW] != 0.0:
+            knee = hip + (s - legs[i, L_JUNC]) * ez
+            knee_body = 2
+        else:
+            knee = hip - legs[i, L_JUNC] * ez
+            knee_body = 1
+        f_sec = np.zeros(3)
+        for j in range(2):
+            col = L_SECA if j == 0 else L_SECB
+            att = p_p + r_wp @ legs[i, col:col + 3]
+            d = knee - att
+            length = math.sqrt(_dot(d, d))
+            e = d / length
+            ext = length - legs[i, L_SECL + j]
+            st0 = BendingRodState(st_br[i, j, 0], st_br[i, j, 1])
+            f_b, st1 = _br(ext, st0, brp)
+            f_b2, _ = _br(ext + _FD, st0, brp)
+            st_br[i, j, 0] = st1[0]
+            st_br[i, j, 1] = st1[1]
+            row = (_row(nv, knee, e, knee_body, p_p, hip, a0, a1, ez, iv)
+                   - _row(nv, att, e, 0, p_p, hip, a0, a1, ez, iv))
+            tau -= f_b * row
+            kt = max(f_b2 - f_b, 0.0) / _FD
+            for a in range(nv):
+                if row[a] != 0.0:
+                    for b in range(nv):
+                        kmat[a, b] += kt * row[a] * row[b]
+            f_sec -= f_b * e  # force of this strut on the primary strut
+            out[base + 2 + j] = ext
+            out[base + 4 + j] = f_b
+        # --- strut friction in the telescoping primary strut (eq. 3.8) ------------------------
+        if mu_ps > 0.0:
+            f_n_axis = _normal_on_axis(f_sec[0], f_sec[1], f_sec[2], ez[0], ez[1], ez[2])
+            tau[iv[2]] += _strut_fric(sdot, f_n_axis, mu_ps, v_reg)
+            if abs(sdot) < v_reg:
+                dmat[iv[2], iv[2]] += mu_ps * f_n_axis / v_reg
+        # --- footpad contact with the terrain --------------------------------------------------
+        foot = hip - (legs[i, L_LEN] - s) * ez
+        pads[i] = foot
+        h, hx, hy = _terrain_at(tp, th, tgx, tgy, foot[0], foot[1])
+        nrm = np.array([-hx, -hy, 1.0])
+        nrm /= math.sqrt(_dot(nrm, nrm))
+        gap = (foot[2] - h) * nrm[2] - d_sole
+        jn = _row(nv, foot, nrm, 2, p_p, hip, a0, a1, ez, iv)
+        gap_rate = _dot(jn, v)
+        ci = 2 * i
+        c_rows[ci] = jn
+        c_gap[ci] = gap
+        c_used[ci] = True
+        if on_soil:
+            st0 = SoilState(st_soil[i, 0], st_soil[i, 1], st_soil[i, 2], int(st_soil[i, 3]))
+            depth = -gap
+            f_s, st1 = _soil(depth, -gap_rate, st0, soilp)
+            f_k, _ = _soil(depth + _FD, -gap_rate, st0, soilp)
+            f_c, _ = _soil(depth, -gap_rate + _FD, st0, soilp)
+            st_soil[i, 0] = st1[0]
+            st_soil[i, 1] = st1[1]
+            st_soil[i, 2] = st1[2]
+            st_soil[i, 3] = st1[3]
+            c_kind[ci] = 1
+            c_f0[ci] = f_s
+            c_k[ci] = max(f_k - f_s, 0.0) / _FD
+            c_c[ci] = max(f_c - f_s, 0.0) / _FD
+            c_on[ci] = f_s > 0.0
+        else:
+            c_k[ci] = k_n
+            c_c[ci] = c_n
+            c_on[ci] = gap + dt * gap_rate < 0.0
+        # friction on the ground: elastic-plastic stick-slip (eq. 3.3 with true stiction), applied
+        # between the two unilateral solves below with this step's normal force (no lag)
+        t1, t2 = _tangent_basis(nrm)
+        fr_j1[i] = _row(nv, foot, t1, 2, p_p, hip, a0, a1, ez, iv)
+        fr_j2[i] = _row(nv, foot, t2, 2, p_p, hip, a0, a1, ez, iv)
+        fr_t1[i] = t1
+        fr_t2[i] = t2
+        if st_anchor[i, 3] != 0.0:
+            rel = foot - st_anchor[i, 0:3]
+            fr_u[i, 0] = _dot(rel, t1)
+            fr_u[i, 1] = _dot(rel, t2)
+        # obstacle face (LEM drop tests): rigid wall against the pad rim
+        if tp[8] != 0.0:
+            nw = tp[9:12].copy()
+            dist = _dot(foot - tp[12:15], nw)
+            above_ramp = _dot(foot, tp[20:23]) - d_sole
+            if dist > -r_pad and above_ramp < tp[15]:
+                cw = 2 * i + 1
+                jw = _row(nv, foot, nw, 2, p_p, hip, a0, a1, ez, iv)
+                c_rows[cw] = jw
+                c_gap[cw] = dist - r_pad
+                c_k[cw] = k_n
+                c_c[cw] = c_n
+                c_used[cw] = True
+                c_on[cw] = c_gap[cw] + dt * _dot(jw, v) < 0.0
+                fw = st_wall[i]
+                if fw > 0.0:  # Coulomb friction on the face, regularised (implicit when slow)
+                    t1, t2 = _tangent_basis(nw)
+                    for tvec in (t1, t2):
+                        jt = _row(nv, foot, tvec, 2, p_p, hip, a0, a1, ez, iv)
+                        vt = _dot(jt, v)
+                        scale = max(abs(vt), v_reg_wall)
+                        tau -= (mu * fw * vt / scale) * jt
+                        if abs(vt) < v_reg_wall:
+                            for a in range(nv):
+                                if jt[a] != 0.0:
+                                    for b in range(nv):
+                                        dmat[a, b] += mu * fw / v_reg_wall * jt[a] * jt[b]
+        d_hip = foot - hip
+        v_foot = (v[3:6] + _cross(v[0:3], foot - p_p) + v[iv[0]] * _cross(a0, d_hip)
+                  + v[iv[1]] * _cross(a1, d_hip) + v[iv[2]] * ez)
+        max_pad_speed = max(max_pad_speed, math.sqrt(_dot(v_foot, v_foot)))
+        out[base + 8] = foot[0]
+        out[base + 9] = foot[1]
+        out[base + 10] = foot[2]
+
+    # --- measures at the start of the step ---------------------------------------------------
+    com /= g_par[17]
+    out[0] = stability_distance_kernel(com, pads)
+    belly_w = belly @ r_wp.T
+    for k in range(belly.shape[0]):
+        for kk in range(3):
+            belly_w[k, kk] += p_p[kk]
+    out[1] = ground_clearance_kernel(belly_w, pads, tp, traw, offsets)
+    out[6] = max_pad_speed
+    out[8:11] = com
+
+    # --- linearly implicit step with active-set unilateral contacts ----------------------------
+    theta = g_par[21]
+    a_base = m_mat / theta + dt * dmat + theta * dt * dt * kmat
+    rhs_base = m_mat @ v / theta + dt * (dmat @ v + tau)
+    n_solves = np.zeros(1, dtype=np.int64)
+    # pass 1: unilateral normal contacts alone -> this step's normal forces
+    v_new, f_new = _solve_unilateral(a_base, rhs_base, v, dt, theta, c_used, c_on, c_rows, c_gap, c_k, c_c, c_kind, c_f0,
+                                     n_solves)
+    # pass 2: pad friction (A1's stick-slip law, eq. 3.3 with true stiction) with those normal
+    # forces -- an impact carries its friction in the step it happens (no lag) -- the sticking
+    # spring implicit, then the unilateral solve again
+    for i in range(n):
+        fn = f_new[2 * i]
+        if fn <= 0.0 or mu <= 0.0:
+            st_anchor[i, 3] = 0.0
+            continue
+        if st_anchor[i, 3] == 0.0:
+            st_anchor[i, 0:3] = pads[i]
+            st_anchor[i, 3] = 1.0
+            fr_u[i, 0] = 0.0
+            fr_u[i, 1] = 0.0
+        j1 = fr_j1[i]
+        j2 = fr_j2[i]
+        f1, f2, anc = _stick(fr_u[i, 0], fr_u[i, 1], _dot(j1, v), _dot(j2, v), fn, (0.0, 0.0), mu, k_t, c_t)
+        st_anchor[i, 0:3] += anc[0] * fr_t1[i] + anc[1] * fr_t2[i]
+        g_t = dt * (f1 * j1 + f2 * j2)
+        rhs_base += g_t
+        if anc[0] == 0.0 and anc[1] == 0.0:  # sticking: the tangential spring-damper is implicit
+            wt = theta * dt * dt * k_t + dt * c_t
+            _add_outer(a_base, j1, j1, wt)
+            _add_outer(a_base, j2, j2, wt)
+            # f1, f2 hold -k_t u - c_t v_n; the implicit part adds -(theta dt k_t + c_t)(w - v_n)
+            rhs_base += dt * c_t * (_dot(j1, v) * j1 + _dot(j2, v) * j2)
+    v_new, f_new = _solve_unilateral(a_base, rhs_base, v, dt, theta, c_used, c_on, c_rows, c_gap, c_k, c_c, c_kind, c_f0,
+                                     n_solves)
+    w_pos = v_new  # theta-point velocity: q+ = q + dt w, v+ = (w - (1 - theta) v) / theta
+    v_new = (w_pos - (1.0 - theta) * v) / theta
+    n_active = 0
+    for i in range(n):
+        st_fn[i] = f_new[2 * i]
+        st_wall[i] = f_new[2 * i + 1]
+        base = _OUT_LEG + _OUT_PER_LEG * i
+        out[base + 6] = f_new[2 * i]
+        out[base + 7] = f_new[2 * i + 1]
+        out[base + 11] = 1.0 if f_new[2 * i] > 0.0 else 0.0
+        if f_new[2 * i] > 0.0:
+            n_active += 1
+    out[7] = n_active
+    out[12] = n_solves[0]  # linear solves this step (cost diagnostics)
+    s_max = ext_max = short_max = 0.0
+    for i in range(n):
+        base = _OUT_LEG + _OUT_PER_LEG * i
+        s_max = max(s_max, out[base])
+        for j in range(2):
+            ext_max = max(ext_max, out[base + 2 + j])
+            short_max = max(short_max, -out[base + 2 + j])
+    out[11] = math.acos(max(-1.0, min(1.0, r_wp[2, 2])))  # tilt of the thrust axis
+    out[13] = s_max
+    out[14] = ext_max
+    out[15] = short_max
+
+    for a in range(nv):
+        if not math.isfinite(v_new[a]) or abs(v_new[a]) > _MAX_SPEED:
+            return 1
+    # platform acceleration, first-order low-pass (gravity not included)
+    alpha = g_par[18]
+    for kk in range(3):
+        acc = (v_new[3 + kk] - v[3 + kk]) / dt
+        out[3 + kk] += alpha * (acc - out[3 + kk])
+    out[2] = math.sqrt(out[3] ** 2 + out[4] ** 2 + out[5] ** 2)
+
+    # --- integrate positions -----------------------------------------------------------------
+    wx, wy, wz = w_pos[0], w_pos[1], w_pos[2]
+    wn = math.sqrt(wx * wx + wy * wy + wz * wz)
+    if wn * dt > 1e-12:
+        half = 0.5 * wn * dt
+        sh = math.sin(half) / wn
+        dw, dx, dy, dz = math.cos(half), wx * sh, wy * sh, wz * sh
+        qw, qx, qy, qz = q[0], q[1], q[2], q[3]
+        q[0] = dw * qw - dx * qx - dy * qy - dz * qz
+        q[1] = dw * qx + dx * qw + dy * qz - dz * qy
+        q[2] = dw * qy - dx * qz + dy * qw + dz * qx
+        q[3] = dw * qz + dx * qy - dy * qx + dz * qw
+        norm = math.sqrt(q[0] ** 2 + q[1] ** 2 + q[2] ** 2 + q[3] ** 2)
+        for kk in range(4):
+            q[kk] /= norm
+    for kk in range(3):
+        q[4 + kk] += dt * w_pos[3 + kk]
+    for i in range(n):
+        for kk in range(3):
+            q[index[i, kk]] += dt * w_pos[index[i, 3 + kk]]
+    for a in range(nv):
+        v[a] = v_new[a]
+    for a in range(nq):
+        if not math.isfinite(q[a]):
+            return 1
+    out[16] = math.sqrt(v[3] ** 2 + v[4] ** 2 + v[5] ** 2)  # platform speed after the step
+    out[17] = math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2)  # platform rate after the step
+    return 0
+
+
+@numba.njit(cache=True)
+def _foot_gaps(x, legs, index, g_par, tp, th, tgx, tgy):
+    """Gap [m] of every pad sole above the (dilated) terrain, along the local normal."""
+    n = legs.shape[0]
+    q = x
+    r_wp = _quat_rot(q[0], q[1], q[2], q[3])
+    p_p = q[4:7].copy()
+    gaps = np.zeros(n)
+    for i in range(n):
+        hip, r_wu, a0, a1, ez = _leg_kinematics(q, legs, index, r_wp, p_p, i)
+        foot = hip - (legs[i, L_LEN] - q[index[i, I_QS]]) * ez
+        h, hx, hy = _terrain_at(tp, th, tgx, tgy, foot[0], foot[1])
+        nz = 1.0 / math.sqrt(hx * hx + hy * hy + 1.0)
+        gaps[i] = (foot[2] - h) * nz - g_par[7]
+    return gaps
+
+
+# ---------------------------------------------------------------------------------------------
+# Python driver
+# ---------------------------------------------------------------------------------------------
+def attitude_matrix(roll: float, pitch: float, yaw: float) -> np.ndarray:
+    """R_WP of the plant frame for the attitude angles in the SPEC-INDEX body frame (x up).
+
+    Reading: roll Phi about the vertical body axis first, then pitch Theta about the rotated
+    body y, then yaw Psi about the body z: R_WB = R_x(Phi) R_y(Theta) R_z(Psi) in body axes, i.e.
+    R_WP = R_z(Phi) R_x(Theta) R_y(Psi). This is the order under which the thesis's test 1
+    reading "Psi ~ Theta ~ -15 deg, the effective tilt into the downhill direction is 21.2 deg"
+    (5.2.2, a 2-2 lander rotated by Phi = -45 deg tilting about one horizontal axis) holds.
+    """
+    cr, sr = math.cos(roll), math.sin(roll)
+    cp, sp = math.cos(pitch), math.sin(pitch)
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    rz = np.array([[cr, -sr, 0.0], [sr, cr, 0.0], [0.0, 0.0, 1.0]])
+    rx = np.array([[1.0, 0.0, 0.0], [0.0, cp, -sp], [0.0, sp, cp]])
+    ry = np.array([[cy, 0.0, sy], [0.0, 1.0, 0.0], [-sy, 0.0, cy]])
+    return rz @ rx @ ry
+
+
+def attitude_angles(r_wp: np.ndarray) -> tuple[float, float, float]:
+    """Inverse of :func:`attitude_matrix`: (Phi, Theta, Psi) [rad]."""
+    theta = math.asin(max(-1.0, min(1.0, r_wp[2, 1])))
+    psi = math.atan2(-r_wp[2, 0], r_wp[2, 2])
+    phi = math.atan2(-r_wp[0, 1], r_wp[1, 1])
+    return phi, theta, psi
+
+
+def _rot_to_quat(r: np.ndarray) -> np.ndarray:
+    from pydrake.math import RotationMatrix
+    quat = RotationMatrix(r).ToQuaternion()
+    return np.array([quat.w(), quat.x(), quat.y(), quat.z()])
+
+
+def _resolve_soil(soil, gravity_code: str):
+    if isinstance(soil, Soil) or soil is None:
+        return soil
+    if soil not in SOILS:
+        raise ValueError(f"soil must be one of {sorted(SOILS)} or a Soil, got {soil!r}")
+    by_g = SOILS[soil]
+    if by_g is None:
+        return None
+    return by_g.get(gravity_code, LUNAR_REGOLITH)
+
+
+def _resolve_gravity(gravity) -> tuple[str, float]:
+    if isinstance(gravity, str):
+        if gravity not in GRAVITY:
+            raise ValueError(f"gravity must be one of {sorted(GRAVITY)} or m s-2, got {gravity!r}")
+        return gravity, GRAVITY[gravity]
+    g = float(gravity)
+    if not g > 0.0:
+        raise ValueError(f"gravity must be > 0 m s-2, got {g!r}")
+    return ("E" if abs(g - GRAVITY["E"]) < abs(g - GRAVITY["L"]) else "L"), g
+
+
+class _Run:
+    """State and parameters of one run (a plain container for the step loop)."""
+
+    def __init__(self, model: LanderModel, terrain: Terrain, initial: TouchdownConditions, soil, g: float,
+                 settings: TouchdownConfig, mu_override: float | None):
+        spec = model.spec
+        self.model = model
+        self.settings = settings
+        n = model.n_legs
+        self.hcp = HoneycombParams.from_spec(spec.primary_absorber)
+        self.brp = BendingRodParams.from_spec(spec.secondary_absorber)
+        pad = spec.leg.footpad
+        self.soilp = SoilContactParams.build(soil if soil is not None else LUNAR_REGOLITH, pad.radius, g)
+        on_soil = soil is not None
+        mu = mu_override if mu_override is not None else (pad.friction_soil if on_soil else pad.friction_rigid)
+        g_par = np.zeros(24)
+        g_par[0] = settings.dt
+        g_par[1] = g
+        g_par[2] = model.platform_mass
+        g_par[3:6] = model.platform_com
+        g_par[6] = pad.radius
+        g_par[7] = pad.thickness
+        g_par[8] = settings.contact_stiffness
+        g_par[9] = critical_damping(settings.contact_stiffness, model.lower_mass, settings.contact_damping_ratio)
+        g_par[10] = settings.friction_stiffness
+        g_par[11] = critical_damping(settings.friction_stiffness, model.lower_mass, settings.contact_damping_ratio)
+        g_par[12] = mu
+        g_par[13] = 1.0 if on_soil else 0.0
+        g_par[14] = spec.primary_absorber.friction if settings.strut_friction else 0.0
+        g_par[15] = settings.v_reg
+        g_par[16] = 10.0 * spec.primary_absorber.stiffness
+        g_par[17] = model.total_mass
+        g_par[18] = min(1.0, settings.dt / settings.acceleration_filter)
+        g_par[19] = 0.01
+        g_par[21] = settings.theta
+        engine = spec.engine
+        if engine.enabled:
+            thrust = engine.thrust if engine.thrust is not None else model.total_mass * g
+            self.engine = EngineParams(True, thrust, engine.meco_delay, engine.decay_time)
+        else:
+            self.engine = None
+        g_par[20] = critical_damping(spec.primary_absorber.stiffness, model.lower_mass, settings.strut_damping_ratio)
+        self.g_par = g_par
+        self.g = g
+        self.tp, self.th, self.tgx, self.tgy, self.traw = terrain.kernel_data(
+            pad.radius, clearance_radius(spec.footprint_diameter / 2.0))
+        self.offsets = footprint_offsets()
+        self.st_hc = np.zeros(n)
+        self.st_br = np.zeros((n, 2, 2))
+        self.st_anchor = np.zeros((n, 4))
+        self.st_fn = np.zeros(n)
+        self.st_soil = np.tile(np.array(SOIL_VIRGIN, dtype=float), (n, 1))
+        self.st_wall = np.zeros(n)
+        self.out = np.zeros(_OUT_LEG + _OUT_PER_LEG * n)
+        self.x = self._initial_state(initial)
+
+    def _initial_state(self, c: TouchdownConditions) -> np.ndarray:
+        model = self.model
+        values = [getattr(c, f) for f in c.__dataclass_fields__]
+        if not all(math.isfinite(float(v)) for v in values):
+            raise ValueError(f"non-finite touchdown conditions {c!r}")
+        x = model.default_state()
+        r_wp = attitude_matrix(c.roll, c.pitch, c.yaw)
+        x[0:4] = _rot_to_quat(r_wp)
+        x[4:7] = [c.x_offset, c.y_offset, 0.0]
+        gaps = _foot_gaps(x, model.legs, model.index, self.g_par, self.tp, self.th, self.tgx, self.tgy)
+        # a vertical shift changes each gap by dz * n_z; iterate for curved terrain
+        for _ in range(4):
+            x[6] += self.settings.initial_gap - gaps.min()
+            gaps = _foot_gaps(x, model.legs, model.index, self.g_par, self.tp, self.th, self.tgx, self.tgy)
+        nq = model.nq
+        omega_b = np.array([c.rate_p, c.rate_q, c.rate_r])  # body axes (x up)
+        from landsafe.touchdown.plant import C_PB
+        x[nq:nq + 3] = r_wp @ (C_PB @ omega_b)
+        x[nq + 3:nq + 6] = [c.v_horizontal * math.cos(c.azimuth), c.v_horizontal * math.sin(c.azimuth),
+                            -c.v_vertical]
+        if not np.all(np.isfinite(x)):  # Drake aborts on a non-finite state: never hand it one
+            raise ValueError("initial state is not finite (terrain under the pads?)")
+        return x
+
+    def step(self, m_mat, cv, tg1) -> int:
+        m = self.model
+        return _step(self.x, m_mat, cv, tg1, self.g, m.legs, m.index, self.g_par, self.hcp, self.brp, self.soilp,
+                     self.tp, self.th, self.tgx, self.tgy, self.traw, m.belly_points, self.offsets, self.st_hc,
+                     self.st_br, self.st_anchor, self.st_fn, self.st_soil, self.st_wall, self.out)
+
+
+def _nan_measures() -> dict[str, float]:
+    return {k: math.nan for k in MEASURES}
+
+
+def simulate_touchdown(spec: LanderSpec, terrain: Terrain, initial: TouchdownConditions, soil="R",
+                       gravity="L", settings: TouchdownConfig | None = None, record: bool = False,
+                       mu: float | None = None) -> TouchdownResult:
+    """Simulate one touchdown (see module docstring); never raises on a numerical failure.
+
+    ``soil``: "R" rigid, "S" granular (lunar regolith under "L", quartz sand Wf34 under "E",
+    ``soils.SOILS``) or a ``Soil``; ``gravity``: "L", "E" (``GRAVITY``) or m s-2; ``mu``
+    overrides the spec's pad friction coefficient (``leg.footpad.friction_rigid`` / ``friction_soil``),
+    e.g. for the oiled steel plate of drop test 4.
+    Invalid arguments (unknown codes) raise ValueError before any simulation.
+    """
+    settings = settings or TouchdownConfig()
+    g_code, g = _resolve_gravity(gravity)
+    soil_model = _resolve_soil(soil, g_code)
+    try:
+        model = build_model(spec)
+        run = _Run(model, terrain, initial, soil_model, g, settings, mu)
+        return _integrate(run, record)
+    except Exception as exc:  # a campaign must get a flagged sample, never an exception
+        return TouchdownResult("failed", f"{type(exc).__name__}: {exc}", _nan_measures())
+
+
+def _integrate(run: _Run, record: bool) -> TouchdownResult:
+    model, s = run.model, run.settings
+    plant, ctx = model.plant, model.context
+    n = model.n_legs
+    nq = model.nq
+    dt = s.dt
+    n_steps = int(math.ceil(s.t_max / dt))
+    hold_steps = max(1, int(round(s.rest_hold / dt)))
+    out = run.out
+    x = run.x
+    start_xy = x[4:6].copy()
+    d_stab = d_gc = math.inf
+    s_p = s_t = s_c = a_peak = tilt_max = 0.0
+    t_contact = math.nan
+    rest_count = 0
+    t_rest = math.nan
+    status, reason = "stable", ""
+    rows = []
+    k = 0
+    for k in range(n_steps):
+        if run.engine is not None:  # eq. 3.9: t_0 = first contact, inf before it
+            run.g_par[22] = engine_thrust(k * dt, math.inf if math.isnan(t_contact) else t_contact, run.engine)
+        plant.SetPositionsAndVelocities(ctx, x)
+        code = run.step(plant.CalcMassMatrix(ctx), plant.CalcBiasTerm(ctx), plant.CalcGravityGeneralizedForces(ctx))
+        t = k * dt
+        if code != 0:
+            status, reason = "failed", ("diverged: non-finite or runaway state" if code == 1 else "linear solve failed")
+            break
+        contact = out[7] > 0
+        if contact and math.isnan(t_contact):
+            t_contact = t
+        if not math.isnan(t_contact):
+            d_stab = min(d_stab, out[0])
+            d_gc = min(d_gc, out[1])
+            a_peak = max(a_peak, out[2])
+        s_p = max(s_p, out[13])
+        s_t = max(s_t, out[14])
+        s_c = max(s_c, out[15])
+        tilt = out[11]
+        tilt_max = max(tilt_max, tilt)
+        if record and k % s.record_every == 0:
+            rows.append(_record_row(t, x, nq, out, n, tilt))
+        if not math.isnan(t_contact) and out[0] < 0.0:
+            status, reason = "unstable", f"stability distance < 0 at t = {t:.3f} s"
+            break
+        speed = max(out[16], out[6])
+        if not math.isnan(t_contact) and speed < s.rest_speed and out[17] < s.rest_rate:
+            rest_count += 1
+            if rest_count >= hold_steps:
+                t_rest = t - (hold_steps - 1) * dt - t_contact
+                break
+        else:
+            rest_count = 0
+    steps = k + 1
+    if status == "stable" and math.isnan(t_contact):
+        status, reason = "failed", "no ground contact within t_max"
+    if status == "stable" and math.isnan(t_rest):
+        reason = "t_max reached before rest"
+    r_wp = _quat_rot(x[0], x[1], x[2], x[3])
+    measures = {
+        "stability_distance": d_stab, "ground_clearance": d_gc, "primary_stroke": s_p,
+        "secondary_tension": s_t, "secondary_compression": s_c, "peak_acceleration": a_peak,
+        "final_tilt": math.acos(max(-1.0, min(1.0, r_wp[2, 2]))), "time_to_rest": t_rest,
+        "max_tilt": tilt_max, "final_drift": float(np.linalg.norm(x[4:6] - start_xy)),
+    }
+    if status == "failed":
+        measures = _nan_measures()
+    result = TouchdownResult(status, reason, {k: float(v) for k, v in measures.items()}, steps * dt, steps,
+                             final_state=x.copy())
+    if record and rows:
+        result.timeseries = _dataset(rows, n, model.spec.name)
+    return result
+
+
+def _record_row(t, x, nq, out, n, tilt):
+    from landsafe.touchdown.plant import C_PB
+    r_wp = _quat_rot(x[0], x[1], x[2], x[3])
+    phi, theta, psi = attitude_angles(r_wp)
+    omega_b = C_PB.T @ (r_wp.T @ x[nq:nq + 3])
+    legs_out = out[_OUT_LEG:].reshape(n, _OUT_PER_LEG)
+    return (t, phi, theta, psi, omega_b[0], omega_b[1], omega_b[2], tilt, *x[4:7], *x[nq + 3:nq + 6],
+            out[0], out[1], out[2], legs_out.copy())
+
+
+def _dataset(rows, n, name):
+    import xarray as xr
+
+    time = np.array([r[0] for r in rows])
+    scal = np.array([r[1:17] for r in rows])
+    legs = np.stack([r[17] for r in rows])
+    leg = np.arange(1, n + 1)
+    strut = np.arange(1, 3)
+    names = [("roll", "rad", "roll attitude Phi about the vertical body axis (LN 9300)"),
+             ("pitch", "rad", "pitch attitude Theta"), ("yaw", "rad", "yaw attitude Psi"),
+             ("rate_p", "rad s-1", "body rate p about body x (vertical)"),
+             ("rate_q", "rad s-1", "body rate q about body y"), ("rate_r", "rad s-1", "body rate r about body z"),
+             ("tilt", "rad", "angle of the thrust axis from the vertical"),
+             ("x", "m", "platform origin x (world)"), ("y", "m", "platform origin y (world)"),
+             ("z", "m", "platform origin z (world)"), ("vx", "m s-1", "platform velocity x"),
+             ("vy", "m s-1", "platform velocity y"), ("vz", "m s-1", "platform velocity z"),
+             ("stability_distance", "m", "stability distance d_stab(t) (eq. 3.10)"),
+             ("ground_clearance", "m", "ground clearance d_gc(t) (eq. 3.11)"),
+             ("acceleration", "m s-2", "low-pass filtered platform acceleration magnitude")]
+    data = {nm: ("time", scal[:, k], {"units": u, "long_name": ln}) for k, (nm, u, ln) in enumerate(names)}
+    data["primary_stroke"] = (("time", "leg"), legs[:, :, 0],
+                              {"units": "m", "long_name": "primary-strut compression stroke s_p"})
+    data["primary_force"] = (("time", "leg"), legs[:, :, 1],
+                             {"units": "N", "long_name": "primary-strut honeycomb force (compression +)"})
+    data["secondary_extension"] = (("time", "leg", "strut"), legs[:, :, 2:4],
+                                   {"units": "m", "long_name": "secondary-strut length change (+ tension)"})
+    data["secondary_force"] = (("time", "leg", "strut"), legs[:, :, 4:6],
+                               {"units": "N", "long_name": "secondary-strut force (+ tension)"})
+    data["pad_normal_force"] = (("time", "leg"), legs[:, :, 6],
+                                {"units": "N", "long_name": "footpad normal force on the terrain"})
+    data["obstacle_force"] = (("time", "leg"), legs[:, :, 7],
+                              {"units": "N", "long_name": "footpad force on the obstacle face"})
+    ds = xr.Dataset({k: xr.Variable(*v) for k, v in data.items()},
+                    coords={"time": ("time", time, {"units": "s", "long_name": "time since start"}),
+                            "leg": ("leg", leg, {"units": "1", "long_name": "leg number"}),
+                            "strut": ("strut", strut, {"units": "1", "long_name": "secondary strut (a: +delta, b: -delta)"})})
+    ds.attrs["lander"] = name
+    return ds

@@ -1,0 +1,273 @@
+"""The terrain under the footpads: one height-field interface h(x, y) with its normal (3.4.2, 7.3).
+
+World frame W: z up, origin on the terrain at the lander's nominal touchdown point. A
+:class:`Terrain` is the sum of
+
+* a tilted plane of slope S descending towards the horizontal ``downhill_azimuth`` chi_d
+  (rad from +x towards +y): z = -tan(S) (x cos chi_d + y sin chi_d);
+* optional surface features of ``landsafe.terrain.features`` (Pike crater, half-sphere boulder,
+  Fig. 7-9) added to the plane (the one implementation of the terrain stage, sampled once on a
+  grid, see below), or a gridded DTM patch (heights relative to the plane);
+* an optional :class:`Obstacle`: the concrete block of the LEM drop tests (Table 4-2, Fig. 4-5),
+  a face perpendicular to the ramp and to the downhill direction that blocks the leading pads.
+
+Footpad contact (docs/touchdown.md). The pad sits on a ball joint and conforms to the surface,
+so on the plane the sole is the plane itself. A feature is narrower than the pad can follow
+(a boulder's foot is vertical), so the simulator sees each feature through the pad: its
+heights are sampled on a grid and dilated by the pad disc (morphological maximum over the pad
+radius) -- the height at which a level pad centred at (x, y) first touches the feature.
+Heights and gradients between grid nodes are bilinear. Drake's point contact would treat such
+a mesh as its convex hull (measured while planning), hence this height-field contact law.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+from scipy import ndimage
+
+from landsafe.terrain.features import HalfSphereBoulder, PikeCrater
+
+__all__ = ["Terrain", "Obstacle", "plane_terrain", "feature_terrain", "dtm_terrain", "terrain_for",
+           "FEATURE_KINDS"]
+
+FEATURE_KINDS = {"F": None, "flat": None, "B": HalfSphereBoulder, "boulder": HalfSphereBoulder,
+                 "C": PikeCrater, "crater": PikeCrater}
+"""Feature codes accepted by :func:`terrain_for` (case-name letters of 6.4 / 8.2 and long names)."""
+
+_GRID_CELLS = 60.0      # a feature's grid has at least this many cells per diameter
+_GRID_MAX_PIXEL = 0.02  # m; and cells no coarser than this (a tenth of the smallest pad radius)
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """A block on the ramp whose uphill face stops the pads (LEM drop tests 1-3, Table 4-2).
+
+    ``distance`` [m]: horizontal distance of the face from the origin along the downhill
+    direction; ``height`` [m]: face height measured perpendicular to the ramp.
+    """
+
+    distance: float
+    height: float
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.distance) and math.isfinite(self.height) and self.height > 0.0):
+            raise ValueError(f"Obstacle: distance must be finite and height > 0 m, got "
+                             f"distance={self.distance!r}, height={self.height!r}")
+
+
+@dataclass(frozen=True, eq=False)
+class Terrain:
+    """Height field h(x, y) = plane + features/DTM (+ obstacle); SI units, see module docstring."""
+
+    slope: float = 0.0
+    """Slope angle S [rad], 0 <= S < 60 deg."""
+    downhill_azimuth: float = 0.0
+    """Horizontal direction of steepest descent chi_d [rad from +x towards +y]."""
+    features: tuple = ()
+    """Features of ``landsafe.terrain.features`` (objects with .height, .gradient, .radius_of_influence)."""
+    dtm: tuple | None = None
+    """(heights [m] (ny, nx) relative to the plane, pixel_size [m], (x0, y0) of node [0, 0] [m])."""
+    obstacle: Obstacle | None = None
+    _kernel: dict = field(default_factory=dict, init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        if not (0.0 <= self.slope < math.radians(60.0)):
+            raise ValueError(f"Terrain.slope must be in [0, 60) deg, got {math.degrees(self.slope)!r} deg")
+        if not math.isfinite(self.downhill_azimuth):
+            raise ValueError(f"Terrain.downhill_azimuth must be finite, got {self.downhill_azimuth!r}")
+        if self.dtm is not None:
+            heights, pixel, origin = self.dtm
+            heights = np.asarray(heights, dtype=float)
+            if heights.ndim != 2 or min(heights.shape) < 2 or not np.all(np.isfinite(heights)):
+                raise ValueError("Terrain.dtm heights must be a finite 2-D array of at least 2 x 2 nodes")
+            if not pixel > 0.0:
+                raise ValueError(f"Terrain.dtm pixel_size must be > 0 m, got {pixel!r}")
+
+    # -- plane ------------------------------------------------------------------------------
+    @property
+    def plane_gradient(self) -> tuple[float, float]:
+        """(dz/dx, dz/dy) of the tilted plane [1]."""
+        t = math.tan(self.slope)
+        return -t * math.cos(self.downhill_azimuth), -t * math.sin(self.downhill_azimuth)
+
+    @property
+    def downhill(self) -> np.ndarray:
+        """Unit vector in the ramp plane pointing downhill (world)."""
+        c, s = math.cos(self.downhill_azimuth), math.sin(self.downhill_azimuth)
+        return np.array([c * math.cos(self.slope), s * math.cos(self.slope), -math.sin(self.slope)])
+
+    @property
+    def plane_normal(self) -> np.ndarray:
+        """Unit normal of the tilted plane (world, pointing up)."""
+        gx, gy = self.plane_gradient
+        n = np.array([-gx, -gy, 1.0])
+        return n / np.linalg.norm(n)
+
+    # -- exact (un-dilated) height field, numpy ----------------------------------------------
+    def height(self, x, y) -> np.ndarray:
+        """Terrain height [m] at (x, y) [m] (plane + features + DTM + obstacle top), vectorised."""
+        x = np.asarray(x, dtype=float)
+        y = np.asarray(y, dtype=float)
+        gx, gy = self.plane_gradient
+        z = gx * x + gy * y
+        for f in self.features:
+            z = z + f.height(x, y)
+        if self.dtm is not None:
+            z = z + _bilinear_numpy(self.dtm, x, y)
+        if self.obstacle is not None:
+            along = x * math.cos(self.downhill_azimuth) + y * math.sin(self.downhill_azimuth)
+            z = z + np.where(along > self.obstacle.distance, self.obstacle.height / math.cos(self.slope), 0.0)
+        return z
+
+    def gradient(self, x, y) -> tuple[np.ndarray, np.ndarray]:
+        """(dh/dx, dh/dy) [1] at (x, y) [m] (the obstacle's top is parallel to the ramp)."""
+        x = np.asarray(x, dtype=float)
+        y = np.asarray(y, dtype=float)
+        gx, gy = self.plane_gradient
+        hx = np.full(np.broadcast(x, y).shape, gx)
+        hy = np.full(hx.shape, gy)
+        for f in self.features:
+            fx, fy = f.gradient(x, y)
+            hx, hy = hx + fx, hy + fy
+        if self.dtm is not None:
+            heights, pixel, origin = self.dtm
+            gy_grid, gx_grid = np.gradient(np.asarray(heights, dtype=float), pixel)
+            hx = hx + _bilinear_numpy((gx_grid, pixel, origin), x, y)
+            hy = hy + _bilinear_numpy((gy_grid, pixel, origin), x, y)
+        return hx, hy
+
+    def normal(self, x, y) -> np.ndarray:
+        """Unit surface normal(s) [..., 3] at (x, y), pointing up."""
+        hx, hy = self.gradient(x, y)
+        n = np.stack([-hx, -hy, np.ones_like(hx)], axis=-1)
+        return n / np.linalg.norm(n, axis=-1, keepdims=True)
+
+    # -- what the simulator's kernel reads -------------------------------------------------
+    def kernel_data(self, pad_radius: float, clearance_radius: float = 0.0) -> tuple[np.ndarray, ...]:
+        """(params, heights, dh/dx, dh/dy, clearance heights) for the numba kernels, cached per
+        (pad radius, clearance sampling radius) [m].
+
+        params = [gx, gy, x0, y0, pixel, nx, ny, has_grid, has_wall, n_w (3), w0 (3), wall_height,
+        block_rise, unused (3), n_ramp (3)]; the first three grids hold the pad-dilated feature
+        heights (or the DTM) relative to the plane and their gradients, the last the feature
+        heights dilated by ``clearance_radius`` only: sampled at points no farther apart than
+        that radius, they give the highest protuberance inside the footprint without missing a
+        narrow peak (ground clearance, eq. 3.11). See the module docstring.
+        """
+        key = (round(float(pad_radius), 9), round(float(clearance_radius), 9))
+        if key not in self._kernel:
+            self._kernel[key] = self._build_kernel_data(*key)
+        return self._kernel[key]
+
+    def _build_kernel_data(self, pad_radius: float, clearance_radius: float):
+        gx, gy = self.plane_gradient
+        heights = raw = np.zeros((2, 2))
+        x0 = y0 = 0.0
+        pixel = 1.0
+        has_grid = 0.0
+        if self.features:
+            extent = max(f.radius_of_influence + abs(f.center[0]) + abs(f.center[1]) for f in self.features)
+            extent += max(pad_radius, clearance_radius) + 0.1
+            size = min(f.radius_of_influence for f in self.features) * 2.0
+            pixel = min(_GRID_MAX_PIXEL, size / _GRID_CELLS)
+            n = int(math.ceil(2.0 * extent / pixel)) + 1
+            x0 = y0 = -extent
+            axis = x0 + pixel * np.arange(n)
+            xx, yy = np.meshgrid(axis, axis)
+            raw = np.zeros_like(xx)
+            for f in self.features:
+                raw += f.height(xx, yy)
+            heights = _dilate(raw, pad_radius / pixel)
+            raw = _dilate(raw, clearance_radius / pixel)
+            has_grid = 1.0
+        elif self.dtm is not None:
+            h, pixel, origin = self.dtm
+            heights = raw = np.asarray(h, dtype=float)
+            x0, y0 = float(origin[0]), float(origin[1])
+            has_grid = 1.0
+        g_y, g_x = np.gradient(heights, pixel)
+        n_ramp = self.plane_normal
+        params = np.zeros(23)
+        params[0:9] = [gx, gy, x0, y0, pixel, heights.shape[1], heights.shape[0], has_grid, 0.0]
+        params[20:23] = n_ramp
+        if self.obstacle is not None:
+            c, s = math.cos(self.downhill_azimuth), math.sin(self.downhill_azimuth)
+            d = self.obstacle.distance
+            params[8] = 1.0
+            params[9:12] = -self.downhill  # face normal, pointing uphill towards the lander
+            params[12:15] = [d * c, d * s, -d * math.tan(self.slope)]
+            params[15] = self.obstacle.height
+            params[16] = self.obstacle.height / math.cos(self.slope)
+        return (params, np.ascontiguousarray(heights), np.ascontiguousarray(g_x), np.ascontiguousarray(g_y),
+                np.ascontiguousarray(raw))
+
+
+def _dilate(heights: np.ndarray, radius_px: float) -> np.ndarray:
+    """Morphological maximum of ``heights`` over a disc of ``radius_px`` cells (0 outside the grid)."""
+    span = int(math.floor(radius_px))
+    if span < 1:
+        return heights
+    oy, ox = np.mgrid[-span:span + 1, -span:span + 1]
+    disc = ox * ox + oy * oy <= radius_px * radius_px
+    return ndimage.maximum_filter(heights, footprint=disc, mode="constant", cval=0.0)
+
+
+def _bilinear_numpy(grid, x, y):
+    heights, pixel, origin = grid
+    heights = np.asarray(heights, dtype=float)
+    ny, nx = heights.shape
+    fx = (np.asarray(x, dtype=float) - origin[0]) / pixel
+    fy = (np.asarray(y, dtype=float) - origin[1]) / pixel
+    inside = (fx >= 0) & (fx <= nx - 1) & (fy >= 0) & (fy <= ny - 1)
+    i = np.clip(np.floor(fx).astype(int), 0, nx - 2)
+    j = np.clip(np.floor(fy).astype(int), 0, ny - 2)
+    tx = np.clip(fx - i, 0.0, 1.0)
+    ty = np.clip(fy - j, 0.0, 1.0)
+    z = ((1 - tx) * (1 - ty) * heights[j, i] + tx * (1 - ty) * heights[j, i + 1]
+         + (1 - tx) * ty * heights[j + 1, i] + tx * ty * heights[j + 1, i + 1])
+    return np.where(inside, z, 0.0)
+
+
+def plane_terrain(slope_deg: float = 0.0, downhill_azimuth: float = 0.0) -> Terrain:
+    """A rigid tilted plane: slope [deg], downhill azimuth [rad]."""
+    return Terrain(slope=math.radians(slope_deg), downhill_azimuth=downhill_azimuth)
+
+
+def feature_terrain(feature, slope_deg: float = 0.0, downhill_azimuth: float = 0.0) -> Terrain:
+    """A tilted plane carrying one feature (``PikeCrater`` / ``HalfSphereBoulder``) or a tuple of them."""
+    features = tuple(feature) if isinstance(feature, (tuple, list)) else (feature,)
+    return Terrain(slope=math.radians(slope_deg), downhill_azimuth=downhill_azimuth, features=features)
+
+
+def dtm_terrain(heights, pixel_size: float, origin: tuple[float, float], slope_deg: float = 0.0,
+                downhill_azimuth: float = 0.0) -> Terrain:
+    """A gridded DTM patch: ``heights`` [m] (rows along y, columns along x) relative to a plane of
+    ``slope_deg``; node [0, 0] at ``origin`` [m]; bilinear between nodes, plane outside."""
+    return Terrain(slope=math.radians(slope_deg), downhill_azimuth=downhill_azimuth,
+                   dtm=(np.asarray(heights, dtype=float), float(pixel_size), tuple(origin)))
+
+
+@lru_cache(maxsize=64)
+def terrain_for(slope_deg: float, feature_kind: str = "F", feature_size_m: float = 0.0,
+                downhill_azimuth: float = 0.0) -> Terrain:
+    """The terrain of an analysis case (6.4, 8.2): slope [deg], feature ``"F"`` (flat),
+    ``"B"`` (half-sphere boulder of diameter ``feature_size_m``) or ``"C"`` (Pike crater of
+    diameter ``feature_size_m``), centred at the origin; downhill azimuth [rad].
+
+    The lander's offset from the feature is a touchdown condition (``x_offset``, ``y_offset``),
+    not a terrain property, so one cached terrain serves every sample of a case.
+    """
+    if feature_kind not in FEATURE_KINDS:
+        raise ValueError(f"terrain_for: unknown feature_kind {feature_kind!r}; expected one of "
+                         f"{sorted(FEATURE_KINDS)}")
+    cls = FEATURE_KINDS[feature_kind]
+    if cls is None:
+        return plane_terrain(slope_deg, downhill_azimuth)
+    if not feature_size_m > 0.0:
+        raise ValueError(f"terrain_for: feature_size_m must be > 0 m for feature {feature_kind!r}, "
+                         f"got {feature_size_m!r}")
+    return feature_terrain(cls(float(feature_size_m)), slope_deg, downhill_azimuth)

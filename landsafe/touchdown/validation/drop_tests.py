@@ -1,0 +1,130 @@
+"""The four LEM-4C drop tests of Table 4-2 (thesis 4.3) and the outcomes reported in 5.2.2-5.2.5.
+
+All tests: Earth gravity (LAMA facility, 4.2), v_z = -3.0 m/s, v_x = -1.0 m/s towards the
+downhill direction, level platform. Tests 1-2: 2-2 orientation (Phi = -45 deg: legs 1, 2
+leading), slope 15 / 20 deg; test 3: 1-2-1 (Phi = 0: leg 1 leading), slope 20 deg; tests 1-3
+with the concrete obstacle blocking the leading pads; test 4: flat oiled steel plate, 1-2-1.
+
+Readings (docs/touchdown.md): world +x is the downhill direction and the direction of the
+horizontal velocity; the obstacle face stands perpendicular to the ramp, ``obstacle_gap`` ahead
+of the leading pads' rims at t = 0 and ``obstacle_height`` tall; ramp friction ``mu_ramp``,
+oiled steel ``mu_oiled_steel`` (the thesis gives neither).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from landsafe.lander.spec import LanderSpec
+from landsafe.touchdown.config import TouchdownConfig, ValidationConfig
+from landsafe.touchdown.plant import build_model
+from landsafe.touchdown.simulate import TouchdownConditions, TouchdownResult, attitude_matrix, simulate_touchdown
+from landsafe.touchdown.terrain import Obstacle, Terrain
+
+
+@dataclass(frozen=True)
+class DropTest:
+    """One row of Table 4-2 and what 5.2.2-5.2.5 report for it (thesis values, SI)."""
+
+    number: int
+    objective: str
+    roll_deg: float
+    slope_deg: float
+    obstacle: bool
+    outcome: str                         # "stable" | "unstable"
+    reported: tuple[tuple[str, float, str, str], ...]  # (quantity, value, unit, thesis source)
+
+
+DROP_TESTS: dict[int, DropTest] = {
+    1: DropTest(1, "stability (marginal stable)", -45.0, 15.0, True, "stable", (
+        ("max_tilt", 21.2, "deg", "5.2.2 t = 0.38 s: effective tilt into the downhill direction"),
+        ("time_to_rest", 0.68, "s", "5.2.2 t = 0.68 s: final rest position"),
+        ("s_p1", 95.0, "mm", "5.2.2 t = 0.11 s"), ("F_p1", 6.3, "kN", "5.2.2 t = 0.11 s"),
+        ("s_p4", 40.0, "mm", "5.2.2 t = 0.00 s"), ("F_p4", 6.2, "kN", "5.2.2 t = 0.00 s"))),
+    2: DropTest(2, "stability (marginal unstable)", -45.0, 20.0, True, "unstable", (
+        ("s_p1", 107.0, "mm", "5.2.3 t = 0.14 s"), ("F_p1", 6.7, "kN", "5.2.3 t = 0.14 s"),
+        ("s_p4", 35.0, "mm", "5.2.3 t = 0.00 s"), ("F_p4", 6.0, "kN", "5.2.3 t = 0.00 s"),
+        ("time_unstable", 0.66, "s", "5.2.3 t = 0.66 s: crosses its stability boundary"))),
+    3: DropTest(3, "max. primary and secondary strut compression", 0.0, 20.0, True, "stable", (
+        ("s_p1", 140.0, "mm", "5.2.4 t = 0.16 s"), ("F_p1", 7.8, "kN", "5.2.4 t = 0.16 s"),
+        ("s_s11_compression", 80.0, "mm", "5.2.4 measured (thesis: likely test-set-up outlier)"),
+        ("s_s12_compression", 44.0, "mm", "5.2.4 measured; simulation ~ equal on both struts"),
+        ("F_s11", 2.9, "kN", "5.2.4"), ("F_s12", 2.7, "kN", "5.2.4"),
+        ("max_tilt", 26.0, "deg", "5.2.4 t = 0.51 s: maximum yaw angle |Psi|"))),
+    4: DropTest(4, "max. secondary strut tension", 0.0, 0.0, False, "stable", (
+        ("s_s11_tension", 14.0, "mm", "5.2.5 t = 0.00 s"), ("s_s12_tension", 10.0, "mm", "5.2.5 t = 0.00 s"),
+        ("F_s11", 2.6, "kN", "5.2.5 (tension)"), ("F_s12", 2.3, "kN", "5.2.5 (tension)"),
+        ("s_p1", 84.0, "mm", "5.2.5 t = 0.00 s"), ("F_p1", 6.9, "kN", "5.2.5"),
+        ("rebound", 1.0, "1", "5.2.5 t = 0.14 s: the platform bounces off (1 = yes)"))),
+}
+
+
+def drop_test_setup(spec: LanderSpec, test: DropTest, cfg: ValidationConfig):
+    """(terrain, conditions, mu) of ``test`` for ``spec``; see the module docstring."""
+    roll = math.radians(test.roll_deg)
+    cond = TouchdownConditions(v_vertical=3.0, v_horizontal=1.0, azimuth=0.0, roll=roll)
+    obstacle = None
+    if test.obstacle:
+        model = build_model(spec)
+        pads = model.foot_nominal @ attitude_matrix(roll, 0.0, 0.0).T
+        lead = float(pads[:, 0].max())
+        obstacle = Obstacle(distance=lead + spec.leg.footpad.radius + cfg.obstacle_gap, height=cfg.obstacle_height)
+    terrain = Terrain(slope=math.radians(test.slope_deg), obstacle=obstacle)
+    mu = cfg.mu_ramp if test.obstacle else cfg.mu_oiled_steel
+    return terrain, cond, mu
+
+
+def run_drop_test(spec: LanderSpec, number: int, cfg: ValidationConfig | None = None,
+                  settings: TouchdownConfig | None = None) -> TouchdownResult:
+    """Simulate drop test ``number`` (1-4) with time series recorded."""
+    cfg = cfg or ValidationConfig()
+    if number not in DROP_TESTS:
+        raise ValueError(f"drop test must be one of {sorted(DROP_TESTS)}, got {number!r}")
+    base = settings or TouchdownConfig()
+    settings = base.model_copy(update={"t_max": cfg.t_max, "record_every": 1})
+    terrain, cond, mu = drop_test_setup(spec, DROP_TESTS[number], cfg)
+    return simulate_touchdown(spec, terrain, cond, soil="R", gravity=cfg.gravity, settings=settings,
+                              record=True, mu=mu)
+
+
+def _ours(result: TouchdownResult, quantity: str) -> float:
+    ds = result.timeseries
+    m = result.measures
+    if quantity == "max_tilt":
+        return math.degrees(m["max_tilt"])
+    if quantity == "time_to_rest":
+        return m["time_to_rest"]
+    if quantity == "time_unstable":
+        return float(ds.time.values[-1]) if result.status == "unstable" else math.nan
+    if quantity == "rebound":
+        n_contact = (ds.pad_normal_force > 0.0).sum("leg").values
+        first = int(np.argmax(n_contact > 0))
+        airborne = n_contact[first:] == 0
+        touched_again = np.any(n_contact[first:][np.argmax(airborne):] > 0) if airborne.any() else False
+        return 1.0 if airborne.any() and touched_again else 0.0
+    if quantity.startswith("s_p"):
+        return 1e3 * float(ds.primary_stroke.sel(leg=int(quantity[3])).max())
+    if quantity.startswith("F_p"):
+        return 1e-3 * float(ds.primary_force.sel(leg=int(quantity[3])).max())
+    if quantity.startswith("s_s"):
+        ext = ds.secondary_extension.sel(leg=int(quantity[3]), strut=int(quantity[4]))
+        return 1e3 * float(ext.max() if quantity.endswith("tension") else -ext.min())
+    if quantity.startswith("F_s"):
+        f = ds.secondary_force.sel(leg=int(quantity[3]), strut=int(quantity[4]))
+        return 1e-3 * float(np.abs(f).max())
+    raise ValueError(f"unknown drop-test quantity {quantity!r}")
+
+
+def drop_test_rows(number: int, result: TouchdownResult) -> list[dict]:
+    """Comparison rows (ours vs the thesis) of one drop test for ``drop_tests.csv``."""
+    test = DROP_TESTS[number]
+    rows = [{"test": number, "quantity": "outcome", "thesis": test.outcome, "ours": result.status, "unit": "1",
+             "source": "Table 4-2 / 5.2", "note": result.reason}]
+    for quantity, value, unit, source in test.reported:
+        ours = _ours(result, quantity) if result.status != "failed" else math.nan
+        rows.append({"test": number, "quantity": quantity, "thesis": value, "ours": round(ours, 4),
+                     "unit": unit, "source": source, "note": ""})
+    return rows

@@ -1,0 +1,76 @@
+"""Terrain height field: plane, features seen through the pad, obstacle, campaign helper."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from landsafe.terrain.features import HalfSphereBoulder, PikeCrater
+from landsafe.touchdown.simulate import _terrain_at
+from landsafe.touchdown.terrain import Obstacle, Terrain, dtm_terrain, feature_terrain, plane_terrain, terrain_for
+
+
+def test_plane_slope_and_azimuth():
+    t = plane_terrain(15.0, downhill_azimuth=math.radians(90.0))
+    assert t.height(0.0, 1.0) == pytest.approx(-math.tan(math.radians(15.0)))
+    assert t.height(1.0, 0.0) == pytest.approx(0.0)
+    n = t.normal(0.3, 0.2)
+    assert np.allclose(n, [0.0, math.sin(math.radians(15.0)), math.cos(math.radians(15.0))])
+    tp, th, tgx, tgy, _ = t.kernel_data(0.15)
+    h, hx, hy = _terrain_at(tp, th, tgx, tgy, 0.4, -1.3)
+    assert h == pytest.approx(float(t.height(0.4, -1.3)))
+
+
+def test_boulder_is_dilated_by_the_pad():
+    boulder = HalfSphereBoulder(1.0)
+    t = feature_terrain(boulder)
+    tp, th, tgx, tgy, raw = t.kernel_data(0.15)
+    # at the boulder's foot a level pad centred 0.1 m outside already rests on it
+    h_out, _, _ = _terrain_at(tp, th, tgx, tgy, 0.6, 0.0)
+    assert h_out > 0.1
+    assert float(boulder.height(0.6, 0.0)) == 0.0
+    # top: dilation changes nothing at the crest; raw grid is the feature itself
+    h_top, _, _ = _terrain_at(tp, th, tgx, tgy, 0.0, 0.0)
+    assert h_top == pytest.approx(0.5, abs=2e-3)
+    assert raw.max() == pytest.approx(0.5, abs=2e-3)
+
+
+def test_crater_floor_depth():
+    crater = PikeCrater(2.5)
+    t = feature_terrain(crater, slope_deg=0.0)
+    tp, th, tgx, tgy, _ = t.kernel_data(0.15)
+    h, hx, hy = _terrain_at(tp, th, tgx, tgy, 0.0, 0.0)
+    assert h == pytest.approx(crater.rim_height - crater.depth, abs=1e-6)
+    assert abs(hx) < 1e-9 and abs(hy) < 1e-9
+
+
+def test_dtm_patch_bilinear():
+    heights = np.array([[0.0, 1.0], [0.0, 1.0]])
+    t = dtm_terrain(heights, 1.0, (0.0, 0.0))
+    assert float(t.height(0.25, 0.5)) == pytest.approx(0.25)
+    tp, th, tgx, tgy, _ = t.kernel_data(0.1)
+    h, hx, _ = _terrain_at(tp, th, tgx, tgy, 0.25, 0.5)
+    assert h == pytest.approx(0.25) and hx == pytest.approx(1.0)
+
+
+def test_obstacle_block_top():
+    t = Terrain(slope=math.radians(20.0), obstacle=Obstacle(distance=2.0, height=0.2))
+    tp, th, tgx, tgy, _ = t.kernel_data(0.15)
+    before, _, _ = _terrain_at(tp, th, tgx, tgy, 1.9, 0.0)
+    after, _, _ = _terrain_at(tp, th, tgx, tgy, 2.1, 0.0)
+    assert after - before == pytest.approx(0.2 / math.cos(math.radians(20.0)) - 0.2 * math.tan(math.radians(20.0)), rel=1e-9)
+
+
+def test_terrain_for_codes_and_errors():
+    assert terrain_for(5.0, "F").features == ()
+    assert isinstance(terrain_for(5.0, "B", 1.0).features[0], HalfSphereBoulder)
+    assert isinstance(terrain_for(5.0, "C", 2.5).features[0], PikeCrater)
+    assert terrain_for(5.0, "C", 2.5) is terrain_for(5.0, "C", 2.5)  # cached for campaigns
+    with pytest.raises(ValueError, match="feature_kind"):
+        terrain_for(5.0, "X", 1.0)
+    with pytest.raises(ValueError, match="feature_size_m"):
+        terrain_for(5.0, "B", 0.0)
+    with pytest.raises(ValueError, match="slope"):
+        plane_terrain(75.0)
