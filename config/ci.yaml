@@ -6,13 +6,10 @@ run:
   seed: 7
 
 
-validation:
-  enabled: false
-
 # --- campaigns and statistics: a few samples of 3 cases (a smoke test, not statistics) ---
 sampling:
   n_samples: 4
-  shard_size: 2
+  shard_size: 4
 
 analysis_groups:
   - {name: RLL-C40-R-L, lander: RLL, feature: C40, soil: R, gravity: L, slopes_deg: [20, 30],
@@ -31,9 +28,9 @@ assessment:
     ground_contact: RLL-C40-R-L
   plot_dpi: 80
 
-# --- dispersion: Table 8-7 on coarse 20 m cells (2,500 nodes) ---
+# --- dispersion: Table 8-7 on 10 m cells (the 400 m CI zone: 1,600 nodes) ---
 dispersion:
-  cell_size: 20.0
+  cell_size: 10.0
 
 # small synthetic site for CI: 800 x 800 m at 2 m/px (0.16 Mpx), 400 m landing zone
 sites:

@@ -70,6 +70,7 @@ dispersion:
   roughness_error: 0.35             # m, item 7
   illumination_error: 5.0           # DN, item 9
   score_weights: {slope: 0.25, roughness: 0.5, illumination: 0.25}   # eq. 8.10
+  score_normalisation: per_term     # reading of eq. 8.10, docs/dispersion.md (joint = as printed)
   decision_method: exact            # greedy | exact | approximate | hybrid
 
 # --- landing site and its characterisation (docs/terrain.md): thesis ch. 7, 8.1 ---

@@ -1,15 +1,32 @@
 """landsafe.touchdown: touchdown dynamics of a legged lander (thesis ch. 3-5).
 
-Contract API (CONTRACT.md, interface 1)::
+Contract API::
 
     from landsafe.touchdown import simulate_touchdown, TouchdownConditions, TouchdownResult, MEASURES, GRAVITY, SOILS
 
 The Drake plant is built in ``plant``, the terrain height field in ``terrain``, the step loop in
 ``simulate``; the force laws are pure functions in ``honeycomb``, ``bending_rod``,
 ``footpad_contact``, ``bendix_soil``, ``strut_friction``, ``engine_thrust``.
+
+The names are resolved on first use (PEP 562), so that reading the configuration
+(``landsafe.touchdown.config``) does not import Drake and numba.
 """
 
-from landsafe.touchdown.simulate import MEASURES, TouchdownConditions, TouchdownResult, simulate_touchdown
-from landsafe.touchdown.soils import GRAVITY, SOILS
+from importlib import import_module
 
-__all__ = ["simulate_touchdown", "TouchdownConditions", "TouchdownResult", "MEASURES", "GRAVITY", "SOILS"]
+_EXPORTS = {
+    "simulate_touchdown": "landsafe.touchdown.simulate",
+    "TouchdownConditions": "landsafe.touchdown.simulate",
+    "TouchdownResult": "landsafe.touchdown.simulate",
+    "MEASURES": "landsafe.touchdown.simulate",
+    "GRAVITY": "landsafe.touchdown.soils",
+    "SOILS": "landsafe.touchdown.soils",
+}
+
+__all__ = list(_EXPORTS)
+
+
+def __getattr__(name: str):
+    if name in _EXPORTS:
+        return getattr(import_module(_EXPORTS[name]), name)
+    raise AttributeError(f"module 'landsafe.touchdown' has no attribute {name!r}")

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from conftest import REPO, copy_workflow, run_snakemake
+from workflow_helpers import REPO, copy_workflow, run_snakemake
 
 pytestmark = pytest.mark.workflow
 

@@ -3,17 +3,25 @@
 #   lander spec -> results/validation/lem4c/{drop_tests.csv, consistency.csv, test{n}.nc, test{n}.png}
 
 from functools import partial
+from pathlib import Path
 
 from landsafe.touchdown.validation import targets as touchdown_files
 
 touchdown_targets = partial(touchdown_files.touchdown_targets, config)
+VALIDATION_FILES = touchdown_files.validation_files(config)
 
 
 rule validate_lem4c:
     input:
         lander=partial(touchdown_files.validation_lander, config),
     output:
-        **touchdown_files.validation_files(config),
+        drop_tests=report(VALIDATION_FILES["drop_tests"], caption="../report/validation_drop_tests.rst",
+                          category="1 Validation", labels={"table": "drop tests"}),
+        consistency=report(VALIDATION_FILES["consistency"], caption="../report/validation_consistency.rst",
+                           category="1 Validation", labels={"table": "consistency"}),
+        series=VALIDATION_FILES["series"],
+        plots=[report(path, caption="../report/validation_timeseries.rst", category="1 Validation",
+                      labels={"figure": Path(path).stem}) for path in VALIDATION_FILES["plots"]],
     params:
         validation=config["validation"],
         touchdown=config["touchdown"],

@@ -1,0 +1,37 @@
+"""Benchmark of the sampling shell with the real simulator: prints wall time per touchdown.
+
+    python -m landsafe.campaigns.benchmark RLL-S20-C40-R-L --samples 6 --lander config/landers/rll.yaml
+
+Prints figures only (no assertion): samples, status counts, seconds per sample, and the
+projected single-core wall time of a 300-sample case.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m landsafe.campaigns.benchmark", description=__doc__)
+    parser.add_argument("case", help="case id, e.g. RLL-S20-C40-R-L")
+    parser.add_argument("--samples", type=int, default=6)
+    parser.add_argument("--lander", required=True, help="lander spec YAML")
+    parser.add_argument("--seed", type=int, default=20260101)
+    args = parser.parse_args(argv)
+
+    from landsafe.campaigns.aggregate import status_counts
+    from landsafe.campaigns.shards import run_case_shard
+
+    sampling = {"n_samples": args.samples, "shard_size": args.samples}
+    t0 = time.perf_counter()
+    ds = run_case_shard(args.case, 0, args.seed, sampling, args.lander)
+    wall = time.perf_counter() - t0
+    per = wall / args.samples
+    print(f"case {args.case}: {args.samples} samples in {wall:.1f} s ({per:.2f} s/sample, first includes JIT "
+          f"warm-up); status {status_counts(ds)}; 300 samples ~ {300 * per / 60:.1f} min on one core")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,113 @@
+"""Per-case failure statistics (thesis 6.3.1): one sampling series -> P_fail per failure mode.
+
+For each failure mode the limit-of-function exceedance of its measure (eq. 6.1) is estimated
+with the GNC weights (eq. 6.17) and bounded (eq. 6.10); the marginal distribution of every
+measure is identified (6.3.1). Failure modes (thesis 3.4, 6.2.2):
+
+==========================  ========================  =====================================
+mode                        measure                   failure when
+==========================  ========================  =====================================
+instability                 stability_distance        d_stab <= 0 (eq. 6.12)
+ground_contact              ground_clearance          d_gc <= 0 (eq. 6.13)
+primary_stroke              primary_stroke            s_ps >= primary stroke limit (6.14)
+secondary_tension           secondary_tension         |s_ss,tension| >= tension limit (6.15)
+secondary_compression       secondary_compression     s_ss,compression >= limit (6.16)
+==========================  ========================  =====================================
+
+Failed simulations (status ``failed``) have no trusted measures: they are counted as
+exceeding every limit or excluded (``statistics.failed_runs``), and always counted.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Mapping
+
+import numpy as np
+import xarray as xr
+
+from landsafe.stats.config import GncConfig, StatisticsConfig
+from landsafe.stats.distribution_identification import identify_distribution
+from landsafe.stats.exceedance import exceedance_probability
+from landsafe.stats.weights import CONDITIONS, gnc_distributions, sample_weights, sampled_mass
+
+__all__ = ["FAILURE_MODES", "MEASURE_SUPPORT", "case_weights", "case_statistics", "lander_limits"]
+
+log = logging.getLogger("landsafe.stats.case_statistics")
+
+#: mode -> (measure, side of the limit that fails)
+FAILURE_MODES = {
+    "instability": ("stability_distance", "below"),
+    "ground_contact": ("ground_clearance", "below"),
+    "primary_stroke": ("primary_stroke", "above"),
+    "secondary_tension": ("secondary_tension", "above"),
+    "secondary_compression": ("secondary_compression", "above"),
+}
+#: physical domain of each measure, for the domain check of 6.3.1
+MEASURE_SUPPORT = {"stability_distance": "real", "ground_clearance": "real", "primary_stroke": "positive",
+                   "secondary_tension": "positive", "secondary_compression": "positive"}
+_FAILED = 2
+
+
+def lander_limits(spec) -> dict[str, float]:
+    """Limits of function per mode (m): 0 for stability and clearance, the stroke limits of the spec."""
+    return {"instability": 0.0, "ground_contact": 0.0,
+            "primary_stroke": float(spec.limits.primary_stroke),
+            "secondary_tension": float(spec.limits.secondary_tension),
+            "secondary_compression": float(spec.limits.secondary_compression)}
+
+
+def _sampled_ranges(ds: xr.Dataset) -> dict[str, tuple[float, float]]:
+    out = {}
+    for k in CONDITIONS:
+        attrs = ds[k].attrs
+        if "sampled_lower" not in attrs or "sampled_upper" not in attrs:
+            raise ValueError(f"campaign variable {k!r} has no sampled_lower/sampled_upper attributes")
+        out[k] = (float(attrs["sampled_lower"]), float(attrs["sampled_upper"]))
+    return out
+
+
+def case_weights(ds: xr.Dataset, gnc: GncConfig | Mapping | None = None) -> tuple[np.ndarray, dict]:
+    """Eq. 6.17 weights of a campaign's samples and the GNC mass inside the sampled ranges."""
+    dists = gnc_distributions(gnc)
+    ranges = _sampled_ranges(ds)
+    cond = {k: ds[k].values for k in CONDITIONS}
+    return sample_weights(cond, dists, ranges), sampled_mass(dists, ranges)
+
+
+def case_statistics(ds: xr.Dataset, limits: Mapping[str, float], gnc: GncConfig | Mapping | None = None,
+                    settings: StatisticsConfig | Mapping | None = None) -> dict:
+    """The per-case statistics record (``results/statistics/{case}.json``)."""
+    settings = settings if isinstance(settings, StatisticsConfig) else StatisticsConfig.model_validate(settings or {})
+    weights, mass = case_weights(ds, gnc)
+    status = ds["status"].values
+    failed = status == _FAILED
+    untested = 1.0 - mass["total"]
+    if untested > settings.max_untested_mass:
+        log.warning("GNC mass outside the sampled ranges is %.3g (> %.3g): the estimates hold for the GNC law "
+                    "truncated to the sampled box only", untested, settings.max_untested_mass)
+    missing = "exceeded" if settings.failed_runs == "count_as_failure" else "omit"
+    modes, distributions = {}, {}
+    for mode, (measure, side) in FAILURE_MODES.items():
+        if measure not in ds:
+            modes[mode] = {"measure": measure, "status": "not_measured"}
+            continue
+        values = np.where(failed, np.nan, ds[measure].values.astype(float))
+        exc = exceedance_probability(values, weights, limit=float(limits[mode]), side=side,
+                                     confidence=settings.confidence, missing=missing,
+                                     sample_size=settings.bound_sample_size)
+        modes[mode] = {"measure": measure, "units": ds[measure].attrs.get("units", ""), "status": "ok",
+                       **exc.to_dict()}
+        distributions[measure] = identify_distribution(values, weights, support=MEASURE_SUPPORT[measure]).to_dict()
+    return {
+        "case": ds.attrs.get("case_id", ""),
+        "n_samples": int(ds.sizes["sample"]),
+        "status_counts": {"stable": int(np.sum(status == 0)), "unstable": int(np.sum(status == 1)),
+                          "failed": int(failed.sum())},
+        "failed_runs": settings.failed_runs,
+        "ess": float(np.sum(weights) ** 2 / np.sum(weights**2)) if np.any(weights > 0) else 0.0,
+        "gnc_mass_in_sampled_range": mass,
+        "confidence": settings.confidence,
+        "modes": modes,
+        "distributions": distributions,
+    }

@@ -1,0 +1,94 @@
+"""Shards never crash, keep failed samples, and aggregate to the same data whatever the shard size."""
+
+import math
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from landsafe.campaigns.aggregate import aggregate_shards, status_counts
+from landsafe.campaigns.sampling import n_shards, ranges_si, sample_conditions, shard_indices
+from landsafe.campaigns.config import SamplingConfig
+from landsafe.campaigns.shards import SampleResult, run_shard
+from landsafe.io import write_netcdf
+
+RANGES = ranges_si(SamplingConfig().ranges)
+MEASURES = {"stability_distance": ("m", "minimum stability distance (eq. 6.12)"),
+            "primary_stroke": ("m", "maximum primary strut stroke (eq. 6.14)")}
+
+
+def analytic(cond):
+    """A cheap stand-in for the simulator; raises or reports failure in parts of the space."""
+    if cond["v_vertical"] > 2.9:
+        raise FloatingPointError("integrator diverged")
+    if cond["v_horizontal"] > 1.45:
+        return SampleResult("failed", "step size underflow", {})
+    d = 0.5 - 0.3 * cond["v_horizontal"] - 2.0 * abs(cond["pitch"])
+    return SampleResult("stable" if d > 0 else "unstable", "",
+                        {"stability_distance": d, "primary_stroke": 0.02 * cond["v_vertical"] ** 2})
+
+
+def run_case(case, n, shard_size, tmp_path):
+    paths = []
+    for s in range(n_shards(n, shard_size)):
+        idx = list(shard_indices(n, shard_size, s))
+        ds = run_shard(sample_conditions(3, case, idx, RANGES), idx, analytic, MEASURES)
+        p = tmp_path / f"{shard_size}" / f"{s:04d}.nc"
+        write_netcdf(ds, p, {"case_id": case})
+        paths.append(p)
+    return aggregate_shards(paths, n, RANGES)
+
+
+def test_failed_samples_are_kept_and_flagged(tmp_path):
+    ds = run_case("RLL-S10-F-R-L", 60, 25, tmp_path)
+    assert ds.sizes["sample"] == 60
+    counts = status_counts(ds)
+    assert sum(counts.values()) == 60 and counts["failed"] >= 1
+    failed = ds["status"].values == 2
+    assert np.all(np.isnan(ds["stability_distance"].values[failed]))
+    reasons = ds["reason"].values[failed]
+    assert all(r for r in reasons)
+    assert any("FloatingPointError" in r for r in reasons) or any("underflow" in r for r in reasons)
+    assert ds["sample"].attrs["standard_name"] == "realization"
+    assert ds["v_vertical"].attrs["sampled_lower"] == 1.0
+
+
+def test_shard_size_does_not_change_the_data(tmp_path):
+    a = run_case("RLL-S10-F-R-L", 23, 7, tmp_path)
+    b = run_case("RLL-S10-F-R-L", 23, 50, tmp_path)
+    xr.testing.assert_identical(a, b)
+
+
+def test_incomplete_shards_are_an_error(tmp_path):
+    idx = [0, 1, 2]
+    ds = run_shard(sample_conditions(3, "RLL-S10-F-R-L", idx, RANGES), idx, analytic, MEASURES)
+    with pytest.raises(ValueError, match="expected 0..4"):
+        aggregate_shards([ds], 5, RANGES)
+
+
+def test_unknown_status_becomes_failed():
+    bad = lambda cond: SampleResult("exploded", "", {})  # noqa: E731
+    ds = run_shard(sample_conditions(3, "RLL-S10-F-R-L", [0], RANGES), [0], bad, MEASURES)
+    assert int(ds["status"][0]) == 2 and "unknown status" in str(ds["reason"].values[0])
+    assert math.isnan(float(ds["primary_stroke"][0]))
+
+
+def test_real_simulator_shard_size_does_not_change_the_data(tmp_path):
+    pytest.importorskip("landsafe.touchdown.simulate")
+    try:
+        from landsafe.touchdown import simulate_touchdown  # noqa: F401
+    except ImportError:
+        pytest.skip("landsafe.touchdown.simulate_touchdown not available yet")
+    from pathlib import Path
+
+    from landsafe.campaigns.shards import run_case_shard
+
+    spec = Path(__file__).resolve().parents[2] / "config" / "landers" / "rll.yaml"
+    sampling = {"n_samples": 8, "shard_size": 7}
+    runs = {}
+    for size in (7, 50):
+        cfg = {**sampling, "shard_size": size}
+        parts = [run_case_shard("RLL-S10-F-R-L", s, 5, cfg, spec) for s in range(n_shards(8, size))]
+        runs[size] = aggregate_shards(parts, 8, RANGES)
+    xr.testing.assert_identical(runs[7], runs[50])
+    assert set(np.unique(runs[7]["status"].values)) <= {0, 1, 2}

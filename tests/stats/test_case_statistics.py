@@ -1,0 +1,118 @@
+"""Per-case statistics and group failure models on synthetic campaigns (analytic 'simulator')."""
+
+import numpy as np
+import pytest
+
+from landsafe.campaigns.config import SamplingConfig
+from landsafe.campaigns.sampling import ranges_si, sample_conditions
+from landsafe.campaigns.aggregate import aggregate_shards
+from landsafe.campaigns.shards import SampleResult, run_shard
+from landsafe.stats.case_statistics import case_statistics
+from landsafe.stats.failure_models import build_failure_model
+
+RANGES = ranges_si(SamplingConfig().ranges)
+MEASURES = {"stability_distance": ("m", "d_stab"), "ground_clearance": ("m", "d_gc"),
+            "primary_stroke": ("m", "s_ps"), "secondary_tension": ("m", "s_ss,t"),
+            "secondary_compression": ("m", "s_ss,c")}
+LIMITS = {"instability": 0.0, "ground_contact": 0.0, "primary_stroke": 0.25, "secondary_tension": 0.05,
+          "secondary_compression": 0.06}
+
+
+def synthetic_case(slope_deg, n=400):
+    """A toy lander: stability shrinks with slope and speed; strokes grow with v_v."""
+    s = np.radians(slope_deg)
+
+    def simulate(c):
+        if c["v_vertical"] > 2.97:
+            raise RuntimeError("diverged")
+        d = 0.6 - 1.6 * s - 0.25 * c["v_horizontal"] * (1 + np.cos(c["azimuth"])) - 0.1 * (c["v_vertical"] - 2)
+        return SampleResult("stable" if d > 0 else "unstable", "", {
+            "stability_distance": d, "ground_clearance": 0.55 - 0.02 * (c["v_vertical"] - 2) - 0.05 * abs(c["pitch"]),
+            "primary_stroke": 0.06 * c["v_vertical"] ** 2, "secondary_tension": 0.02 + 0.01 * c["v_vertical"] * (1 - s),
+            "secondary_compression": 0.02 + 0.015 * c["v_vertical"] * (1 + s)})
+
+    case = f"TOY-S{slope_deg:02d}-F-R-L"
+    idx = list(range(n))
+    ds = aggregate_shards([run_shard(sample_conditions(5, case, idx, RANGES), idx, simulate, MEASURES)], n, RANGES)
+    ds.attrs["case_id"] = case
+    return ds
+
+
+def test_case_record_modes_bounds_and_failed_runs():
+    ds = synthetic_case(10)
+    rec = case_statistics(ds, LIMITS)
+    assert rec["status_counts"]["failed"] > 0
+    for mode, m in rec["modes"].items():
+        assert 0.0 <= m["estimate"] <= m["upper_bound"] <= 1.0, mode
+        assert m["ess"] < m["n"] == 400
+    # the failed runs are counted as failures by default, excluded on request
+    excl = case_statistics(ds, LIMITS, settings={"failed_runs": "exclude"})
+    assert excl["modes"]["primary_stroke"]["estimate"] < rec["modes"]["primary_stroke"]["estimate"]
+    assert rec["distributions"]["ground_clearance"]["best"] == "normal"
+    assert rec["gnc_mass_in_sampled_range"]["total"] == pytest.approx(0.9919, abs=5e-4)
+
+
+def test_gnc_change_reweights_without_resimulating():
+    ds = synthetic_case(10)
+    wide = case_statistics(ds, LIMITS)
+    tight_v = case_statistics(ds, LIMITS, gnc={"v_vertical": {"distribution": "normal", "mean": 1.5, "three_sigma": 0.5}})
+    # a softer touchdown lowers the stroke exceedance
+    assert tight_v["modes"]["primary_stroke"]["estimate"] < wide["modes"]["primary_stroke"]["estimate"]
+
+
+def test_failure_model_of_a_group():
+    records = [case_statistics(synthetic_case(s, 300), LIMITS) for s in (5, 10, 15, 20, 25)]
+    group = {"name": "TOY-F-R-L", "lander": "TOY", "feature": "F", "soil": "R", "gravity": "L",
+             "slopes_deg": [5, 10, 15, 20, 25], "clearance_case": None}
+    model = build_failure_model(group, records, records[0])
+    inst = model["modes"]["instability"]
+    assert inst["kind"] == "cdf" and inst["family"] == "lognormal" and inst["bound"] == "upper95"
+    p = [q for _, q in inst["points"]]
+    assert p == sorted(p)  # instability grows with slope
+    assert inst["params"]["sigma"] > 0 and inst["gof"]["r"] > 0.9
+    gc = model["modes"]["ground_contact"]
+    assert gc["kind"] == "clearance_normal" and gc["case"] == "TOY-S05-F-R-L"
+    assert gc["mean"] == pytest.approx(0.55, abs=0.01)
+    for mode in ("primary_stroke", "secondary_tension", "secondary_compression"):
+        assert model["modes"][mode]["kind"] in ("trend", "none")
+    # too few usable points -> "none" with a reason, never an exception
+    few = build_failure_model({**group, "slopes_deg": [5]}, records[:1], None)
+    assert few["modes"]["instability"]["kind"] == "none" and few["modes"]["instability"]["reason"]
+
+
+def test_plots_are_written(tmp_path):
+    from landsafe.stats.case_statistics import case_weights
+    from landsafe.stats.plots import plot_case_ecdf, plot_case_qq, plot_failure_model
+
+    records = [case_statistics(synthetic_case(s, 120), LIMITS) for s in (10, 20, 30)]
+    ds = synthetic_case(10, 120)
+    w, _ = case_weights(ds)
+    plot_case_ecdf(ds, w, records[0], tmp_path / "ecdf.png")
+    plot_case_qq(ds, w, records[0], tmp_path / "qq.png")
+    group = {"name": "TOY-F-R-L", "lander": "TOY", "slopes_deg": [10, 20, 30]}
+    plot_failure_model(build_failure_model(group, records, records[0]), records, tmp_path / "pfail.png")
+    for name in ("ecdf.png", "qq.png", "pfail.png"):
+        assert (tmp_path / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_failure_model_satisfies_the_assessment_reader():
+    fm = pytest.importorskip("landsafe.assessment.failure_maps")
+    records = [case_statistics(synthetic_case(s, 200), LIMITS) for s in (5, 10, 15, 20, 25)]
+    group = {"name": "TOY-F-R-L", "lander": "TOY", "slopes_deg": [5, 10, 15, 20, 25]}
+    for family in ("lognormal", "weibull"):
+        model = build_failure_model(group, records, records[0], {"instability_family": family})
+        for mode, spec in model["modes"].items():
+            fm.validate_mode_model(mode, spec, where=f"{family}/{mode}")
+
+
+def test_summary_table_lists_cases_by_slope():
+    from landsafe.stats.summary import markdown_table, summary_rows
+
+    records = [case_statistics(synthetic_case(s, 100), LIMITS) for s in (20, 5)]
+    rows = summary_rows(records, "instability")
+    assert [r["slope_deg"] for r in rows] == [5, 20]
+    assert rows[0]["estimate"] <= rows[1]["estimate"]
+    table = markdown_table(rows, "instability")
+    assert table.count("\n") == 3 and "TOY-S05-F-R-L" in table
+    with pytest.raises(ValueError, match="unknown failure mode"):
+        summary_rows(records, "tipping")

@@ -1,0 +1,62 @@
+"""QQ-regression identification of 6.3.1 (eq. 6.18-6.20) and its domain check."""
+
+import numpy as np
+import pytest
+from scipy import stats
+
+from landsafe.stats.distribution_identification import identify_distribution
+
+
+def test_identifies_lognormal_and_recovers_parameters():
+    y = stats.lognorm(s=0.25, scale=0.05).ppf((np.arange(400) + 0.5) / 400)
+    res = identify_distribution(y, None, support="positive")
+    assert res.best == "lognormal"
+    ln = res.candidates["lognormal"]
+    assert ln.r > 0.999 and ln.params["mu_L"] == pytest.approx(np.log(0.05), abs=0.01)
+    assert ln.params["sigma"] == pytest.approx(0.25, rel=0.02)
+    assert res.candidates["normal"].status == "ok" and not res.candidates["normal"].domain_match
+
+
+def test_weighted_identification_of_normal_clearance():
+    # uniform samples re-weighted by a normal density identify that normal (eq. 6.8 + 6.18)
+    rng = np.random.default_rng(3)
+    y = rng.uniform(0.4, 0.7, 3000)
+    w = stats.norm(0.548, 0.0148).pdf(y)
+    res = identify_distribution(y, w, support="real")
+    assert res.best == "normal"
+    n = res.candidates["normal"]
+    assert n.params["mu"] == pytest.approx(0.548, abs=0.002)
+    assert n.params["sigma"] == pytest.approx(0.0148, rel=0.1)
+    assert n.frozen().mean() == pytest.approx(n.params["mu"])
+
+
+def test_weibull_and_exponential():
+    y = stats.weibull_min(c=2.5, scale=0.1).ppf((np.arange(300) + 0.5) / 300)
+    res = identify_distribution(y, None, support="positive")
+    assert res.best == "weibull"
+    assert res.candidates["weibull"].params["tau"] == pytest.approx(2.5, rel=0.02)
+    assert res.candidates["weibull"].params["scale"] == pytest.approx(0.1, rel=0.02)
+    e = identify_distribution(stats.expon(scale=0.2).ppf((np.arange(300) + 0.5) / 300), None, "positive")
+    assert e.candidates["exponential"].params["lambda"] == pytest.approx(5.0, rel=0.05)
+    assert e.candidates["exponential"].r > 0.99
+
+
+def test_failing_candidates_get_a_status_not_an_exception():
+    # strokes with exact zeros (no stroke) and a NaN (failed run)
+    y = np.r_[np.zeros(5), np.linspace(0.01, 0.1, 50), np.nan]
+    res = identify_distribution(y, None, support="positive")
+    for name in ("lognormal", "weibull", "exponential"):
+        assert res.candidates[name].status == "domain_error"
+    assert res.candidates["normal"].status == "ok" and res.best is None
+    assert res.n == 55
+    few = identify_distribution([1.0, 1.0, 1.0], None)
+    assert {c.status for c in few.candidates.values()} == {"degenerate"}
+    none = identify_distribution([np.nan, np.nan], None)
+    assert {c.status for c in none.candidates.values()} == {"no_data"} and none.best is None
+
+
+def test_zero_weight_samples_are_not_plotted():
+    y = np.r_[np.linspace(1, 2, 20), 100.0]
+    w = np.r_[np.ones(20), 0.0]
+    res = identify_distribution(y, w)
+    assert res.candidates["normal"].qq_x.max() == pytest.approx(2.0)

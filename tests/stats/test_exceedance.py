@@ -1,0 +1,70 @@
+"""eq. 6.9/6.10 edge cases: all-safe, all-fail, zero weights, NaN (failed runs), ties, N vs ESS."""
+
+import numpy as np
+import pytest
+from scipy import stats
+
+from landsafe.stats.exceedance import exceedance_probability, kish_ess
+from landsafe.stats.weighted_ecdf import weighted_ecdf
+
+
+def test_all_safe_and_all_fail():
+    y = np.linspace(0.1, 1.0, 50)
+    safe = exceedance_probability(y, None, limit=0.0, side="below")
+    assert safe.estimate == 0.0 and safe.upper_bound == 0.0  # eq. 6.10 collapses at P = 0 ...
+    assert 0.0 < safe.upper_bound_clopper_pearson < 0.1      # ... the reported CP bound does not
+    assert safe.upper_bound_clopper_pearson == pytest.approx(1 - 0.05 ** (1 / 50))
+    fail = exceedance_probability(y, None, limit=2.0, side="below")
+    assert fail.estimate == 1.0 and fail.upper_bound == 1.0 and np.isfinite(fail.upper_bound_clopper_pearson)
+
+
+def test_eq_6_10_with_t_quantile_and_equal_weights():
+    y = np.r_[np.zeros(10), np.ones(90)]
+    r = exceedance_probability(y, np.full(100, 3.0), limit=0.0, side="below")
+    assert r.estimate == pytest.approx(0.1) and r.n == 100 and r.ess == pytest.approx(100)
+    assert r.upper_bound == pytest.approx(0.1 + stats.t.ppf(0.95, 99) * np.sqrt(0.1 * 0.9 / 100))
+    assert r.unweighted_estimate == pytest.approx(0.1)
+
+
+def test_ess_gives_the_more_conservative_bound():
+    rng = np.random.default_rng(1)
+    y = rng.uniform(size=400)
+    w = rng.exponential(size=400) ** 2
+    r = exceedance_probability(y, w, limit=0.2, side="below")
+    assert r.ess == pytest.approx(kish_ess(w)) and r.ess < r.n
+    assert r.bound_basis == "ess" and r.upper_bound == r.upper_bound_ess > r.upper_bound_n > r.estimate
+    assert exceedance_probability(y, w, 0.2, "below", sample_size="n").upper_bound == r.upper_bound_n
+
+
+def test_zero_weights_count_in_n_not_in_p():
+    y = np.array([-1.0, -1.0, 1.0, 1.0])
+    r = exceedance_probability(y, [0.0, 0.0, 1.0, 1.0], limit=0.0, side="below")
+    assert r.estimate == 0.0 and r.n == 4 and r.ess == pytest.approx(2.0)
+    with pytest.raises(ValueError, match="positive total weight"):
+        exceedance_probability(y, np.zeros(4), 0.0)
+    with pytest.raises(ValueError, match=">= 0"):
+        exceedance_probability(y, [1, -1, 1, 1], 0.0)
+
+
+def test_nan_from_failed_runs():
+    y = np.array([0.5, np.nan, 0.7, 0.9])
+    conservative = exceedance_probability(y, None, limit=0.0, side="below")
+    assert conservative.estimate == pytest.approx(0.25) and conservative.n_missing == 1
+    omitted = exceedance_probability(y, None, limit=0.0, side="below", missing="omit")
+    assert omitted.estimate == 0.0 and omitted.n == 3 and omitted.n_missing == 1
+
+
+def test_ties_at_the_limit_count_as_exceedance():
+    y = np.array([0.0, 0.0, 0.1, 0.2])  # "d_stab <= 0", "stroke >= limit"
+    assert exceedance_probability(y, None, 0.0, "below").estimate == pytest.approx(0.5)
+    assert exceedance_probability(y, None, 0.2, "above").estimate == pytest.approx(0.25)
+    e = weighted_ecdf(y, [1, 2, 3, 4])
+    assert e.x.tolist() == [0.0, 0.1, 0.2] and e.p == pytest.approx([0.3, 0.3, 0.4])
+    assert e(0.0) == pytest.approx(0.3) and e(-1) == 0.0 and e(5) == pytest.approx(1.0)
+
+
+def test_bad_arguments_are_named():
+    with pytest.raises(ValueError, match="side"):
+        exceedance_probability([1.0], None, 0.0, side="left")
+    with pytest.raises(ValueError, match="differ in length"):
+        exceedance_probability([1.0, 2.0], [1.0], 0.0)

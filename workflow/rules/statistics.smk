@@ -1,0 +1,60 @@
+# Rules of the statistics stage: weights, ECDFs, bounds and P_fail(slope) models (thesis 6.3, 8.2).
+# The GNC dispersion enters here (params), never in a simulation rule (docs/statistics.md).
+
+from functools import partial
+
+from landsafe.campaigns import targets as campaigns_files
+from landsafe.stats import targets as statistics_files
+
+
+wildcard_constraints:
+    group=statistics_files.group_pattern(config),
+
+
+statistics_targets = partial(statistics_files.statistics_targets, config)
+
+
+rule case_statistics:
+    input:
+        campaign="results/campaigns/{case}.nc",
+        lander=lambda wildcards: campaigns_files.case_lander_file(config, wildcards.case),
+    output:
+        json="results/statistics/{case}.json",
+        ecdf="results/statistics/plots/{case}_ecdf.png",
+        qq="results/statistics/plots/{case}_qq.png",
+    params:
+        gnc=config["gnc"],
+        statistics=config["statistics"],
+    log:
+        "logs/case_statistics/{case}.log",
+    benchmark:
+        "benchmarks/case_statistics/{case}.tsv"
+    resources:
+        mem_mb=1000,
+        runtime=5,
+    conda:
+        "../../envs/landsafe.yaml"
+    script:
+        "../../scripts/case_statistics.py"
+
+
+rule failure_models:
+    input:
+        unpack(lambda wildcards: statistics_files.group_statistics_files(config, wildcards.group)),
+    output:
+        json="results/failure_models/{group}.json",
+        plot="results/statistics/plots/{group}_pfail.png",
+    params:
+        group=lambda wildcards: statistics_files.analysis_group(config, wildcards.group),
+        statistics=config["statistics"],
+    log:
+        "logs/failure_models/{group}.log",
+    benchmark:
+        "benchmarks/failure_models/{group}.tsv"
+    resources:
+        mem_mb=500,
+        runtime=5,
+    conda:
+        "../../envs/landsafe.yaml"
+    script:
+        "../../scripts/failure_models.py"
