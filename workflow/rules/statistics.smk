@@ -20,8 +20,10 @@ rule case_statistics:
         lander=lambda wildcards: campaigns_files.case_lander_file(config, wildcards.case),
     output:
         json="results/statistics/{case}.json",
-        ecdf="results/statistics/plots/{case}_ecdf.png",
-        qq="results/statistics/plots/{case}_qq.png",
+        ecdf=report("results/statistics/plots/{case}_ecdf.png", caption="../report/statistics_ecdf.rst",
+                    category="3 Statistics", subcategory="{case}", labels={"case": "{case}", "figure": "ECDF"}),
+        qq=report("results/statistics/plots/{case}_qq.png", caption="../report/statistics_qq.rst",
+                  category="3 Statistics", subcategory="{case}", labels={"case": "{case}", "figure": "QQ"}),
     params:
         gnc=config["gnc"],
         statistics=config["statistics"],
@@ -43,7 +45,8 @@ rule failure_models:
         unpack(lambda wildcards: statistics_files.group_statistics_files(config, wildcards.group)),
     output:
         json="results/failure_models/{group}.json",
-        plot="results/statistics/plots/{group}_pfail.png",
+        plot=report("results/statistics/plots/{group}_pfail.png", caption="../report/statistics_pfail.rst",
+                    category="3 Statistics", subcategory="P_fail(slope)", labels={"group": "{group}"}),
     params:
         group=lambda wildcards: statistics_files.analysis_group(config, wildcards.group),
         statistics=config["statistics"],
