@@ -74,3 +74,47 @@ def test_end_to_end_outputs_carry_provenance(ci_run):
 def test_end_to_end_rerun_has_nothing_to_do(ci_run):
     proc = run_snakemake(ci_run, "--dry-run", "--configfile", "config/ci.yaml")
     assert "Nothing to be done" in proc.stdout + proc.stderr
+
+
+def test_end_to_end_values_are_in_range(ci_run):
+    """Shapes, CRS and value ranges of every stage's outputs of the CI case study."""
+    import numpy as np
+    import rasterio
+    import xarray as xr
+
+    from landsafe.assessment.checks import check_assessment_outputs
+    from landsafe.io import read_table
+
+    results = ci_run / "results"
+    assert check_assessment_outputs(results, "ci-site") == []
+
+    terrain = results / "terrain" / "ci-site"
+    with rasterio.open(terrain / "dem.tif") as dem:
+        crs, shape = dem.crs, dem.shape
+    ranges = {"slope": (0, 90), "slope_sigma": (0, 90), "roughness": (-50, 50), "roughness_sigma": (0, 50),
+              "n_inliers": (0, 10_000)}
+    for name, (lo, hi) in ranges.items():
+        with rasterio.open(terrain / f"{name}.tif") as src:
+            assert src.crs == crs and src.shape == shape, name
+            values = src.read(1, masked=True).compressed()
+            values = values[np.isfinite(values)]
+            assert values.size > 0.5 * shape[0] * shape[1], f"{name}: mostly nodata"
+            assert lo <= values.min() and values.max() <= hi, name
+
+    dispersion = results / "dispersion" / "ci-site"
+    masses = []
+    for name in ("p0", "p1"):
+        with rasterio.open(dispersion / f"{name}.tif") as src:
+            assert src.crs == crs
+            p = src.read(1)
+            assert np.all(p >= 0) and np.isfinite(p).all()
+            masses.append(p.sum())
+    assert 0.99 < masses[0] <= 1 + 1e-12 and masses[1] == pytest.approx(masses[0], abs=1e-9)
+
+    for case in ("RLL-S20-C40-R-L", "RLL-S30-C40-R-L", "RLL-S00-F-S-L"):
+        with xr.open_dataset(results / "campaigns" / f"{case}.nc") as ds:
+            assert ds.sizes["sample"] == 4 and ds.attrs["case_id"] == case
+            assert set(np.unique(ds["status"].values)) <= {0, 1, 2}
+
+    rows = read_table(results / "validation" / "lem4c" / "drop_tests.csv")
+    assert {row["test"] for row in rows} >= {"1", "2", "3", "4"}
