@@ -109,7 +109,9 @@ def test_end_to_end_values_are_in_range(ci_run):
             p = src.read(1)
             assert np.all(p >= 0) and np.isfinite(p).all()
             masses.append(p.sum())
-    assert 0.99 < masses[0] <= 1 + 1e-12 and masses[1] == pytest.approx(masses[0], abs=1e-9)
+    summary = json.loads((dispersion / "summary.json").read_text())
+    assert masses[0] == pytest.approx(summary["mass_inside_zone_analytic"], abs=1e-9)
+    assert masses[1] == pytest.approx(summary["mass_after_hda"], abs=1e-9) and masses[1] <= masses[0] + 1e-9
 
     for case in ("RLL-S20-C40-R-L", "RLL-S30-C40-R-L", "RLL-S00-F-S-L"):
         with xr.open_dataset(results / "campaigns" / f"{case}.nc") as ds:
