@@ -1,0 +1,64 @@
+"""The dispersion stage on files: terrain rasters in, P0/P1 rasters, encounter table, plots out."""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from landsafe.dispersion import plots
+from landsafe.dispersion.config import DispersionConfig
+from landsafe.dispersion.encounter import QUANTITIES
+from landsafe.dispersion.hazard_maps import cell_hazard_maps
+from landsafe.dispersion.site_dispersion import MAP_NAMES, encounter_rows, site_dispersion, summary, zone_grid
+from landsafe.io import write_json, write_raster, write_table
+from landsafe.terrain.dem import read_dem
+
+ENCOUNTER_UNITS = {"quantity": "1", "direction": "1", "threshold": "see threshold_unit", "threshold_unit": "1",
+                   "p_without_hda": "1", "p_with_hda": "1"}
+ENCOUNTER_DESCRIPTIONS = {
+    "quantity": f"terrain property ({', '.join(QUANTITIES)})",
+    "direction": "'>=': P(property >= threshold); '<=': P(property <= threshold)",
+    "threshold": "threshold x (slope deg, roughness m, illumination 8-bit DN)",
+    "threshold_unit": "unit of the threshold",
+    "p_without_hda": "probability to land on such a cell without HDA (p0)",
+    "p_with_hda": "probability to land on such a cell with HDA (p1)",
+}
+
+
+def build_dispersion(inputs: Mapping[str, str], outputs: Mapping[str, str], cfg: DispersionConfig,
+                     landing_zone: Mapping[str, Any], site: str, provenance: Mapping[str, Any],
+                     log: logging.Logger) -> dict:
+    """P0 (eq. 8.8), the HDA gates and P1 (eq. 8.9), encounter curves (Fig. 8-14) and plots.
+
+    ``inputs`` names the terrain rasters (``slope``, ``roughness``, ``illumination``,
+    ``hillshade``); ``outputs`` the files of rule ``dispersion``. Returns the summary record.
+    """
+    rasters = {name: read_dem(inputs[name]) for name in MAP_NAMES}
+    ref = rasters["slope"]
+    grid = zone_grid(landing_zone["center"], landing_zone["size"], cfg.cell_size, ref.attrs["transform"], ref.shape)
+    log.info("site %s: landing zone %d x %d cells of %g m, west %.1f, north %.1f", site, grid.shape[0],
+             grid.shape[1], grid.cell_size, grid.x_min, grid.y_max)
+    maps = cell_hazard_maps({name: (r.values, r.attrs["transform"]) for name, r in rasters.items()}, grid)
+    result = site_dispersion(cfg, grid, maps, log=log)
+    for key, p, what in (("p0", result.p0, "without HDA (initial dispersion, eq. 8.8)"),
+                         ("p1", result.p1, "with HDA (after the decision gates, eq. 8.9)")):
+        write_raster(outputs[key], p, crs_wkt=ref.attrs["crs_wkt"], transform=grid.transform, provenance=provenance,
+                     units="1", description=f"probability to land in the cell {what}", nodata=None, dtype="float64")
+    rows = encounter_rows(cfg, result, maps)
+    write_table(outputs["encounter"], rows, provenance=provenance, units=ENCOUNTER_UNITS,
+                descriptions=ENCOUNTER_DESCRIPTIONS)
+    info = summary(cfg, result, maps)
+    write_json(outputs["summary"], info, provenance)
+    log.info("mass outside the zone %.3e; quoted encounters %s", info["mass_outside_zone"], info["quoted_encounters"])
+
+    title = f"{site}: {cfg.decision_method} HDA, {len(cfg.gates)} gate(s)"
+    plots.plot_cell_probabilities(outputs["cells_png"], grid, result.p0, result.p1, title)
+    hill = read_dem(inputs["hillshade"])
+    t = hill.attrs["transform"]
+    extent = (t.c, t.c + t.a * hill.shape[1], t.f + t.e * hill.shape[0], t.f)
+    plots.plot_contours(outputs["contours_png"], grid, result.p0, result.p1, np.asarray(hill.values), extent, title)
+    plots.plot_encounter(outputs["encounter_png"], rows, title)
+    return info
