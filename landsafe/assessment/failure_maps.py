@@ -15,7 +15,7 @@ negatively dependent and over-states it when they share causes, e.g. steep groun
 instability and primary stroke together). A pixel where any modelled mode is NaN (terrain
 nodata) is NaN in the composite: nodata is never read as safe.
 
-Failure-model JSON (results/failure_models/{group}.json, CONTRACT interface 4): a mode is one
+Failure-model JSON (results/failure_models/{group}.json): a mode is one
 of ``{"kind": "cdf", "family": "lognormal"|"weibull", "params": {...}}``,
 ``{"kind": "trend", "a": .., "b": ..}``, ``{"kind": "clearance_normal", "mean": .., "std": ..}``
 or ``{"kind": "none", "reason": ..}`` (not fitted -> an all-NaN map, i.e. unassessed).
@@ -73,7 +73,7 @@ _KINDS = {
 
 @dataclass(frozen=True)
 class TerrainLayers:
-    """The terrain rasters of one site on the DTM grid (CONTRACT interface 3).
+    """The terrain rasters of one site on the DTM grid.
 
     slope_deg, slope_sigma_deg (deg), roughness_m, roughness_sigma_m (m), n_inliers (count, eta
     of eq. 8.2); NaN = nodata. All five must have the same shape.
@@ -145,7 +145,7 @@ def validate_mode_model(mode: str, model: Mapping, where: str = "failure model")
 
 
 def load_failure_model(path: str | Path, mode: str) -> dict:
-    """Read mode ``mode`` of a failure-model JSON and validate it (CONTRACT interface 4)."""
+    """Read mode ``mode`` of a failure-model JSON and validate it."""
     path = Path(path)
     try:
         doc = json.loads(path.read_text())

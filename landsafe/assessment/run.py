@@ -3,7 +3,7 @@
 ``build_failure_maps``: terrain rasters + failure-model JSONs -> per-mode maps, composite and
 classes on the DTM grid (8.2). ``build_safety``: those maps + the P0/P1 dispersions -> the
 Table 8-8 safety table (eq. 1.3). Upstream rasters are read with
-``landsafe.terrain.dem.read_dem`` (CONTRACT interface 3), outputs written with ``landsafe.io``.
+``landsafe.terrain.dem.read_dem``, outputs written with ``landsafe.io``.
 """
 
 from __future__ import annotations
@@ -33,7 +33,7 @@ __all__ = ["SAFETY_COLUMNS", "TERRAIN_LAYERS", "Raster", "read_raster", "read_te
 
 log = logging.getLogger("landsafe.assessment")
 
-#: Terrain raster name -> TerrainLayers field (CONTRACT interface 3).
+#: Terrain raster name -> TerrainLayers field.
 TERRAIN_LAYERS = {"slope": "slope_deg", "slope_sigma": "slope_sigma_deg", "roughness": "roughness_m",
                   "roughness_sigma": "roughness_sigma_m", "n_inliers": "n_inliers"}
 
@@ -162,7 +162,7 @@ def build_safety(failure_paths: Mapping[str, str | Path], dispersion_paths: Mapp
 
     Returns the Table 8-8 rows and the cell aggregates (for the contribution plots).
     """
-    # A probability raster has no nodata (CONTRACT 5: 0 outside); read raw values so that a
+    # A probability raster has no nodata (0 outside the zone); read raw values so that a
     # declared nodata value can never turn a probability into NaN.
     disp = {k: _read_own(p) for k, p in dispersion_paths.items()}
     ref = next(iter(disp.values()))

@@ -2,6 +2,6 @@
 
 Modules: ``weights`` (eq. 6.8, 6.17), ``weighted_ecdf`` (eq. 6.9), ``exceedance`` (eq. 6.10),
 ``distribution_identification`` (eq. 6.18-6.20), ``probability_curve`` (Tables 6-4..6-6),
-``trend`` (eq. 6.21), ``case_statistics`` (per-case record), ``failure_models`` (CONTRACT 4),
+``trend`` (eq. 6.21), ``case_statistics`` (per-case record), ``failure_models`` (see docs/statistics.md),
 ``plots``, ``targets`` (file lists of the Snakemake rules). See docs/statistics.md.
 """

@@ -110,7 +110,7 @@ def _clearance(record: Mapping | None, case_id: str | None) -> dict:
 
 def build_failure_model(group: Mapping, records: Sequence[Mapping], clearance_record: Mapping | None = None,
                         settings: StatisticsConfig | Mapping | None = None) -> dict:
-    """The failure-model record of a group (``results/failure_models/{group}.json``, CONTRACT 4)."""
+    """The failure-model record of a group (``results/failure_models/{group}.json``)."""
     settings = settings if isinstance(settings, StatisticsConfig) else StatisticsConfig.model_validate(settings or {})
     from landsafe.campaigns.config import AnalysisGroup
 

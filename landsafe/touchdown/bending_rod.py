@@ -1,6 +1,6 @@
 """Secondary-strut bending-rod load limiter (thesis 3.3.2.2, Table 3-3, Fig. 3-3; RLL: Table 8-2).
 
-Signature (stable; A2 calls it in the time-step loop)::
+Signature (stable; ``simulate`` calls it in the time-step loop)::
 
     force, state = bending_rod_force(extension, state, params)
 

@@ -1,7 +1,7 @@
 """Footpad contact on granular soil: modified Bendix model (thesis 3.3.2.3, eq. 3.4-3.7,
 Table 3-4, Fig. 3-5/3-6, Annex A3; Witte et al. 2010).
 
-Signature (stable; A2 calls it in the time-step loop)::
+Signature (stable; ``simulate`` calls it in the time-step loop)::
 
     params = SoilContactParams.build(soil, pad_radius, gravity)   # once per run
     fn, state = bendix_soil_force(depth, depth_rate, state, params)  # each step

@@ -1,6 +1,6 @@
 """Footpad contact on a hard (rigid, rocky) surface: thesis 3.3.2.3, eq. 3.2 and 3.3.
 
-Signatures (stable; A2 calls them in the time-step loop)::
+Signatures (stable; ``simulate`` calls them in the time-step loop)::
 
     fn = rigid_normal_force(depth, depth_rate, k, c)                       # eq. 3.2 (+ damping)
     ft1, ft2 = coulomb_friction(v1, v2, fn, mu, v_reg)                     # eq. 3.3, regularised

@@ -1,6 +1,6 @@
 """Primary-strut honeycomb load limiter (thesis 3.3.2.1, Table 3-2, Fig. 3-2; RLL: Table 8-2).
 
-Signature (stable; A2 calls it in the time-step loop)::
+Signature (stable; ``simulate`` calls it in the time-step loop)::
 
     force, plastic = honeycomb_force(stroke, plastic, params)
 

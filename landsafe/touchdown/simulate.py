@@ -4,7 +4,7 @@
 
 Integrator (docs/touchdown.md). Each step of length dt the Drake plant supplies the mass matrix
 M(q), the bias C(q, v) v and the unit-gravity forces; a numba kernel evaluates every force law
-of chapter 3 (A1's pure laws ``honeycomb``, ``bending_rod``, ``footpad_contact``,
+of chapter 3 (the pure laws ``honeycomb``, ``bending_rod``, ``footpad_contact``,
 ``bendix_soil``, ``strut_friction``, compiled unchanged with numba; ``engine_thrust`` per step in
 Python) at (q_n, v_n), together with their tangent stiffness K and damping D in generalised
 coordinates (J^T k J per element), and solves for the theta-point velocity w
@@ -25,7 +25,7 @@ impact or chatter bounce -- whose normal impulse on a tilted plane points partly
 pushed the lander downhill; the pads chattered (undamped penalty contact on the lower strut and
 pad against the honeycomb spring) and rolled (contact sphere on a free pad joint). Here the
 contact force acts at the pad joint (no rolling), the contact is implicit and damped, and the
-pad friction is A1's elastic-plastic stick-slip law (true stiction, no creep) evaluated with
+pad friction is the elastic-plastic stick-slip law (true stiction, no creep) evaluated with
 this step's normal force: a first unilateral solve gives the normal forces, the friction (its
 sticking spring implicit) is added, the system is solved again.
 ``tests/touchdown/test_verification.py::test_gentle_set_down_on_15_deg_slope`` proves it: set
@@ -83,9 +83,9 @@ _OUT_LEG = 20         # out[]: first per-leg slot (0-19: step scalars, see _step
 _OUT_PER_LEG = 12
 
 def _jit_with_helpers(func, helpers: tuple[str, ...]):
-    """numba-compile one of A1's pure force laws together with the module-level helpers it calls.
+    """numba-compile one of the pure force laws together with the module-level helpers it calls.
 
-    The laws are plain Python (readable, unit-tested by A1); numba compiles them unchanged. A law
+    The laws are plain Python (readable, unit-tested on their own); numba compiles them unchanged. A law
     that calls helpers of its module gets a copy of its globals in which those helpers are the
     compiled versions (the helpers' own globals are shared the same way)."""
     glb = dict(func.__globals__)
@@ -575,7 +575,7 @@ def _step(x, m_mat, cv, tg1, grav, legs, index, g_par, hcp, brp, soilp, tp, th, 
     # pass 1: unilateral normal contacts alone -> this step's normal forces
     v_new, f_new = _solve_unilateral(a_base, rhs_base, v, dt, theta, c_used, c_on, c_rows, c_gap, c_k, c_c, c_kind, c_f0,
                                      n_solves)
-    # pass 2: pad friction (A1's stick-slip law, eq. 3.3 with true stiction) with those normal
+    # pass 2: pad friction (the stick-slip law of footpad_contact, eq. 3.3 with true stiction) with those normal
     # forces -- an impact carries its friction in the step it happens (no lag) -- the sticking
     # spring implicit, then the unilateral solve again
     for i in range(n):

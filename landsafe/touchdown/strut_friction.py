@@ -1,6 +1,6 @@
 """Coulomb friction in the telescoping primary strut (thesis 3.3.2.4, eq. 3.8).
 
-Signatures (stable; A2 calls them in the time-step loop)::
+Signatures (stable; ``simulate`` calls them in the time-step loop)::
 
     fn = normal_force_on_axis(fx, fy, fz, ax, ay, az)       # |F_SS,n| [N]
     f = strut_friction_force(stroke_rate, fn, mu, v_reg)    # axial friction [N]

@@ -1,4 +1,4 @@
-"""Helpers of the terrain tests: small georeferenced rasters (the shared_data fixture is the lead's)."""
+"""Helpers of the terrain tests: small georeferenced rasters."""
 
 from pathlib import Path
 

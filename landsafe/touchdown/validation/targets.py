@@ -13,7 +13,7 @@ def validation_files(config: dict) -> dict:
 
 
 def touchdown_targets(config: dict) -> list[str]:
-    """Final outputs of the touchdown stage (the lead's ``rule all``); none if validation is off."""
+    """Final outputs of the touchdown stage (``rule all``); none if validation is off."""
     if not config["validation"]["enabled"]:
         return []
     files = validation_files(config)
