@@ -113,6 +113,19 @@ def _add_compensated(total, comp, value):
 
 
 @numba.njit(cache=True)
+def _add_factor(a0, a0_c, s_tilde, s_comp, t0, r, ck):
+    """Add factor (t + ck) to the compensated sums about ``t0``: log(t0 + ck) to ``a0`` and the
+    powers (r / (t0 + ck))^n to ``s_tilde`` (in place). Returns the new (a0, a0_c)."""
+    a0, a0_c = _add_compensated(a0, a0_c, math.log(t0 + ck))
+    q = r / (t0 + ck)
+    p = q
+    for n in range(s_tilde.size):
+        s_tilde[n], s_comp[n] = _add_compensated(s_tilde[n], s_comp[n], p)
+        p *= q
+    return a0, a0_c
+
+
+@numba.njit(cache=True)
 def _exact_kernel(c, out, work_c, work_mom, gl2x, gl2w, gl4x, gl4w, gl6x, gl6w, gl8x, gl8w,
                   n_series, tol, seg_ratio):
     """Exact max-probabilities for offsets ``c`` (ascending, c[0] = 0); writes ``out``.
@@ -148,12 +161,7 @@ def _exact_kernel(c, out, work_c, work_mom, gl2x, gl2w, gl4x, gl4w, gl6x, gl6w, 
             s_tilde[n] = 0.0
             s_comp[n] = 0.0
         for k in range(n_active):
-            a0, a0_c = _add_compensated(a0, a0_c, math.log(t0 + c[k]))
-            q = r / (t0 + c[k])
-            p = q
-            for n in range(ns):
-                s_tilde[n], s_comp[n] = _add_compensated(s_tilde[n], s_comp[n], p)
-                p *= q
+            a0, a0_c = _add_factor(a0, a0_c, s_tilde, s_comp, t0, r, c[k])
         for n in range(ns):
             s_sum[n] = s_tilde[n] + s_comp[n]
         a0_sum = a0 + a0_c
@@ -167,12 +175,7 @@ def _exact_kernel(c, out, work_c, work_mom, gl2x, gl2w, gl4x, gl4w, gl6x, gl6w, 
                 seg_of[k] = seg
                 for n in range(ns + 1):
                     work_c[k, n] = cum[n]
-                a0, a0_c = _add_compensated(a0, a0_c, math.log(t0 + c[k]))
-                q = r / (t0 + c[k])
-                p = q
-                for n in range(ns):
-                    s_tilde[n], s_comp[n] = _add_compensated(s_tilde[n], s_comp[n], p)
-                    p *= q
+                a0, a0_c = _add_factor(a0, a0_c, s_tilde, s_comp, t0, r, c[k])
                 n_active += 1
                 for n in range(ns):
                     s_sum[n] = s_tilde[n] + s_comp[n]
