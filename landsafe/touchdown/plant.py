@@ -109,10 +109,6 @@ class LanderModel:
     lower_mass: float           # lower tube + pad [kg], the mass the contact carries
     total_mass: float
 
-    def gravity_unit_forces(self) -> np.ndarray:
-        """Generalised gravity forces for g = 1 m s-2 at the context's positions (scale by g)."""
-        return self.plant.CalcGravityGeneralizedForces(self.context)
-
     def default_state(self) -> np.ndarray:
         """[q; v] of the deployed lander at rest with P = W (identity quaternion)."""
         x = np.zeros(self.nq + self.nv)
@@ -159,7 +155,7 @@ def build_model(spec: LanderSpec) -> LanderModel:
 def _build(spec: LanderSpec) -> LanderModel:
     plant = MultibodyPlant(0.0)
     # Unit gravity: generalised gravity forces scale linearly with g, so one plant serves every
-    # gravity level (the simulator multiplies by GRAVITY[code]).
+    # gravity level (the simulator's kernel assembles them for GRAVITY[code]; tests compare).
     plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, -1.0])
     bodies = {name: (m, _b2p(c), C_PB @ i_c @ C_PB.T) for name, m, c, i_c in body_list(spec)}
     n = spec.n_legs

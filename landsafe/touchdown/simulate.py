@@ -3,7 +3,8 @@
 ``simulate_touchdown(spec, terrain, initial, soil, gravity, settings, record)`` -> TouchdownResult.
 
 Integrator (docs/touchdown.md). Each step of length dt the Drake plant supplies the mass matrix
-M(q), the bias C(q, v) v and the unit-gravity forces; a numba kernel evaluates every force law
+M(q) and the bias C(q, v) v; a numba kernel assembles the generalised gravity forces (checked
+against Drake's in the tests) and evaluates every force law
 of chapter 3 (the pure laws ``honeycomb``, ``bending_rod``, ``footpad_contact``,
 ``bendix_soil``, ``strut_friction``, compiled unchanged with numba; ``engine_thrust`` per step in
 Python) at (q_n, v_n), together with their tangent stiffness K and damping D in generalised
@@ -81,6 +82,9 @@ _STOP_TOL = 1.0e-7    # m: the end stop engages beyond round-off of the deployed
                       # that identical legs take identical branches (symmetric drops stay symmetric)
 _OUT_LEG = 20         # out[]: first per-leg slot (0-19: step scalars, see _step)
 _OUT_PER_LEG = 12
+STEP_OK, STEP_DIVERGED, STEP_UNSTABLE, STEP_AT_REST = 0, 1, 3, 4
+# track[] (``_track``): step index, time of first contact, running extremes, rest detection
+(T_STEP, T_CONTACT, T_DSTAB, T_DGC, T_ACC, T_SP, T_ST, T_SC, T_TILT, T_REST_COUNT, T_REST) = range(11)
 
 def _jit_with_helpers(func, helpers: tuple[str, ...]):
     """numba-compile one of the pure force laws together with the module-level helpers it calls.
@@ -366,10 +370,20 @@ def _com(q, legs, index, r_wp, p_p, g_par, n):
 
 
 @numba.njit(cache=True)
-def _step(x, m_mat, cv, tg1, grav, legs, index, g_par, hcp, brp, soilp, tp, th, tgx, tgy, traw,
-          belly, offsets, st_hc, st_br, st_anchor, st_fn, st_soil, st_wall, out):
-    """Advance x = [q; v] by one step in place; update force-law states and ``out``. Returns 0
-    on success, 1 if the state became non-finite or ran away, 2 if the linear solve failed."""
+def _step(x, m_mat, cv, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tgx, tgy, traw,
+          belly, offsets, st_hc, st_br, st_anchor, st_fn, st_soil, st_wall, out, track):
+    """Advance x = [q; v] by one step in place; update force-law states, ``out`` and the run's
+    extremes in ``track`` (``_track``). Returns STEP_OK, STEP_DIVERGED (non-finite or runaway
+    state), STEP_UNSTABLE (d_stab < 0 after first contact) or STEP_AT_REST.
+
+    The force-law parameters arrive packed in float arrays (``_pack_params``) and are rebuilt
+    into their NamedTuples here: numba unboxes a NamedTuple argument field by field on every
+    call (about 4 us of a 30 us step), an array in a fraction of that."""
+    n_stages = (hc_a.shape[0] - 1) // 2
+    hcp = HoneycombParams(hc_a[0], hc_a[1:1 + n_stages], hc_a[1 + n_stages:1 + 2 * n_stages])
+    brp = BendingRodParams(br_a[0], br_a[1], br_a[2], br_a[3], br_a[4], br_a[5])
+    soilp = SoilContactParams(soil_a[0], soil_a[1], soil_a[2], soil_a[3], soil_a[4], soil_a[5], soil_a[6],
+                              soil_a[7], soil_a[8], soil_a[9], soil_a[10], soil_a[11], soil_a[12])
     n = legs.shape[0]
     nv = m_mat.shape[0]
     nq = x.shape[0] - nv
@@ -392,7 +406,11 @@ def _step(x, m_mat, cv, tg1, grav, legs, index, g_par, hcp, brp, soilp, tp, th, 
     r_wp = _quat_rot(q[0], q[1], q[2], q[3])
     p_p = q[4:7].copy()
 
-    tau = tg1 * grav - cv
+    # generalised gravity forces sum_b m_b J_b^T g (equal to Drake's CalcGravityGeneralizedForces,
+    # tests/touchdown/test_plant.py) assembled with the bodies' COM rows below: one Drake call less
+    z_up = np.array([0.0, 0.0, 1.0])
+    com = g_par[2] * (p_p + r_wp @ g_par[3:6])
+    tau = -cv - grav * g_par[2] * _row(nv, com / g_par[2], z_up, 0, p_p, p_p, z_up, z_up, z_up, index[0, 3:6])
     thrust = g_par[22]
     if thrust != 0.0:  # main engine (eq. 3.9) along the thrust axis through the platform origin
         for kk in range(3):
@@ -417,13 +435,15 @@ def _step(x, m_mat, cv, tg1, grav, legs, index, g_par, hcp, brp, soilp, tp, th, 
     pads = np.zeros((n, 3))
     max_pad_speed = 0.0
 
-    com = g_par[2] * (p_p + r_wp @ g_par[3:6])
     for i in range(n):
         iv = index[i, 3:6]
         hip, r_wu, a0, a1, ez = _leg_kinematics(q, legs, index, r_wp, p_p, i)
         s = q[index[i, I_QS]]
-        com += legs[i, L_MU] * (hip + r_wu @ legs[i, L_CU:L_CU + 3])
-        com += legs[i, L_ML] * (hip + s * ez + r_wu @ legs[i, L_CL:L_CL + 3])
+        com_u = hip + r_wu @ legs[i, L_CU:L_CU + 3]
+        com_l = hip + s * ez + r_wu @ legs[i, L_CL:L_CL + 3]
+        com += legs[i, L_MU] * com_u + legs[i, L_ML] * com_l
+        tau -= grav * legs[i, L_MU] * _row(nv, com_u, z_up, 1, p_p, hip, a0, a1, ez, iv)
+        tau -= grav * legs[i, L_ML] * _row(nv, com_l, z_up, 2, p_p, hip, a0, a1, ez, iv)
         sdot = v[index[i, I_VS]]
         base = _OUT_LEG + _OUT_PER_LEG * i
         # --- primary strut: staged honeycomb (Table 3-2), compression only --------------------
@@ -630,7 +650,7 @@ def _step(x, m_mat, cv, tg1, grav, legs, index, g_par, hcp, brp, soilp, tp, th, 
 
     for a in range(nv):
         if not math.isfinite(v_new[a]) or abs(v_new[a]) > _MAX_SPEED:
-            return 1
+            return STEP_DIVERGED
     # platform acceleration, first-order low-pass (gravity not included)
     alpha = g_par[18]
     for kk in range(3):
@@ -662,10 +682,41 @@ def _step(x, m_mat, cv, tg1, grav, legs, index, g_par, hcp, brp, soilp, tp, th, 
         v[a] = v_new[a]
     for a in range(nq):
         if not math.isfinite(q[a]):
-            return 1
+            return STEP_DIVERGED
     out[16] = math.sqrt(v[3] ** 2 + v[4] ** 2 + v[5] ** 2)  # platform speed after the step
     out[17] = math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2)  # platform rate after the step
-    return 0
+    return _track(track, out, g_par)
+
+
+@numba.njit(cache=True)
+def _track(track, out, g_par):
+    """Fold this step's measures (``out``) into the run's extremes (``track``, layout T_*):
+    eq. 6.12-6.16 from first contact on, the instability stop and the rest detection."""
+    k = track[T_STEP]
+    track[T_STEP] = k + 1.0
+    dt = g_par[0]
+    if out[7] > 0 and math.isnan(track[T_CONTACT]):
+        track[T_CONTACT] = k * dt
+    contact = not math.isnan(track[T_CONTACT])
+    if contact:
+        track[T_DSTAB] = min(track[T_DSTAB], out[0])
+        track[T_DGC] = min(track[T_DGC], out[1])
+        track[T_ACC] = max(track[T_ACC], out[2])
+    track[T_SP] = max(track[T_SP], out[13])
+    track[T_ST] = max(track[T_ST], out[14])
+    track[T_SC] = max(track[T_SC], out[15])
+    track[T_TILT] = max(track[T_TILT], out[11])
+    if contact and out[0] < 0.0:
+        return STEP_UNSTABLE
+    hold = g_par[25]
+    if contact and max(out[16], out[6]) < g_par[23] and out[17] < g_par[24]:
+        track[T_REST_COUNT] += 1.0
+        if track[T_REST_COUNT] >= hold:
+            track[T_REST] = k * dt - (hold - 1.0) * dt - track[T_CONTACT]
+            return STEP_AT_REST
+    else:
+        track[T_REST_COUNT] = 0.0
+    return STEP_OK
 
 
 @numba.njit(cache=True)
@@ -751,13 +802,15 @@ class _Run:
         self.model = model
         self.settings = settings
         n = model.n_legs
-        self.hcp = HoneycombParams.from_spec(spec.primary_absorber)
-        self.brp = BendingRodParams.from_spec(spec.secondary_absorber)
+        hcp = HoneycombParams.from_spec(spec.primary_absorber)
+        self.hc_a = np.array([hcp.k, *hcp.f_lim, *hcp.stroke])
+        self.br_a = np.array(BendingRodParams.from_spec(spec.secondary_absorber), dtype=float)
         pad = spec.leg.footpad
-        self.soilp = SoilContactParams.build(soil if soil is not None else LUNAR_REGOLITH, pad.radius, g)
+        self.soil_a = np.array(SoilContactParams.build(soil if soil is not None else LUNAR_REGOLITH, pad.radius, g),
+                               dtype=float)
         on_soil = soil is not None
         mu = mu_override if mu_override is not None else (pad.friction_soil if on_soil else pad.friction_rigid)
-        g_par = np.zeros(24)
+        g_par = np.zeros(26)
         g_par[0] = settings.dt
         g_par[1] = g
         g_par[2] = model.platform_mass
@@ -777,6 +830,9 @@ class _Run:
         g_par[18] = min(1.0, settings.dt / settings.acceleration_filter)
         g_par[19] = 0.01
         g_par[21] = settings.theta
+        g_par[23] = settings.rest_speed
+        g_par[24] = settings.rest_rate
+        g_par[25] = max(1, int(round(settings.rest_hold / settings.dt)))  # steps
         engine = spec.engine
         if engine.enabled:
             thrust = engine.thrust if engine.thrust is not None else model.total_mass * g
@@ -796,6 +852,7 @@ class _Run:
         self.st_soil = np.tile(np.array(SOIL_VIRGIN, dtype=float), (n, 1))
         self.st_wall = np.zeros(n)
         self.out = np.zeros(_OUT_LEG + _OUT_PER_LEG * n)
+        self.track = np.array([0.0, math.nan, math.inf, math.inf, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, math.nan])
         self.x = self._initial_state(initial)
 
     def _initial_state(self, c: TouchdownConditions) -> np.ndarray:
@@ -822,11 +879,11 @@ class _Run:
             raise ValueError("initial state is not finite (terrain under the pads?)")
         return x
 
-    def step(self, m_mat, cv, tg1) -> int:
+    def step(self, m_mat, cv) -> int:
         m = self.model
-        return _step(self.x, m_mat, cv, tg1, self.g, m.legs, m.index, self.g_par, self.hcp, self.brp, self.soilp,
+        return _step(self.x, m_mat, cv, self.g, m.legs, m.index, self.g_par, self.hc_a, self.br_a, self.soil_a,
                      self.tp, self.th, self.tgx, self.tgy, self.traw, m.belly_points, self.offsets, self.st_hc,
-                     self.st_br, self.st_anchor, self.st_fn, self.st_soil, self.st_wall, self.out)
+                     self.st_br, self.st_anchor, self.st_fn, self.st_soil, self.st_wall, self.out, self.track)
 
 
 def _nan_measures() -> dict[str, float]:
@@ -862,63 +919,38 @@ def _integrate(run: _Run, record: bool) -> TouchdownResult:
     nq = model.nq
     dt = s.dt
     n_steps = int(math.ceil(s.t_max / dt))
-    hold_steps = max(1, int(round(s.rest_hold / dt)))
-    out = run.out
-    x = run.x
+    out, x, track = run.out, run.x, run.track
     start_xy = x[4:6].copy()
-    d_stab = d_gc = math.inf
-    s_p = s_t = s_c = a_peak = tilt_max = 0.0
-    t_contact = math.nan
-    rest_count = 0
-    t_rest = math.nan
     status, reason = "stable", ""
     rows = []
     k = 0
     for k in range(n_steps):
         if run.engine is not None:  # eq. 3.9: t_0 = first contact, inf before it
-            run.g_par[22] = engine_thrust(k * dt, math.inf if math.isnan(t_contact) else t_contact, run.engine)
+            t0 = track[T_CONTACT]
+            run.g_par[22] = engine_thrust(k * dt, math.inf if math.isnan(t0) else t0, run.engine)
         plant.SetPositionsAndVelocities(ctx, x)
-        code = run.step(plant.CalcMassMatrix(ctx), plant.CalcBiasTerm(ctx), plant.CalcGravityGeneralizedForces(ctx))
-        t = k * dt
-        if code != 0:
-            status, reason = "failed", ("diverged: non-finite or runaway state" if code == 1 else "linear solve failed")
+        code = run.step(plant.CalcMassMatrix(ctx), plant.CalcBiasTerm(ctx))
+        if code == STEP_DIVERGED:
+            status, reason = "failed", "diverged: non-finite or runaway state"
             break
-        contact = out[7] > 0
-        if contact and math.isnan(t_contact):
-            t_contact = t
-        if not math.isnan(t_contact):
-            d_stab = min(d_stab, out[0])
-            d_gc = min(d_gc, out[1])
-            a_peak = max(a_peak, out[2])
-        s_p = max(s_p, out[13])
-        s_t = max(s_t, out[14])
-        s_c = max(s_c, out[15])
-        tilt = out[11]
-        tilt_max = max(tilt_max, tilt)
         if record and k % s.record_every == 0:
-            rows.append(_record_row(t, x, nq, out, n, tilt))
-        if not math.isnan(t_contact) and out[0] < 0.0:
-            status, reason = "unstable", f"stability distance < 0 at t = {t:.3f} s"
+            rows.append(_record_row(k * dt, x, nq, out, n, out[11]))
+        if code == STEP_UNSTABLE:
+            status, reason = "unstable", f"stability distance < 0 at t = {k * dt:.3f} s"
             break
-        speed = max(out[16], out[6])
-        if not math.isnan(t_contact) and speed < s.rest_speed and out[17] < s.rest_rate:
-            rest_count += 1
-            if rest_count >= hold_steps:
-                t_rest = t - (hold_steps - 1) * dt - t_contact
-                break
-        else:
-            rest_count = 0
+        if code == STEP_AT_REST:
+            break
     steps = k + 1
-    if status == "stable" and math.isnan(t_contact):
+    if status == "stable" and math.isnan(track[T_CONTACT]):
         status, reason = "failed", "no ground contact within t_max"
-    if status == "stable" and math.isnan(t_rest):
+    if status == "stable" and math.isnan(track[T_REST]):
         reason = "t_max reached before rest"
     r_wp = _quat_rot(x[0], x[1], x[2], x[3])
     measures = {
-        "stability_distance": d_stab, "ground_clearance": d_gc, "primary_stroke": s_p,
-        "secondary_tension": s_t, "secondary_compression": s_c, "peak_acceleration": a_peak,
-        "final_tilt": math.acos(max(-1.0, min(1.0, r_wp[2, 2]))), "time_to_rest": t_rest,
-        "max_tilt": tilt_max, "final_drift": float(np.linalg.norm(x[4:6] - start_xy)),
+        "stability_distance": track[T_DSTAB], "ground_clearance": track[T_DGC], "primary_stroke": track[T_SP],
+        "secondary_tension": track[T_ST], "secondary_compression": track[T_SC], "peak_acceleration": track[T_ACC],
+        "final_tilt": math.acos(max(-1.0, min(1.0, r_wp[2, 2]))), "time_to_rest": track[T_REST],
+        "max_tilt": track[T_TILT], "final_drift": float(np.linalg.norm(x[4:6] - start_xy)),
     }
     if status == "failed":
         measures = _nan_measures()

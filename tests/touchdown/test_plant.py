@@ -66,9 +66,32 @@ def test_kernel_kinematics_and_jacobians_equal_drake(any_lander):
     run = _Run(model, plane_terrain(0.0), TouchdownConditions(), None, 1.62, TouchdownConfig(), None)
     run.x[:] = x
     com_drake = plant.CalcCenterOfMassPositionInWorld(ctx)
-    m, cv, tg = plant.CalcMassMatrix(ctx), plant.CalcBiasTerm(ctx), plant.CalcGravityGeneralizedForces(ctx)
-    run.step(m, cv, tg)
+    run.step(plant.CalcMassMatrix(ctx), plant.CalcBiasTerm(ctx))
     assert np.allclose(run.out[8:11], com_drake, atol=1e-12)
+
+
+def test_kernel_gravity_forces_equal_drake(any_lander):
+    """The kernel assembles sum_b m_b J_b^T g itself; Drake's CalcGravityGeneralizedForces is the oracle.
+
+    Deployed legs (no strut force) on a tilted, resting platform far above the ground: one step of
+    length dt from rest gives M w = dt tau_g up to dt^2 K (negligible at dt = 1e-9 s)."""
+    model = build_model(any_lander)
+    plant, ctx = model.plant, model.context
+    x = _random_state(model, 5)
+    x[model.nq:] = 0.0
+    for i in range(model.n_legs):
+        for k in range(3):
+            x[model.index[i, k]] = 0.0
+    x[6] = 50.0
+    settings = TouchdownConfig(dt=1e-9)
+    run = _Run(model, plane_terrain(0.0), TouchdownConditions(), None, 1.62, settings, None)
+    run.x[:] = x
+    plant.SetPositionsAndVelocities(ctx, x)
+    m = plant.CalcMassMatrix(ctx)
+    assert run.step(m, np.zeros(model.nv)) == 0
+    tau_kernel = m @ run.x[model.nq:] / settings.dt
+    tau_drake = 1.62 * plant.CalcGravityGeneralizedForces(ctx)
+    assert np.allclose(tau_kernel, tau_drake, rtol=1e-6, atol=1e-6 * np.abs(tau_drake).max())
 
 
 def test_pads_on_footprint_circle(any_lander):

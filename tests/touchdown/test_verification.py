@@ -31,6 +31,7 @@ def test_free_fall(lem4c):
     assert x[6] == pytest.approx(z0 - n * dt - g * dt * dt * n * (n + 1) / 2, abs=1e-12)
     assert x[4] == pytest.approx(0.3 * n * dt, abs=1e-12) and x[nq + 3] == pytest.approx(0.3, abs=1e-12)
     assert np.allclose(x[nq:nq + 3], 0.0, atol=1e-12)  # no spurious rotation
+    assert np.allclose(x[nq + 6:], 0.0, atol=1e-12)  # uniform gravity moves no joint
 
 
 def _elastic(spec):
@@ -64,8 +65,7 @@ def test_frictionless_elastic_drop_conserves_energy(lem4c):
     touched = False
     for _ in range(int(0.5 / settings.dt)):
         plant.SetPositionsAndVelocities(ctx, run.x)
-        assert run.step(plant.CalcMassMatrix(ctx), plant.CalcBiasTerm(ctx),
-                        plant.CalcGravityGeneralizedForces(ctx)) == 0
+        assert run.step(plant.CalcMassMatrix(ctx), plant.CalcBiasTerm(ctx)) == 0
         in_contact = run.out[7] > 0
         if e0 is None:
             e0 = _energy(run, model, spec, g)
@@ -142,7 +142,8 @@ def test_deterministic(lem4c):
     cond = TouchdownConditions(v_vertical=2.0, v_horizontal=0.7, azimuth=0.4, roll=0.3, pitch=0.05, yaw=-0.03)
     a = simulate_touchdown(lem4c, plane_terrain(10.0), cond, "R", "L", TouchdownConfig(t_max=0.4))
     b = simulate_touchdown(lem4c, plane_terrain(10.0), cond, "R", "L", TouchdownConfig(t_max=0.4))
-    assert a.measures == b.measures and a.status == b.status
+    assert a.status == b.status
+    np.testing.assert_equal(a.measures, b.measures)  # bit-identical; NaN (not at rest) equals NaN
 
 
 def test_engine_thrust_equal_to_weight_hovers(lem4c):
