@@ -6,7 +6,9 @@ time per touchdown and per simulated second (one core; the plant is built once a
 the process CPU time (the wall figure includes waiting for the CPU on a shared machine).
 ``--convergence`` prints the time-step study of docs/touchdown.md: the validation drop tests 1
 and 3 and a lunar sample at dt, dt/2, dt/4 with the relative change of peak primary stroke,
-minimum stability distance and minimum ground clearance.
+minimum stability distance and minimum ground clearance; ``--ensemble N`` adds the same halving
+over N Table 6-1 samples on flat ground and a 15 deg slope (per-sample changes and the change of
+the ensemble's quantiles, which is what the statistics stage reads).
 """
 
 from __future__ import annotations
@@ -91,18 +93,46 @@ def run_convergence(dt: float) -> list[dict]:
     return rows
 
 
+def run_ensemble_convergence(dt: float, n: int, slope_deg: float = 15.0) -> list[dict]:
+    """Halving dt over N Table 6-1 samples (lunar, rigid slope): per measure, the median of the
+    per-sample relative changes and the relative change of the ensemble's 5/50/95 % quantiles
+    (what an ECDF at a limit of function sees, eq. 6.9)."""
+    spec = load_lander_spec(LEM4C)
+    terrain = plane_terrain(slope_deg)
+    runs = {step: [simulate_touchdown(spec, terrain, cond, "R", "L", TouchdownConfig(dt=step)).measures
+                   for cond in sample_conditions(n, seed=5)] for step in (dt, dt / 2)}
+    rows = []
+    for key in CONVERGENCE_KEYS:
+        coarse = np.array([m[key] for m in runs[dt]])
+        fine = np.array([m[key] for m in runs[dt / 2]])
+        per_sample = np.abs(coarse - fine) / np.maximum(np.abs(fine), 1e-9)
+        q_c, q_f = np.nanquantile(coarse, [0.05, 0.5, 0.95]), np.nanquantile(fine, [0.05, 0.5, 0.95])
+        rows.append({"measure": key, "slope_deg": slope_deg, "n": n, "dt": dt,
+                     "median_change": float(np.nanmedian(per_sample)), "max_change": float(np.nanmax(per_sample)),
+                     "quantile_change": [float(abs(a - b) / max(abs(b), 1e-9)) for a, b in zip(q_c, q_f)]})
+    return rows
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m landsafe.bench touchdown", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("-n", type=int, default=20, help="touchdowns per case (default 20)")
     parser.add_argument("--dt", type=float, default=TouchdownConfig().dt, help="time step [s]")
     parser.add_argument("--convergence", action="store_true", help="print the time-step study instead")
+    parser.add_argument("--ensemble", type=int, default=0, metavar="N",
+                        help="with --convergence: also halve dt over N Table 6-1 samples on 0 and 15 deg")
     args = parser.parse_args(argv)
     if args.convergence:
         for row in run_convergence(args.dt):
             changes = " ".join(f"{k[7:]}={100 * v:.1f}%" for k, v in row.items() if k.startswith("change_"))
             print(f"{row['case']:22s} dt={row['dt']:.2e} s  s_p={1e3 * row['primary_stroke']:.1f} mm  "
                   f"d_stab={row['stability_distance']:.4f} m  d_gc={row['ground_clearance']:.4f} m  {changes}")
+        for slope in (0.0, 15.0) if args.ensemble else ():
+            for row in run_ensemble_convergence(args.dt, args.ensemble, slope):
+                quantiles = " / ".join(f"{100 * v:.1f}" for v in row["quantile_change"])
+                print(f"ensemble {slope:4.1f} deg n={row['n']} {row['measure']:18s} dt={row['dt']:.2e} -> dt/2: "
+                      f"per sample median {100 * row['median_change']:.1f} % (max {100 * row['max_change']:.1f} %), "
+                      f"5/50/95 % quantiles {quantiles} %")
         return 0
     settings = TouchdownConfig(dt=args.dt)
     for row in run_speed(args.n, settings):

@@ -21,10 +21,13 @@ class TouchdownConfig(StrictModel):
                                   "peak strokes, min d_stab and min d_gc by < 3 % (convergence study, "
                                   "docs/touchdown.md); 1e-3 halves the cost at ~4 % on peak strokes.",
                       gt=0, le=1e-2)
-    theta: float = field(1.0, unit="1",
-                         description="Implicitness of the integrator: 1 = linearly implicit Euler (damps "
-                                     "unresolved high-frequency pad/contact modes; production), 0.5 = "
-                                     "trapezoidal (energy-conserving; verification).", ge=0.5, le=1.0)
+    theta: float = field(0.6, unit="1",
+                         description="Implicitness of the theta-method integrator: 0.5 = trapezoidal "
+                                     "(energy-conserving; verification), 1 = linearly implicit Euler (strongest "
+                                     "numerical damping). 0.6 (default) still damps the unresolved pad/contact "
+                                     "modes (amplification -0.67 per step at high frequency) while its first-order "
+                                     "error is a fifth of Euler's: halving dt changes the study's measures by "
+                                     "< 2 % (docs/touchdown.md).", ge=0.5, le=1.0)
     initial_gap: float = field(1.0e-3, unit="m",
                                description="Clearance of the lowest footpad sole above the terrain at t = 0 "
                                            "(first contact follows within a few steps).", ge=0, le=0.5)

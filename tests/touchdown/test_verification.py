@@ -26,9 +26,11 @@ def test_free_fall(lem4c):
     assert set(res.measures) == set(MEASURES)
     x, n, dt = res.final_state, res.steps, settings.dt
     nq = model.nq
-    # the step is exact for constant acceleration: v_n = v_0 - g n dt, z_n = z_0 - dt sum v_k
+    # the step is exact for constant acceleration: v_n = v_0 - g n dt and, with the theta-point
+    # velocity w_k = v_k - theta g dt, z_n = z_0 + dt sum w_k
+    theta = settings.theta
     assert x[nq + 5] == pytest.approx(-1.0 - g * n * dt, abs=1e-12)
-    assert x[6] == pytest.approx(z0 - n * dt - g * dt * dt * n * (n + 1) / 2, abs=1e-12)
+    assert x[6] == pytest.approx(z0 - n * dt - g * dt * dt * (n * (n - 1) / 2 + theta * n), abs=1e-12)
     assert x[4] == pytest.approx(0.3 * n * dt, abs=1e-12) and x[nq + 3] == pytest.approx(0.3, abs=1e-12)
     assert np.allclose(x[nq:nq + 3], 0.0, atol=1e-12)  # no spurious rotation
     assert np.allclose(x[nq + 6:], 0.0, atol=1e-12)  # uniform gravity moves no joint
