@@ -182,43 +182,65 @@ def _dot(a, b):
 
 
 @numba.njit(cache=True)
+def _mv(r, a, off):
+    """r @ a[off:off + 3] for a 3x3 r (no BLAS call for a 3-vector)."""
+    out = np.empty(3)
+    for k in range(3):
+        out[k] = r[k, 0] * a[off] + r[k, 1] * a[off + 1] + r[k, 2] * a[off + 2]
+    return out
+
+
+@numba.njit(cache=True)
 def _leg_kinematics(q, legs, index, r_wp, p_p, i):
-    """World hip point, upper-tube rotation, universal axes a0, a1 and strut axis e_z of leg i."""
-    r_pf = legs[i, L_RPF:L_RPF + 9].copy().reshape(3, 3)
-    r_wf = r_wp @ r_pf
-    hip = p_p + r_wp @ legs[i, L_HIP:L_HIP + 3]
+    """World hip point, upper-tube rotation, universal axes a0, a1 and strut axis e_z of leg i.
+
+    Scalar loops rather than 3x3 numpy products: at this size numba's matmul and the temporaries
+    cost more than the arithmetic (this runs for every leg in every step)."""
+    r_wf = np.empty((3, 3))
+    hip = np.empty(3)
+    for k in range(3):
+        hip[k] = p_p[k] + r_wp[k, 0] * legs[i, L_HIP] + r_wp[k, 1] * legs[i, L_HIP + 1] + r_wp[k, 2] * legs[i, L_HIP + 2]
+        for c in range(3):
+            r_wf[k, c] = (r_wp[k, 0] * legs[i, L_RPF + c] + r_wp[k, 1] * legs[i, L_RPF + 3 + c]
+                          + r_wp[k, 2] * legs[i, L_RPF + 6 + c])
     c0, s0 = math.cos(q[index[i, I_Q0]]), math.sin(q[index[i, I_Q0]])
     c1, s1 = math.cos(q[index[i, I_Q1]]), math.sin(q[index[i, I_Q1]])
-    r_wi = np.empty((3, 3))  # r_wf R_x(q0)
-    r_wu = np.empty((3, 3))  # r_wi R_y(q1)
+    r_wu = np.empty((3, 3))  # r_wf R_x(q0) R_y(q1)
+    a0 = np.empty(3)
+    a1 = np.empty(3)
+    ez = np.empty(3)
     for k in range(3):
-        r_wi[k, 0] = r_wf[k, 0]
-        r_wi[k, 1] = c0 * r_wf[k, 1] + s0 * r_wf[k, 2]
-        r_wi[k, 2] = -s0 * r_wf[k, 1] + c0 * r_wf[k, 2]
-        r_wu[k, 0] = c1 * r_wi[k, 0] - s1 * r_wi[k, 2]
-        r_wu[k, 1] = r_wi[k, 1]
-        r_wu[k, 2] = s1 * r_wi[k, 0] + c1 * r_wi[k, 2]
-    return hip, r_wu, r_wf[:, 0].copy(), r_wi[:, 1].copy(), r_wu[:, 2].copy()
+        wi0 = r_wf[k, 0]
+        wi1 = c0 * r_wf[k, 1] + s0 * r_wf[k, 2]
+        wi2 = -s0 * r_wf[k, 1] + c0 * r_wf[k, 2]
+        r_wu[k, 0] = c1 * wi0 - s1 * wi2
+        r_wu[k, 1] = wi1
+        r_wu[k, 2] = s1 * wi0 + c1 * wi2
+        a0[k] = wi0
+        a1[k] = wi1
+        ez[k] = r_wu[k, 2]
+    return hip, r_wu, a0, a1, ez
 
 
 @numba.njit(cache=True)
 def _row(nv, p, e, body, p_p, hip, a0, a1, ez, iv):
     """e^T J(p): the generalised-velocity row of point p on body (0 platform, 1 upper, 2 lower)."""
     row = np.zeros(nv)
-    r = p - p_p
-    rc = _cross(r, e)
-    row[0] = rc[0]
-    row[1] = rc[1]
-    row[2] = rc[2]
+    r0, r1, r2 = p[0] - p_p[0], p[1] - p_p[1], p[2] - p_p[2]
+    row[0] = r1 * e[2] - r2 * e[1]
+    row[1] = r2 * e[0] - r0 * e[2]
+    row[2] = r0 * e[1] - r1 * e[0]
     row[3] = e[0]
     row[4] = e[1]
     row[5] = e[2]
     if body >= 1:
-        d = p - hip
-        row[iv[0]] = _dot(_cross(a0, d), e)
-        row[iv[1]] = _dot(_cross(a1, d), e)
+        d0, d1, d2 = p[0] - hip[0], p[1] - hip[1], p[2] - hip[2]
+        row[iv[0]] = ((a0[1] * d2 - a0[2] * d1) * e[0] + (a0[2] * d0 - a0[0] * d2) * e[1]
+                      + (a0[0] * d1 - a0[1] * d0) * e[2])
+        row[iv[1]] = ((a1[1] * d2 - a1[2] * d1) * e[0] + (a1[2] * d0 - a1[0] * d2) * e[1]
+                      + (a1[0] * d1 - a1[1] * d0) * e[2])
         if body == 2:
-            row[iv[2]] = _dot(ez, e)
+            row[iv[2]] = ez[0] * e[0] + ez[1] * e[1] + ez[2] * e[2]
     return row
 
 
@@ -409,7 +431,7 @@ def _step(x, m_mat, cv, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tg
     # generalised gravity forces sum_b m_b J_b^T g (equal to Drake's CalcGravityGeneralizedForces,
     # tests/touchdown/test_plant.py) assembled with the bodies' COM rows below: one Drake call less
     z_up = np.array([0.0, 0.0, 1.0])
-    com = g_par[2] * (p_p + r_wp @ g_par[3:6])
+    com = g_par[2] * (p_p + _mv(r_wp, g_par, 3))
     tau = -cv - grav * g_par[2] * _row(nv, com / g_par[2], z_up, 0, p_p, p_p, z_up, z_up, z_up, index[0, 3:6])
     thrust = g_par[22]
     if thrust != 0.0:  # main engine (eq. 3.9) along the thrust axis through the platform origin
@@ -439,8 +461,8 @@ def _step(x, m_mat, cv, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tg
         iv = index[i, 3:6]
         hip, r_wu, a0, a1, ez = _leg_kinematics(q, legs, index, r_wp, p_p, i)
         s = q[index[i, I_QS]]
-        com_u = hip + r_wu @ legs[i, L_CU:L_CU + 3]
-        com_l = hip + s * ez + r_wu @ legs[i, L_CL:L_CL + 3]
+        com_u = hip + _mv(r_wu, legs[i], L_CU)
+        com_l = hip + s * ez + _mv(r_wu, legs[i], L_CL)
         com += legs[i, L_MU] * com_u + legs[i, L_ML] * com_l
         tau -= grav * legs[i, L_MU] * _row(nv, com_u, z_up, 1, p_p, hip, a0, a1, ez, iv)
         tau -= grav * legs[i, L_ML] * _row(nv, com_l, z_up, 2, p_p, hip, a0, a1, ez, iv)
@@ -471,7 +493,7 @@ def _step(x, m_mat, cv, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tg
         f_sec = np.zeros(3)
         for j in range(2):
             col = L_SECA if j == 0 else L_SECB
-            att = p_p + r_wp @ legs[i, col:col + 3]
+            att = p_p + _mv(r_wp, legs[i], col)
             d = knee - att
             length = math.sqrt(_dot(d, d))
             e = d / length
@@ -589,8 +611,14 @@ def _step(x, m_mat, cv, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tg
 
     # --- linearly implicit step with active-set unilateral contacts ----------------------------
     theta = g_par[21]
-    a_base = m_mat / theta + dt * dmat + theta * dt * dt * kmat
-    rhs_base = m_mat @ v / theta + dt * (dmat @ v + tau)
+    a_base = np.empty((nv, nv))
+    rhs_base = np.empty(nv)
+    for a in range(nv):
+        acc = 0.0
+        for b in range(nv):
+            a_base[a, b] = m_mat[a, b] / theta + dt * dmat[a, b] + theta * dt * dt * kmat[a, b]
+            acc += (m_mat[a, b] / theta + dt * dmat[a, b]) * v[b]
+        rhs_base[a] = acc + dt * tau[a]
     n_solves = np.zeros(1, dtype=np.int64)
     # pass 1: unilateral normal contacts alone -> this step's normal forces
     v_new, f_new = _solve_unilateral(a_base, rhs_base, v, dt, theta, c_used, c_on, c_rows, c_gap, c_k, c_c, c_kind, c_f0,
