@@ -13,7 +13,8 @@ coordinates (J^T k J per element), and solves for the theta-point velocity w
     (M / theta + dt D + theta dt^2 K) w = M v_n / theta + dt (D v_n + tau_n),
     q_n+1 = q_n + dt w,   v_n+1 = (w - (1 - theta) v_n) / theta
 
-(theta = 1: linearly implicit Euler, the default; theta = 0.5: trapezoidal, energy-conserving).
+(theta = 0.6 by default, see ``TouchdownConfig.theta``; 1: linearly implicit Euler; 0.5: trapezoidal,
+energy-conserving).
 Stiff springs (contact penalty, k_ps, k_ss, stick friction) are integrated implicitly; dt is
 chosen by the convergence study. Unilateral contacts (pad on ground, pad rim against the
 obstacle face) are resolved by a monotone active-set iteration on the same linear system, so
