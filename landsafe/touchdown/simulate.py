@@ -382,17 +382,6 @@ def _tangent_basis(n):
 
 
 @numba.njit(cache=True)
-def _com(q, legs, index, r_wp, p_p, g_par, n):
-    mtot = g_par[17]
-    c = g_par[2] * (p_p + r_wp @ g_par[3:6])
-    for i in range(n):
-        hip, r_wu, a0, a1, ez = _leg_kinematics(q, legs, index, r_wp, p_p, i)
-        c += legs[i, L_MU] * (hip + r_wu @ legs[i, L_CU:L_CU + 3])
-        c += legs[i, L_ML] * (hip + q[index[i, I_QS]] * ez + r_wu @ legs[i, L_CL:L_CL + 3])
-    return c / mtot
-
-
-@numba.njit(cache=True)
 def _step(x, m_mat, cv, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tgx, tgy, traw,
           belly, offsets, st_hc, st_br, st_anchor, st_fn, st_soil, st_wall, out, track):
     """Advance x = [q; v] by one step in place; update force-law states, ``out`` and the run's
