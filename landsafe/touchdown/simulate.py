@@ -54,7 +54,7 @@ from landsafe.touchdown.engine_thrust import EngineParams, engine_thrust
 from landsafe.touchdown.footpad_contact import critical_damping, stick_slip_friction
 from landsafe.touchdown.ground_clearance import clearance_radius, footprint_offsets, ground_clearance_kernel
 from landsafe.touchdown.honeycomb import HoneycombParams, honeycomb_force
-from landsafe.touchdown.plant import (I_Q0, I_Q1, I_QS, I_V0, I_V1, I_VS, L_CL, L_CU, L_HIP, L_JLOW, L_JUNC,
+from landsafe.touchdown.plant import (C_PB, I_Q0, I_Q1, I_QS, I_V0, I_V1, I_VS, L_CL, L_CU, L_HIP, L_JLOW, L_JUNC,
                                       L_LEN, L_ML, L_MU, L_RPF, L_SECA, L_SECB, L_SECL, LanderModel,
                                       build_model)
 from landsafe.touchdown.soils import GRAVITY, LUNAR_REGOLITH, SOILS, Soil
@@ -83,7 +83,7 @@ _STOP_TOL = 1.0e-7    # m: the end stop engages beyond round-off of the deployed
                       # that identical legs take identical branches (symmetric drops stay symmetric)
 _OUT_LEG = 20         # out[]: first per-leg slot (0-19: step scalars, see _step)
 _OUT_PER_LEG = 12
-STEP_OK, STEP_DIVERGED, STEP_UNSTABLE, STEP_AT_REST = 0, 1, 3, 4
+STEP_OK, STEP_DIVERGED, STEP_UNSTABLE, STEP_AT_REST = range(4)
 # track[] (``_track``): step index, time of first contact, running extremes, rest detection
 (T_STEP, T_CONTACT, T_DSTAB, T_DGC, T_ACC, T_SP, T_ST, T_SC, T_TILT, T_REST_COUNT, T_REST) = range(11)
 
@@ -200,7 +200,8 @@ def _leg_kinematics(q, legs, index, r_wp, p_p, i):
     r_wf = np.empty((3, 3))
     hip = np.empty(3)
     for k in range(3):
-        hip[k] = p_p[k] + r_wp[k, 0] * legs[i, L_HIP] + r_wp[k, 1] * legs[i, L_HIP + 1] + r_wp[k, 2] * legs[i, L_HIP + 2]
+        hip[k] = (p_p[k] + r_wp[k, 0] * legs[i, L_HIP] + r_wp[k, 1] * legs[i, L_HIP + 1]
+                  + r_wp[k, 2] * legs[i, L_HIP + 2])
         for c in range(3):
             r_wf[k, c] = (r_wp[k, 0] * legs[i, L_RPF + c] + r_wp[k, 1] * legs[i, L_RPF + 3 + c]
                           + r_wp[k, 2] * legs[i, L_RPF + 6 + c])
@@ -388,7 +389,7 @@ def _step(x, m_mat, cv, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tg
     extremes in ``track`` (``_track``). Returns STEP_OK, STEP_DIVERGED (non-finite or runaway
     state), STEP_UNSTABLE (d_stab < 0 after first contact) or STEP_AT_REST.
 
-    The force-law parameters arrive packed in float arrays (``_pack_params``) and are rebuilt
+    The force-law parameters arrive packed in float arrays (``_Run``) and are rebuilt
     into their NamedTuples here: numba unboxes a NamedTuple argument field by field on every
     call (about 4 us of a 30 us step), an array in a fraction of that."""
     n_stages = (hc_a.shape[0] - 1) // 2
@@ -421,8 +422,10 @@ def _step(x, m_mat, cv, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tg
     # generalised gravity forces sum_b m_b J_b^T g (equal to Drake's CalcGravityGeneralizedForces,
     # tests/touchdown/test_plant.py) assembled with the bodies' COM rows below: one Drake call less
     z_up = np.array([0.0, 0.0, 1.0])
-    com = g_par[2] * (p_p + _mv(r_wp, g_par, 3))
-    tau = -cv - grav * g_par[2] * _row(nv, com / g_par[2], z_up, 0, p_p, p_p, z_up, z_up, z_up, index[0, 3:6])
+    com_p = p_p + _mv(r_wp, g_par, 3)
+    com = g_par[2] * com_p
+    # a platform row reads no leg axes: the hip and axis arguments are placeholders
+    tau = -cv - grav * g_par[2] * _row(nv, com_p, z_up, 0, p_p, p_p, z_up, z_up, z_up, index[0, 3:6])
     thrust = g_par[22]
     if thrust != 0.0:  # main engine (eq. 3.9) along the thrust axis through the platform origin
         for kk in range(3):
@@ -870,7 +873,9 @@ class _Run:
         self.st_soil = np.tile(np.array(SOIL_VIRGIN, dtype=float), (n, 1))
         self.st_wall = np.zeros(n)
         self.out = np.zeros(_OUT_LEG + _OUT_PER_LEG * n)
-        self.track = np.array([0.0, math.nan, math.inf, math.inf, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, math.nan])
+        self.track = np.zeros(T_REST + 1)
+        self.track[[T_CONTACT, T_REST]] = math.nan  # no contact, not at rest yet
+        self.track[[T_DSTAB, T_DGC]] = math.inf     # minima start above any value
         self.x = self._initial_state(initial)
 
     def _initial_state(self, c: TouchdownConditions) -> np.ndarray:
@@ -889,7 +894,6 @@ class _Run:
             gaps = _foot_gaps(x, model.legs, model.index, self.g_par, self.tp, self.th, self.tgx, self.tgy)
         nq = model.nq
         omega_b = np.array([c.rate_p, c.rate_q, c.rate_r])  # body axes (x up)
-        from landsafe.touchdown.plant import C_PB
         x[nq:nq + 3] = r_wp @ (C_PB @ omega_b)
         x[nq + 3:nq + 6] = [c.v_horizontal * math.cos(c.azimuth), c.v_horizontal * math.sin(c.azimuth),
                             -c.v_vertical]
@@ -952,7 +956,7 @@ def _integrate(run: _Run, record: bool) -> TouchdownResult:
             status, reason = "failed", "diverged: non-finite or runaway state"
             break
         if record and k % s.record_every == 0:
-            rows.append(_record_row(k * dt, x, nq, out, n, out[11]))
+            rows.append(_record_row(k * dt, x, nq, out, n))
         if code == STEP_UNSTABLE:
             status, reason = "unstable", f"stability distance < 0 at t = {k * dt:.3f} s"
             break
@@ -979,13 +983,12 @@ def _integrate(run: _Run, record: bool) -> TouchdownResult:
     return result
 
 
-def _record_row(t, x, nq, out, n, tilt):
-    from landsafe.touchdown.plant import C_PB
+def _record_row(t, x, nq, out, n):
     r_wp = _quat_rot(x[0], x[1], x[2], x[3])
     phi, theta, psi = attitude_angles(r_wp)
     omega_b = C_PB.T @ (r_wp.T @ x[nq:nq + 3])
     legs_out = out[_OUT_LEG:].reshape(n, _OUT_PER_LEG)
-    return (t, phi, theta, psi, omega_b[0], omega_b[1], omega_b[2], tilt, *x[4:7], *x[nq + 3:nq + 6],
+    return (t, phi, theta, psi, omega_b[0], omega_b[1], omega_b[2], out[11], *x[4:7], *x[nq + 3:nq + 6],
             out[0], out[1], out[2], legs_out.copy())
 
 
