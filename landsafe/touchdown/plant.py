@@ -23,7 +23,7 @@ primary attachment, z from the pad joint towards the attachment, x horizontal an
 leg plane. The upper tube frame coincides with F_i at zero joint angles; the lower tube frame
 coincides with it at zero stroke and moves by +s along z.
 
-The numerical description the simulator's kernel needs (points, masses, index layout) is packed
+The numerical description the simulator's kernel needs (points, masses, inertias, index layout) is packed
 into :class:`LanderModel` arrays; ``build_model(spec)`` caches one model per spec so that a
 campaign reuses it across thousands of calls.
 """
@@ -50,7 +50,8 @@ C_PB = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
 # Column layout of LanderModel.legs (one row per leg, SI, plant frame P / hip frame F).
 L_HIP, L_RPF, L_LEN, L_JUNC, L_JLOW, L_SECA, L_SECB, L_SECL = 0, 3, 12, 13, 14, 15, 18, 21
 L_MU, L_CU, L_ML, L_CL = 23, 24, 27, 28
-LEG_COLS = 31
+L_IU, L_IL = 31, 40           # rotational inertias about the COM in the tube frame, row-major 3x3
+LEG_COLS = 49
 # Column layout of LanderModel.index: positions then velocities of (universal q0, q1, stroke).
 I_Q0, I_Q1, I_QS, I_V0, I_V1, I_VS = range(6)
 
@@ -102,6 +103,7 @@ class LanderModel:
     index: np.ndarray           # (n, 6) int, layout I_* above
     platform_mass: float
     platform_com: np.ndarray    # (3,) in P
+    platform_inertia: np.ndarray  # (3, 3) about the platform COM, in P
     belly_points: np.ndarray    # (m, 3) in P
     foot_nominal: np.ndarray    # (n, 3) pad joints in P, deployed
     pad_radius: float
@@ -210,6 +212,8 @@ def _build(spec: LanderSpec) -> LanderModel:
         legs[i, L_CU:L_CU + 3] = c_u
         legs[i, L_ML] = m_l
         legs[i, L_CL:L_CL + 3] = c_l
+        legs[i, L_IU:L_IU + 9] = i_u.reshape(-1)
+        legs[i, L_IL:L_IL + 9] = i_l.reshape(-1)
         foot_nominal[i] = _b2p(pts.footpad_joint)
     plant.Finalize()
     context = plant.CreateDefaultContext()
@@ -227,6 +231,7 @@ def _build(spec: LanderSpec) -> LanderModel:
     rings.append(np.array([[0.0, 0.0, spec.belly.height]]))
     return LanderModel(spec=spec, plant=plant, context=context, n_legs=n, nq=plant.num_positions(),
                        nv=plant.num_velocities(), legs=legs, index=index, platform_mass=m_p,
-                       platform_com=com_p, belly_points=np.vstack(rings), foot_nominal=foot_nominal,
+                       platform_com=com_p, platform_inertia=i_p, belly_points=np.vstack(rings),
+                       foot_nominal=foot_nominal,
                        pad_radius=spec.leg.footpad.radius, pad_thickness=spec.leg.footpad.thickness,
                        lower_mass=lower_mass, total_mass=float(plant.CalcTotalMass(context)))

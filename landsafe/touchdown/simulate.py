@@ -2,13 +2,16 @@
 
 ``simulate_touchdown(spec, terrain, initial, soil, gravity, settings, record)`` -> TouchdownResult.
 
-Integrator (docs/touchdown.md). Each step of length dt the Drake plant supplies the mass matrix
-M(q) and the bias C(q, v) v; a numba kernel assembles the generalised gravity forces (checked
-against Drake's in the tests) and evaluates every force law
-of chapter 3 (the pure laws ``honeycomb``, ``bending_rod``, ``footpad_contact``,
-``bendix_soil``, ``strut_friction``, compiled unchanged with numba; ``engine_thrust`` per step in
-Python) at (q_n, v_n), together with their tangent stiffness K and damping D in generalised
-coordinates (J^T k J per element), and solves for the theta-point velocity w
+Integrator (docs/touchdown.md). The whole time loop runs compiled (``_advance``). Each step of
+length dt takes the mass matrix M(q) and the bias C(q, v) v of the plant from ``mass_matrix``
+and the generalised gravity forces from the bodies' COM rows (both equal to Drake's
+``CalcMassMatrix``, ``CalcBiasTerm`` and ``CalcGravityGeneralizedForces`` of the same plant, see
+tests/touchdown/test_mass_matrix.py and test_plant.py; Drake through its Python bindings cost
+two fifths of every step), evaluates every force law of chapter 3 (the pure laws ``honeycomb``,
+``bending_rod``, ``footpad_contact``, ``bendix_soil``, ``strut_friction``, ``engine_thrust``,
+compiled unchanged with numba) at (q_n, v_n), together with their tangent stiffness K and
+damping D in generalised coordinates (J^T k J per element), and solves for the theta-point
+velocity w
 
     (M / theta + dt D + theta dt^2 K) w = M v_n / theta + dt (D v_n + tau_n),
     q_n+1 = q_n + dt w,   v_n+1 = (w - (1 - theta) v_n) / theta
@@ -54,9 +57,11 @@ from landsafe.touchdown.engine_thrust import EngineParams, engine_thrust
 from landsafe.touchdown.footpad_contact import critical_damping, stick_slip_friction
 from landsafe.touchdown.ground_clearance import clearance_radius, footprint_offsets, ground_clearance_kernel
 from landsafe.touchdown.honeycomb import HoneycombParams, honeycomb_force
-from landsafe.touchdown.plant import (C_PB, I_Q0, I_Q1, I_QS, I_V0, I_V1, I_VS, L_CL, L_CU, L_HIP, L_JLOW, L_JUNC,
-                                      L_LEN, L_ML, L_MU, L_RPF, L_SECA, L_SECB, L_SECL, LanderModel,
-                                      build_model)
+from landsafe.touchdown.kinematics import (cross3, dot, jacobian_row, jacobian_row_into, leg_kinematics, quat_rotation,
+                                           rotate_slice)
+from landsafe.touchdown.mass_matrix import mass_matrix_and_bias
+from landsafe.touchdown.plant import (C_PB, I_QS, I_VS, L_CL, L_CU, L_JLOW, L_JUNC, L_LEN, L_ML, L_MU, L_SECA, L_SECB,
+                                      L_SECL, LanderModel, build_model)
 from landsafe.touchdown.soils import GRAVITY, LUNAR_REGOLITH, SOILS, Soil
 from landsafe.touchdown.stability_distance import stability_distance_kernel
 from landsafe.touchdown.strut_friction import normal_force_on_axis, strut_friction_force
@@ -109,6 +114,7 @@ _soil = _jit_with_helpers(bendix_soil_force, ("relative_density", "strength_coef
 _stick = numba.njit(cache=True)(stick_slip_friction)
 _strut_fric = numba.njit(cache=True)(strut_friction_force)
 _normal_on_axis = numba.njit(cache=True)(normal_force_on_axis)
+_thrust = numba.njit(cache=True)(engine_thrust)
 
 
 @dataclass(frozen=True)
@@ -154,98 +160,6 @@ class TouchdownResult:
 # ---------------------------------------------------------------------------------------------
 # numba kernel
 # ---------------------------------------------------------------------------------------------
-@numba.njit(cache=True)
-def _quat_rot(w, x, y, z):
-    r = np.empty((3, 3))
-    r[0, 0] = 1 - 2 * (y * y + z * z)
-    r[0, 1] = 2 * (x * y - w * z)
-    r[0, 2] = 2 * (x * z + w * y)
-    r[1, 0] = 2 * (x * y + w * z)
-    r[1, 1] = 1 - 2 * (x * x + z * z)
-    r[1, 2] = 2 * (y * z - w * x)
-    r[2, 0] = 2 * (x * z - w * y)
-    r[2, 1] = 2 * (y * z + w * x)
-    r[2, 2] = 1 - 2 * (x * x + y * y)
-    return r
-
-
-@numba.njit(cache=True)
-def _cross(a, b):
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
-
-
-@numba.njit(cache=True)
-def _dot(a, b):
-    acc = 0.0
-    for k in range(a.shape[0]):
-        acc += a[k] * b[k]
-    return acc
-
-
-@numba.njit(cache=True)
-def _mv(r, a, off):
-    """r @ a[off:off + 3] for a 3x3 r (no BLAS call for a 3-vector)."""
-    out = np.empty(3)
-    for k in range(3):
-        out[k] = r[k, 0] * a[off] + r[k, 1] * a[off + 1] + r[k, 2] * a[off + 2]
-    return out
-
-
-@numba.njit(cache=True)
-def _leg_kinematics(q, legs, index, r_wp, p_p, i):
-    """World hip point, upper-tube rotation, universal axes a0, a1 and strut axis e_z of leg i.
-
-    Scalar loops rather than 3x3 numpy products: at this size numba's matmul and the temporaries
-    cost more than the arithmetic (this runs for every leg in every step)."""
-    r_wf = np.empty((3, 3))
-    hip = np.empty(3)
-    for k in range(3):
-        hip[k] = (p_p[k] + r_wp[k, 0] * legs[i, L_HIP] + r_wp[k, 1] * legs[i, L_HIP + 1]
-                  + r_wp[k, 2] * legs[i, L_HIP + 2])
-        for c in range(3):
-            r_wf[k, c] = (r_wp[k, 0] * legs[i, L_RPF + c] + r_wp[k, 1] * legs[i, L_RPF + 3 + c]
-                          + r_wp[k, 2] * legs[i, L_RPF + 6 + c])
-    c0, s0 = math.cos(q[index[i, I_Q0]]), math.sin(q[index[i, I_Q0]])
-    c1, s1 = math.cos(q[index[i, I_Q1]]), math.sin(q[index[i, I_Q1]])
-    r_wu = np.empty((3, 3))  # r_wf R_x(q0) R_y(q1)
-    a0 = np.empty(3)
-    a1 = np.empty(3)
-    ez = np.empty(3)
-    for k in range(3):
-        wi0 = r_wf[k, 0]
-        wi1 = c0 * r_wf[k, 1] + s0 * r_wf[k, 2]
-        wi2 = -s0 * r_wf[k, 1] + c0 * r_wf[k, 2]
-        r_wu[k, 0] = c1 * wi0 - s1 * wi2
-        r_wu[k, 1] = wi1
-        r_wu[k, 2] = s1 * wi0 + c1 * wi2
-        a0[k] = wi0
-        a1[k] = wi1
-        ez[k] = r_wu[k, 2]
-    return hip, r_wu, a0, a1, ez
-
-
-@numba.njit(cache=True)
-def _row(nv, p, e, body, p_p, hip, a0, a1, ez, iv):
-    """e^T J(p): the generalised-velocity row of point p on body (0 platform, 1 upper, 2 lower)."""
-    row = np.zeros(nv)
-    r0, r1, r2 = p[0] - p_p[0], p[1] - p_p[1], p[2] - p_p[2]
-    row[0] = r1 * e[2] - r2 * e[1]
-    row[1] = r2 * e[0] - r0 * e[2]
-    row[2] = r0 * e[1] - r1 * e[0]
-    row[3] = e[0]
-    row[4] = e[1]
-    row[5] = e[2]
-    if body >= 1:
-        d0, d1, d2 = p[0] - hip[0], p[1] - hip[1], p[2] - hip[2]
-        row[iv[0]] = ((a0[1] * d2 - a0[2] * d1) * e[0] + (a0[2] * d0 - a0[0] * d2) * e[1]
-                      + (a0[0] * d1 - a0[1] * d0) * e[2])
-        row[iv[1]] = ((a1[1] * d2 - a1[2] * d1) * e[0] + (a1[2] * d0 - a1[0] * d2) * e[1]
-                      + (a1[0] * d1 - a1[1] * d0) * e[2])
-        if body == 2:
-            row[iv[2]] = ez[0] * e[0] + ez[1] * e[1] + ez[2] * e[2]
-    return row
-
-
 @numba.njit(cache=True)
 def _terrain_at(tp, th, tgx, tgy, x, y):
     """(height, dh/dx, dh/dy) of the pad-dilated terrain at (x, y) (see terrain.py)."""
@@ -296,19 +210,19 @@ def _solve_unilateral(a_base, rhs_base, v, dt, theta, c_used, c_on, c_rows, c_ga
                 if c_kind[c] == 0:
                     rhs -= dt * c_k[c] * c_gap[c] * jr
                 else:
-                    rhs += dt * (c_f0[c] + c_c[c] * _dot(jr, v)) * jr
+                    rhs += dt * (c_f0[c] + c_c[c] * dot(jr, v)) * jr
         v_new = _spd_solve(a_mat, rhs)
         n_solves[0] += 1
         changed = False
         for c in range(n_c):
             if not c_used[c]:
                 continue
-            rate = _dot(c_rows[c], v_new)
+            rate = dot(c_rows[c], v_new)
             if c_kind[c] == 0:
                 f = -c_k[c] * (c_gap[c] + theta * dt * rate) - c_c[c] * rate
                 want = f > 0.0 if c_on[c] else c_gap[c] + dt * rate < 0.0
             else:
-                f = c_f0[c] - (theta * dt * c_k[c] + c_c[c]) * rate + c_c[c] * _dot(c_rows[c], v)
+                f = c_f0[c] - (theta * dt * c_k[c] + c_c[c]) * rate + c_c[c] * dot(c_rows[c], v)
                 want = c_on[c] and f > 0.0
             # monotone switching, so that the iteration ends and identical pads take identical
             # branches: a closing gap, once added, stays for this step; a penetrating contact
@@ -373,13 +287,17 @@ def _add_outer(a_mat, u, w, scale):
 
 @numba.njit(cache=True)
 def _tangent_basis(n):
-    if abs(n[0]) < 0.9:
-        t1 = _cross(n, np.array([1.0, 0.0, 0.0]))
-    else:
-        t1 = _cross(n, np.array([0.0, 1.0, 0.0]))
-    t1 /= math.sqrt(_dot(t1, t1))
-    t2 = _cross(n, t1)
-    return t1, t2
+    """Orthonormal tangents (t1, t2) of the unit normal n: t1 = n x e (e the world x or y axis, the
+    one far from n, normalised), t2 = n x t1."""
+    t1 = np.empty(3)
+    if abs(n[0]) < 0.9:  # n x (1, 0, 0)
+        t1[0], t1[1], t1[2] = 0.0, n[2], -n[1]
+    else:                # n x (0, 1, 0)
+        t1[0], t1[1], t1[2] = -n[2], 0.0, n[0]
+    norm = math.sqrt(t1[0] * t1[0] + t1[1] * t1[1] + t1[2] * t1[2])
+    for k in range(3):
+        t1[k] /= norm
+    return t1, cross3(n, t1)
 
 
 @numba.njit(cache=True)
@@ -416,16 +334,16 @@ def _step(x, m_mat, cv, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tg
     k_stop = g_par[16]
     v_reg_wall = g_par[19]
     c_ps = g_par[20]
-    r_wp = _quat_rot(q[0], q[1], q[2], q[3])
+    r_wp = quat_rotation(q[0], q[1], q[2], q[3])
     p_p = q[4:7].copy()
 
     # generalised gravity forces sum_b m_b J_b^T g (equal to Drake's CalcGravityGeneralizedForces,
-    # tests/touchdown/test_plant.py) assembled with the bodies' COM rows below: one Drake call less
+    # tests/touchdown/test_plant.py), assembled with the bodies' COM rows below
     z_up = np.array([0.0, 0.0, 1.0])
-    com_p = p_p + _mv(r_wp, g_par, 3)
+    com_p = p_p + rotate_slice(r_wp, g_par, 3)
     com = g_par[2] * com_p
     # a platform row reads no leg axes: the hip and axis arguments are placeholders
-    tau = -cv - grav * g_par[2] * _row(nv, com_p, z_up, 0, p_p, p_p, z_up, z_up, z_up, index[0, 3:6])
+    tau = -cv - grav * g_par[2] * jacobian_row(nv, com_p, z_up, 0, p_p, p_p, z_up, z_up, z_up, index[0, 3:6])
     thrust = g_par[22]
     if thrust != 0.0:  # main engine (eq. 3.9) along the thrust axis through the platform origin
         for kk in range(3):
@@ -448,17 +366,22 @@ def _step(x, m_mat, cv, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tg
     fr_t2 = np.zeros((n, 3))
     fr_u = np.zeros((n, 2))
     pads = np.zeros((n, 3))
+    row_a = np.zeros(nv)  # scratch Jacobian rows
+    row_b = np.zeros(nv)
     max_pad_speed = 0.0
 
     for i in range(n):
         iv = index[i, 3:6]
-        hip, r_wu, a0, a1, ez = _leg_kinematics(q, legs, index, r_wp, p_p, i)
+        hip, r_wu, a0, a1, ez = leg_kinematics(q, legs, index, r_wp, p_p, i)
         s = q[index[i, I_QS]]
-        com_u = hip + _mv(r_wu, legs[i], L_CU)
-        com_l = hip + s * ez + _mv(r_wu, legs[i], L_CL)
+        com_u = hip + rotate_slice(r_wu, legs[i], L_CU)
+        com_l = hip + s * ez + rotate_slice(r_wu, legs[i], L_CL)
         com += legs[i, L_MU] * com_u + legs[i, L_ML] * com_l
-        tau -= grav * legs[i, L_MU] * _row(nv, com_u, z_up, 1, p_p, hip, a0, a1, ez, iv)
-        tau -= grav * legs[i, L_ML] * _row(nv, com_l, z_up, 2, p_p, hip, a0, a1, ez, iv)
+        jacobian_row_into(row_a, com_u, z_up, 1, p_p, hip, a0, a1, ez, iv)
+        jacobian_row_into(row_b, com_l, z_up, 2, p_p, hip, a0, a1, ez, iv)
+        for a in range(nv):
+            tau[a] -= grav * legs[i, L_MU] * row_a[a]
+            tau[a] -= grav * legs[i, L_ML] * row_b[a]
         sdot = v[index[i, I_VS]]
         base = _OUT_LEG + _OUT_PER_LEG * i
         # --- primary strut: staged honeycomb (Table 3-2), compression only --------------------
@@ -486,9 +409,9 @@ def _step(x, m_mat, cv, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tg
         f_sec = np.zeros(3)
         for j in range(2):
             col = L_SECA if j == 0 else L_SECB
-            att = p_p + _mv(r_wp, legs[i], col)
+            att = p_p + rotate_slice(r_wp, legs[i], col)
             d = knee - att
-            length = math.sqrt(_dot(d, d))
+            length = math.sqrt(dot(d, d))
             e = d / length
             ext = length - legs[i, L_SECL + j]
             st0 = BendingRodState(st_br[i, j, 0], st_br[i, j, 1])
@@ -496,15 +419,19 @@ def _step(x, m_mat, cv, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tg
             f_b2, _ = _br(ext + _FD, st0, brp)
             st_br[i, j, 0] = st1[0]
             st_br[i, j, 1] = st1[1]
-            row = (_row(nv, knee, e, knee_body, p_p, hip, a0, a1, ez, iv)
-                   - _row(nv, att, e, 0, p_p, hip, a0, a1, ez, iv))
-            tau -= f_b * row
+            jacobian_row_into(row_a, knee, e, knee_body, p_p, hip, a0, a1, ez, iv)
+            jacobian_row_into(row_b, att, e, 0, p_p, hip, a0, a1, ez, iv)
+            row = row_a
+            for a in range(nv):
+                row[a] -= row_b[a]
+                tau[a] -= f_b * row[a]
             kt = max(f_b2 - f_b, 0.0) / _FD
             for a in range(nv):
                 if row[a] != 0.0:
                     for b in range(nv):
                         kmat[a, b] += kt * row[a] * row[b]
-            f_sec -= f_b * e  # force of this strut on the primary strut
+            for kk in range(3):
+                f_sec[kk] -= f_b * e[kk]  # force of this strut on the primary strut
             out[base + 2 + j] = ext
             out[base + 4 + j] = f_b
         # --- strut friction in the telescoping primary strut (eq. 3.8) ------------------------
@@ -518,12 +445,12 @@ def _step(x, m_mat, cv, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tg
         pads[i] = foot
         h, hx, hy = _terrain_at(tp, th, tgx, tgy, foot[0], foot[1])
         nrm = np.array([-hx, -hy, 1.0])
-        nrm /= math.sqrt(_dot(nrm, nrm))
+        nrm /= math.sqrt(dot(nrm, nrm))
         gap = (foot[2] - h) * nrm[2] - d_sole
-        jn = _row(nv, foot, nrm, 2, p_p, hip, a0, a1, ez, iv)
-        gap_rate = _dot(jn, v)
         ci = 2 * i
-        c_rows[ci] = jn
+        jn = c_rows[ci]
+        jacobian_row_into(jn, foot, nrm, 2, p_p, hip, a0, a1, ez, iv)
+        gap_rate = dot(jn, v)
         c_gap[ci] = gap
         c_used[ci] = True
         if on_soil:
@@ -548,34 +475,35 @@ def _step(x, m_mat, cv, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tg
         # friction on the ground: elastic-plastic stick-slip (eq. 3.3 with true stiction), applied
         # between the two unilateral solves below with this step's normal force (no lag)
         t1, t2 = _tangent_basis(nrm)
-        fr_j1[i] = _row(nv, foot, t1, 2, p_p, hip, a0, a1, ez, iv)
-        fr_j2[i] = _row(nv, foot, t2, 2, p_p, hip, a0, a1, ez, iv)
+        jacobian_row_into(fr_j1[i], foot, t1, 2, p_p, hip, a0, a1, ez, iv)
+        jacobian_row_into(fr_j2[i], foot, t2, 2, p_p, hip, a0, a1, ez, iv)
         fr_t1[i] = t1
         fr_t2[i] = t2
         if st_anchor[i, 3] != 0.0:
             rel = foot - st_anchor[i, 0:3]
-            fr_u[i, 0] = _dot(rel, t1)
-            fr_u[i, 1] = _dot(rel, t2)
+            fr_u[i, 0] = dot(rel, t1)
+            fr_u[i, 1] = dot(rel, t2)
         # obstacle face (LEM drop tests): rigid wall against the pad rim
         if tp[8] != 0.0:
             nw = tp[9:12].copy()
-            dist = _dot(foot - tp[12:15], nw)
-            above_ramp = _dot(foot, tp[20:23]) - d_sole
+            dist = dot(foot - tp[12:15], nw)
+            above_ramp = dot(foot, tp[20:23]) - d_sole
             if dist > -r_pad and above_ramp < tp[15]:
                 cw = 2 * i + 1
-                jw = _row(nv, foot, nw, 2, p_p, hip, a0, a1, ez, iv)
-                c_rows[cw] = jw
+                jw = c_rows[cw]
+                jacobian_row_into(jw, foot, nw, 2, p_p, hip, a0, a1, ez, iv)
                 c_gap[cw] = dist - r_pad
                 c_k[cw] = k_n
                 c_c[cw] = c_n
                 c_used[cw] = True
-                c_on[cw] = c_gap[cw] + dt * _dot(jw, v) < 0.0
+                c_on[cw] = c_gap[cw] + dt * dot(jw, v) < 0.0
                 fw = st_wall[i]
                 if fw > 0.0:  # Coulomb friction on the face, regularised (implicit when slow)
                     t1, t2 = _tangent_basis(nw)
                     for tvec in (t1, t2):
-                        jt = _row(nv, foot, tvec, 2, p_p, hip, a0, a1, ez, iv)
-                        vt = _dot(jt, v)
+                        jt = row_a
+                        jacobian_row_into(jt, foot, tvec, 2, p_p, hip, a0, a1, ez, iv)
+                        vt = dot(jt, v)
                         scale = max(abs(vt), v_reg_wall)
                         tau -= (mu * fw * vt / scale) * jt
                         if abs(vt) < v_reg_wall:
@@ -583,10 +511,17 @@ def _step(x, m_mat, cv, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tg
                                 if jt[a] != 0.0:
                                     for b in range(nv):
                                         dmat[a, b] += mu * fw / v_reg_wall * jt[a] * jt[b]
-        d_hip = foot - hip
-        v_foot = (v[3:6] + _cross(v[0:3], foot - p_p) + v[iv[0]] * _cross(a0, d_hip)
-                  + v[iv[1]] * _cross(a1, d_hip) + v[iv[2]] * ez)
-        max_pad_speed = max(max_pad_speed, math.sqrt(_dot(v_foot, v_foot)))
+        # pad speed v_o + w x r + u0 a0 x d + u1 a1 x d + sdot e_z (r from the platform origin, d from the hip)
+        r0, r1, r2 = foot[0] - p_p[0], foot[1] - p_p[1], foot[2] - p_p[2]
+        d0, d1, d2 = foot[0] - hip[0], foot[1] - hip[1], foot[2] - hip[2]
+        u0, u1, sd = v[iv[0]], v[iv[1]], v[iv[2]]
+        vf0 = (v[3] + v[1] * r2 - v[2] * r1 + u0 * (a0[1] * d2 - a0[2] * d1) + u1 * (a1[1] * d2 - a1[2] * d1)
+               + sd * ez[0])
+        vf1 = (v[4] + v[2] * r0 - v[0] * r2 + u0 * (a0[2] * d0 - a0[0] * d2) + u1 * (a1[2] * d0 - a1[0] * d2)
+               + sd * ez[1])
+        vf2 = (v[5] + v[0] * r1 - v[1] * r0 + u0 * (a0[0] * d1 - a0[1] * d0) + u1 * (a1[0] * d1 - a1[1] * d0)
+               + sd * ez[2])
+        max_pad_speed = max(max_pad_speed, math.sqrt(vf0 * vf0 + vf1 * vf1 + vf2 * vf2))
         out[base + 8] = foot[0]
         out[base + 9] = foot[1]
         out[base + 10] = foot[2]
@@ -631,7 +566,7 @@ def _step(x, m_mat, cv, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tg
             fr_u[i, 1] = 0.0
         j1 = fr_j1[i]
         j2 = fr_j2[i]
-        f1, f2, anc = _stick(fr_u[i, 0], fr_u[i, 1], _dot(j1, v), _dot(j2, v), fn, (0.0, 0.0), mu, k_t, c_t)
+        f1, f2, anc = _stick(fr_u[i, 0], fr_u[i, 1], dot(j1, v), dot(j2, v), fn, (0.0, 0.0), mu, k_t, c_t)
         st_anchor[i, 0:3] += anc[0] * fr_t1[i] + anc[1] * fr_t2[i]
         g_t = dt * (f1 * j1 + f2 * j2)
         rhs_base += g_t
@@ -640,7 +575,7 @@ def _step(x, m_mat, cv, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tg
             _add_outer(a_base, j1, j1, wt)
             _add_outer(a_base, j2, j2, wt)
             # f1, f2 hold -k_t u - c_t v_n; the implicit part adds -(theta dt k_t + c_t)(w - v_n)
-            rhs_base += dt * c_t * (_dot(j1, v) * j1 + _dot(j2, v) * j2)
+            rhs_base += dt * c_t * (dot(j1, v) * j1 + dot(j2, v) * j2)
     v_new, f_new = _solve_unilateral(a_base, rhs_base, v, dt, theta, c_used, c_on, c_rows, c_gap, c_k, c_c, c_kind, c_f0,
                                      n_solves)
     w_pos = v_new  # theta-point velocity: q+ = q + dt w, v+ = (w - (1 - theta) v) / theta
@@ -710,6 +645,27 @@ def _step(x, m_mat, cv, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tg
 
 
 @numba.njit(cache=True)
+def _advance(n_steps, x, legs, index, g_par, hc_a, br_a, soil_a, engine_a, tp, th, tgx, tgy, traw, belly, offsets,
+             st_hc, st_br, st_anchor, st_fn, st_soil, st_wall, out, track):
+    """Take up to ``n_steps`` steps (``_step``) with the equations of motion of ``mass_matrix``;
+    returns (code of the last step, steps taken). The engine thrust of eq. 3.9 is set per step
+    from ``engine_a`` = (enabled, F_THRUST, t_DELAY, T_D), t_0 = first contact."""
+    nv = (x.shape[0] - 1) // 2  # the quaternion makes nq = nv + 1
+    nq = nv + 1
+    engine = EngineParams(engine_a[0] != 0.0, engine_a[1], engine_a[2], engine_a[3])
+    for k in range(n_steps):
+        if engine.enabled:
+            t0 = track[T_CONTACT]
+            g_par[22] = _thrust(track[T_STEP] * g_par[0], math.inf if math.isnan(t0) else t0, engine)
+        m_mat, cv = mass_matrix_and_bias(x[:nq], x[nq:], legs, index, g_par[2], g_par[3:6], g_par[26:35])
+        code = _step(x, m_mat, cv, g_par[1], legs, index, g_par, hc_a, br_a, soil_a, tp, th, tgx, tgy, traw,
+                     belly, offsets, st_hc, st_br, st_anchor, st_fn, st_soil, st_wall, out, track)
+        if code != STEP_OK:
+            return code, k + 1
+    return STEP_OK, n_steps
+
+
+@numba.njit(cache=True)
 def _track(track, out, g_par):
     """Fold this step's measures (``out``) into the run's extremes (``track``, layout T_*):
     eq. 6.12-6.16 from first contact on, the instability stop and the rest detection."""
@@ -745,11 +701,11 @@ def _foot_gaps(x, legs, index, g_par, tp, th, tgx, tgy):
     """Gap [m] of every pad sole above the (dilated) terrain, along the local normal."""
     n = legs.shape[0]
     q = x
-    r_wp = _quat_rot(q[0], q[1], q[2], q[3])
+    r_wp = quat_rotation(q[0], q[1], q[2], q[3])
     p_p = q[4:7].copy()
     gaps = np.zeros(n)
     for i in range(n):
-        hip, r_wu, a0, a1, ez = _leg_kinematics(q, legs, index, r_wp, p_p, i)
+        hip, r_wu, a0, a1, ez = leg_kinematics(q, legs, index, r_wp, p_p, i)
         foot = hip - (legs[i, L_LEN] - q[index[i, I_QS]]) * ez
         h, hx, hy = _terrain_at(tp, th, tgx, tgy, foot[0], foot[1])
         nz = 1.0 / math.sqrt(hx * hx + hy * hy + 1.0)
@@ -831,7 +787,7 @@ class _Run:
                                dtype=float)
         on_soil = soil is not None
         mu = mu_override if mu_override is not None else (pad.friction_soil if on_soil else pad.friction_rigid)
-        g_par = np.zeros(26)
+        g_par = np.zeros(35)
         g_par[0] = settings.dt
         g_par[1] = g
         g_par[2] = model.platform_mass
@@ -854,12 +810,9 @@ class _Run:
         g_par[23] = settings.rest_speed
         g_par[24] = settings.rest_rate
         g_par[25] = max(1, int(round(settings.rest_hold / settings.dt)))  # steps
-        engine = spec.engine
-        if engine.enabled:
-            thrust = engine.thrust if engine.thrust is not None else model.total_mass * g
-            self.engine = EngineParams(True, thrust, engine.meco_delay, engine.decay_time)
-        else:
-            self.engine = None
+        g_par[26:35] = model.platform_inertia.reshape(-1)
+        engine = EngineParams.from_spec(spec.engine, model.total_mass, g)
+        self.engine_a = np.array([1.0 if engine.enabled else 0.0, engine.thrust, engine.delay, engine.decay_time])
         g_par[20] = critical_damping(spec.primary_absorber.stiffness, model.lower_mass, settings.strut_damping_ratio)
         self.g_par = g_par
         self.g = g
@@ -897,15 +850,17 @@ class _Run:
         x[nq:nq + 3] = r_wp @ (C_PB @ omega_b)
         x[nq + 3:nq + 6] = [c.v_horizontal * math.cos(c.azimuth), c.v_horizontal * math.sin(c.azimuth),
                             -c.v_vertical]
-        if not np.all(np.isfinite(x)):  # Drake aborts on a non-finite state: never hand it one
+        if not np.all(np.isfinite(x)):  # bad input (terrain, conditions), not a diverged run
             raise ValueError("initial state is not finite (terrain under the pads?)")
         return x
 
-    def step(self, m_mat, cv) -> int:
+    def advance(self, n_steps: int = 1) -> tuple[int, int]:
+        """Take up to ``n_steps`` steps: (code of the last step, steps taken)."""
         m = self.model
-        return _step(self.x, m_mat, cv, self.g, m.legs, m.index, self.g_par, self.hc_a, self.br_a, self.soil_a,
-                     self.tp, self.th, self.tgx, self.tgy, self.traw, m.belly_points, self.offsets, self.st_hc,
-                     self.st_br, self.st_anchor, self.st_fn, self.st_soil, self.st_wall, self.out, self.track)
+        return _advance(n_steps, self.x, m.legs, m.index, self.g_par, self.hc_a, self.br_a, self.soil_a,
+                        self.engine_a, self.tp, self.th, self.tgx, self.tgy, self.traw, m.belly_points, self.offsets,
+                        self.st_hc, self.st_br, self.st_anchor, self.st_fn, self.st_soil, self.st_wall, self.out,
+                        self.track)
 
 
 def _nan_measures() -> dict[str, float]:
@@ -935,39 +890,33 @@ def simulate_touchdown(spec: LanderSpec, terrain: Terrain, initial: TouchdownCon
 
 
 def _integrate(run: _Run, record: bool) -> TouchdownResult:
-    model, s = run.model, run.settings
-    plant, ctx = model.plant, model.context
-    n = model.n_legs
-    nq = model.nq
+    s = run.settings
+    n = run.model.n_legs
+    nq = run.model.nq
     dt = s.dt
     n_steps = int(math.ceil(s.t_max / dt))
     out, x, track = run.out, run.x, run.track
     start_xy = x[4:6].copy()
     status, reason = "stable", ""
     rows = []
-    k = 0
-    for k in range(n_steps):
-        if run.engine is not None:  # eq. 3.9: t_0 = first contact, inf before it
-            t0 = track[T_CONTACT]
-            run.g_par[22] = engine_thrust(k * dt, math.inf if math.isnan(t0) else t0, run.engine)
-        plant.SetPositionsAndVelocities(ctx, x)
-        code = run.step(plant.CalcMassMatrix(ctx), plant.CalcBiasTerm(ctx))
-        if code == STEP_DIVERGED:
-            status, reason = "failed", "diverged: non-finite or runaway state"
-            break
-        if record and k % s.record_every == 0:
-            rows.append(_record_row(k * dt, x, nq, out, n))
-        if code == STEP_UNSTABLE:
-            status, reason = "unstable", f"stability distance < 0 at t = {k * dt:.3f} s"
-            break
-        if code == STEP_AT_REST:
-            break
-    steps = k + 1
+    steps = 0
+    code = STEP_OK
+    while steps < n_steps and code == STEP_OK:
+        # unrecorded: one compiled call for the whole run; recorded: stop after steps 1, 1 + n, 1 + 2 n, ...
+        chunk = n_steps - steps if not record else (1 if steps == 0 else s.record_every)
+        code, taken = run.advance(min(chunk, n_steps - steps))
+        steps += taken
+        if record and code != STEP_DIVERGED and (steps - 1) % s.record_every == 0:
+            rows.append(_record_row((steps - 1) * dt, x, nq, out, n))
+    if code == STEP_DIVERGED:
+        status, reason = "failed", "diverged: non-finite or runaway state"
+    elif code == STEP_UNSTABLE:
+        status, reason = "unstable", f"stability distance < 0 at t = {(steps - 1) * dt:.3f} s"
     if status == "stable" and math.isnan(track[T_CONTACT]):
         status, reason = "failed", "no ground contact within t_max"
     if status == "stable" and math.isnan(track[T_REST]):
         reason = "t_max reached before rest"
-    r_wp = _quat_rot(x[0], x[1], x[2], x[3])
+    r_wp = quat_rotation(x[0], x[1], x[2], x[3])
     measures = {
         "stability_distance": track[T_DSTAB], "ground_clearance": track[T_DGC], "primary_stroke": track[T_SP],
         "secondary_tension": track[T_ST], "secondary_compression": track[T_SC], "peak_acceleration": track[T_ACC],
@@ -979,12 +928,12 @@ def _integrate(run: _Run, record: bool) -> TouchdownResult:
     result = TouchdownResult(status, reason, {k: float(v) for k, v in measures.items()}, steps * dt, steps,
                              final_state=x.copy())
     if record and rows:
-        result.timeseries = _dataset(rows, n, model.spec.name)
+        result.timeseries = _dataset(rows, n, run.model.spec.name)
     return result
 
 
 def _record_row(t, x, nq, out, n):
-    r_wp = _quat_rot(x[0], x[1], x[2], x[3])
+    r_wp = quat_rotation(x[0], x[1], x[2], x[3])
     phi, theta, psi = attitude_angles(r_wp)
     omega_b = C_PB.T @ (r_wp.T @ x[nq:nq + 3])
     legs_out = out[_OUT_LEG:].reshape(n, _OUT_PER_LEG)

@@ -8,7 +8,8 @@ from pydrake.multibody.tree import JacobianWrtVariable
 from landsafe.lander import mass_properties
 from landsafe.touchdown.plant import C_PB, L_LEN, build_model
 from landsafe.touchdown.config import TouchdownConfig
-from landsafe.touchdown.simulate import TouchdownConditions, _leg_kinematics, _quat_rot, _row, _Run
+from landsafe.touchdown.kinematics import jacobian_row, leg_kinematics, quat_rotation
+from landsafe.touchdown.simulate import TouchdownConditions, _Run
 from landsafe.touchdown.terrain import plane_terrain
 
 
@@ -49,24 +50,24 @@ def test_kernel_kinematics_and_jacobians_equal_drake(any_lander):
     x = _random_state(model, 3)
     plant.SetPositionsAndVelocities(ctx, x)
     q = x[:model.nq]
-    r_wp = _quat_rot(*q[:4])
+    r_wp = quat_rotation(*q[:4])
     p_p = q[4:7].copy()
     assert np.allclose(r_wp, plant.GetBodyByName("platform").EvalPoseInWorld(ctx).rotation().matrix())
     for i in range(model.n_legs):
-        hip, _, a0, a1, ez = _leg_kinematics(q, model.legs, model.index, r_wp, p_p, i)
+        hip, _, a0, a1, ez = leg_kinematics(q, model.legs, model.index, r_wp, p_p, i)
         foot = hip - (model.legs[i, L_LEN] - q[model.index[i, 2]]) * ez
         lower = plant.GetBodyByName(f"lower_{i + 1}")
         p_l = lower.EvalPoseInWorld(ctx).inverse().multiply(foot)
         assert np.allclose(p_l[:2], 0.0, atol=1e-12)  # the pad joint lies on the strut axis
         jac = plant.CalcJacobianTranslationalVelocity(ctx, JacobianWrtVariable.kV, lower.body_frame(), p_l,
                                                       plant.world_frame(), plant.world_frame())
-        mine = np.array([_row(model.nv, foot, e, 2, p_p, hip, a0, a1, ez, model.index[i, 3:6]) for e in np.eye(3)])
+        mine = np.array([jacobian_row(model.nv, foot, e, 2, p_p, hip, a0, a1, ez, model.index[i, 3:6]) for e in np.eye(3)])
         assert np.allclose(jac, mine, atol=1e-12)
     # the kernel's system COM (stability distance) at the same state
     run = _Run(model, plane_terrain(0.0), TouchdownConditions(), None, 1.62, TouchdownConfig(), None)
     run.x[:] = x
     com_drake = plant.CalcCenterOfMassPositionInWorld(ctx)
-    run.step(plant.CalcMassMatrix(ctx), plant.CalcBiasTerm(ctx))
+    run.advance(1)
     assert np.allclose(run.out[8:11], com_drake, atol=1e-12)
 
 
@@ -88,7 +89,7 @@ def test_kernel_gravity_forces_equal_drake(any_lander):
     run.x[:] = x
     plant.SetPositionsAndVelocities(ctx, x)
     m = plant.CalcMassMatrix(ctx)
-    assert run.step(m, np.zeros(model.nv)) == 0
+    assert run.advance(1) == (0, 1)
     tau_kernel = m @ run.x[model.nq:] / settings.dt
     tau_drake = 1.62 * plant.CalcGravityGeneralizedForces(ctx)
     assert np.allclose(tau_kernel, tau_drake, rtol=1e-6, atol=1e-6 * np.abs(tau_drake).max())

@@ -66,8 +66,7 @@ def test_frictionless_elastic_drop_conserves_energy(lem4c):
     e0 = None
     touched = False
     for _ in range(int(0.5 / settings.dt)):
-        plant.SetPositionsAndVelocities(ctx, run.x)
-        assert run.step(plant.CalcMassMatrix(ctx), plant.CalcBiasTerm(ctx)) == 0
+        assert run.advance(1) == (0, 1)
         in_contact = run.out[7] > 0
         if e0 is None:
             e0 = _energy(run, model, spec, g)

@@ -1,0 +1,120 @@
+"""Kinematics kernels of the lander plant (``plant.py``), compiled with numba for the step loop.
+
+Rotation of a unit quaternion, the leg chain of every leg (universal joint at the primary
+attachment, prismatic stroke along the strut axis) and the generalised-velocity (Jacobian) row
+of a point on the platform, an upper tube or a lower tube. ``tests/touchdown/test_plant.py``
+checks each against the Drake plant. Scalar loops rather than numpy products on 3-vectors:
+at this size numba's matmul and the temporaries cost more than the arithmetic.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from landsafe.touchdown.plant import I_Q0, I_Q1, L_HIP, L_RPF
+
+
+@numba.njit(cache=True)
+def quat_rotation(w, x, y, z):
+    """Rotation matrix of the unit quaternion (w, x, y, z)."""
+    r = np.empty((3, 3))
+    r[0, 0] = 1 - 2 * (y * y + z * z)
+    r[0, 1] = 2 * (x * y - w * z)
+    r[0, 2] = 2 * (x * z + w * y)
+    r[1, 0] = 2 * (x * y + w * z)
+    r[1, 1] = 1 - 2 * (x * x + z * z)
+    r[1, 2] = 2 * (y * z - w * x)
+    r[2, 0] = 2 * (x * z - w * y)
+    r[2, 1] = 2 * (y * z + w * x)
+    r[2, 2] = 1 - 2 * (x * x + y * y)
+    return r
+
+
+@numba.njit(cache=True)
+def cross3(a, b):
+    """a x b of two 3-vectors."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+@numba.njit(cache=True)
+def dot(a, b):
+    """a . b of two equal-length vectors."""
+    acc = 0.0
+    for k in range(a.shape[0]):
+        acc += a[k] * b[k]
+    return acc
+
+
+@numba.njit(cache=True)
+def rotate_slice(r, a, off):
+    """r @ a[off:off + 3] for a 3x3 r (no BLAS call for a 3-vector)."""
+    out = np.empty(3)
+    for k in range(3):
+        out[k] = r[k, 0] * a[off] + r[k, 1] * a[off + 1] + r[k, 2] * a[off + 2]
+    return out
+
+
+@numba.njit(cache=True)
+def leg_kinematics(q, legs, index, r_wp, p_p, i):
+    """World hip point, upper-tube rotation, universal axes a0, a1 and strut axis e_z of leg i.
+
+    Scalar loops rather than 3x3 numpy products: at this size numba's matmul and the temporaries
+    cost more than the arithmetic (this runs for every leg in every step)."""
+    r_wf = np.empty((3, 3))
+    hip = np.empty(3)
+    for k in range(3):
+        hip[k] = (p_p[k] + r_wp[k, 0] * legs[i, L_HIP] + r_wp[k, 1] * legs[i, L_HIP + 1]
+                  + r_wp[k, 2] * legs[i, L_HIP + 2])
+        for c in range(3):
+            r_wf[k, c] = (r_wp[k, 0] * legs[i, L_RPF + c] + r_wp[k, 1] * legs[i, L_RPF + 3 + c]
+                          + r_wp[k, 2] * legs[i, L_RPF + 6 + c])
+    c0, s0 = math.cos(q[index[i, I_Q0]]), math.sin(q[index[i, I_Q0]])
+    c1, s1 = math.cos(q[index[i, I_Q1]]), math.sin(q[index[i, I_Q1]])
+    r_wu = np.empty((3, 3))  # r_wf R_x(q0) R_y(q1)
+    a0 = np.empty(3)
+    a1 = np.empty(3)
+    ez = np.empty(3)
+    for k in range(3):
+        wi0 = r_wf[k, 0]
+        wi1 = c0 * r_wf[k, 1] + s0 * r_wf[k, 2]
+        wi2 = -s0 * r_wf[k, 1] + c0 * r_wf[k, 2]
+        r_wu[k, 0] = c1 * wi0 - s1 * wi2
+        r_wu[k, 1] = wi1
+        r_wu[k, 2] = s1 * wi0 + c1 * wi2
+        a0[k] = wi0
+        a1[k] = wi1
+        ez[k] = r_wu[k, 2]
+    return hip, r_wu, a0, a1, ez
+
+
+@numba.njit(cache=True)
+def jacobian_row_into(row, p, e, body, p_p, hip, a0, a1, ez, iv):
+    """row = e^T J(p), the generalised-velocity row of point p on body (0 platform, 1 upper tube,
+    2 lower tube of the leg with velocity indices iv), written into ``row`` (zeroed first)."""
+    row[:] = 0.0
+    r0, r1, r2 = p[0] - p_p[0], p[1] - p_p[1], p[2] - p_p[2]
+    row[0] = r1 * e[2] - r2 * e[1]
+    row[1] = r2 * e[0] - r0 * e[2]
+    row[2] = r0 * e[1] - r1 * e[0]
+    row[3] = e[0]
+    row[4] = e[1]
+    row[5] = e[2]
+    if body >= 1:
+        d0, d1, d2 = p[0] - hip[0], p[1] - hip[1], p[2] - hip[2]
+        row[iv[0]] = ((a0[1] * d2 - a0[2] * d1) * e[0] + (a0[2] * d0 - a0[0] * d2) * e[1]
+                      + (a0[0] * d1 - a0[1] * d0) * e[2])
+        row[iv[1]] = ((a1[1] * d2 - a1[2] * d1) * e[0] + (a1[2] * d0 - a1[0] * d2) * e[1]
+                      + (a1[0] * d1 - a1[1] * d0) * e[2])
+        if body == 2:
+            row[iv[2]] = ez[0] * e[0] + ez[1] * e[1] + ez[2] * e[2]
+
+
+@numba.njit(cache=True)
+def jacobian_row(nv, p, e, body, p_p, hip, a0, a1, ez, iv):
+    """e^T J(p) as a new array of length nv (``jacobian_row_into``)."""
+    row = np.zeros(nv)
+    jacobian_row_into(row, p, e, body, p_p, hip, a0, a1, ez, iv)
+    return row
