@@ -161,8 +161,8 @@ class TouchdownResult:
 # numba kernel
 # ---------------------------------------------------------------------------------------------
 @numba.njit(cache=True)
-def _terrain_at(tp, th, tgx, tgy, x, y):
-    """(height, dh/dx, dh/dy) of the pad-dilated terrain at (x, y) (see terrain.py)."""
+def _terrain_at(tp, th, tgx, tgy, x, y, z):
+    """(height, dh/dx, dh/dy) of the pad-dilated terrain at (x, y) under a pad sole at height z."""
     h = tp[0] * x + tp[1] * y
     hx = tp[0]
     hy = tp[1]
@@ -184,8 +184,10 @@ def _terrain_at(tp, th, tgx, tgy, x, y):
             hx += w00 * tgx[j, i] + w10 * tgx[j, i + 1] + w01 * tgx[j + 1, i] + w11 * tgx[j + 1, i + 1]
             hy += w00 * tgy[j, i] + w10 * tgy[j, i + 1] + w01 * tgy[j + 1, i] + w11 * tgy[j + 1, i + 1]
     if tp[8] != 0.0:
-        # beyond the obstacle face: on top of the block (its top is parallel to the ramp)
-        if (x - tp[12]) * tp[9] + (y - tp[13]) * tp[10] + (h - tp[14]) * tp[11] < 0.0:
+        # on top of the block (its top is parallel to the ramp): a pad whose rim overlaps the top
+        # and whose sole is above half the face height; lower, the face stops it (``_step``)
+        past = -((x - tp[12]) * tp[9] + (y - tp[13]) * tp[10] + (h - tp[14]) * tp[11])
+        if past > -tp[17] and z - h > 0.5 * tp[16]:
             h += tp[16]
     return h, hx, hy
 
@@ -443,7 +445,7 @@ def _step(x, m_mat, cv, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tg
         # --- footpad contact with the terrain --------------------------------------------------
         foot = hip - (legs[i, L_LEN] - s) * ez
         pads[i] = foot
-        h, hx, hy = _terrain_at(tp, th, tgx, tgy, foot[0], foot[1])
+        h, hx, hy = _terrain_at(tp, th, tgx, tgy, foot[0], foot[1], foot[2] - d_sole)
         nrm = np.array([-hx, -hy, 1.0])
         nrm /= math.sqrt(dot(nrm, nrm))
         gap = (foot[2] - h) * nrm[2] - d_sole
@@ -483,12 +485,13 @@ def _step(x, m_mat, cv, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tg
             rel = foot - st_anchor[i, 0:3]
             fr_u[i, 0] = dot(rel, t1)
             fr_u[i, 1] = dot(rel, t2)
-        # obstacle face (LEM drop tests): rigid wall against the pad rim
+        # obstacle face (LEM drop tests): rigid wall against the pad rim while the sole is below half
+        # the face height (higher, the block's top carries the pad: _terrain_at)
         if tp[8] != 0.0:
             nw = tp[9:12].copy()
             dist = dot(foot - tp[12:15], nw)
             above_ramp = dot(foot, tp[20:23]) - d_sole
-            if dist > -r_pad and above_ramp < tp[15]:
+            if dist > -r_pad and above_ramp < 0.5 * tp[15]:
                 cw = 2 * i + 1
                 jw = c_rows[cw]
                 jacobian_row_into(jw, foot, nw, 2, p_p, hip, a0, a1, ez, iv)
@@ -707,7 +710,7 @@ def _foot_gaps(x, legs, index, g_par, tp, th, tgx, tgy):
     for i in range(n):
         hip, r_wu, a0, a1, ez = leg_kinematics(q, legs, index, r_wp, p_p, i)
         foot = hip - (legs[i, L_LEN] - q[index[i, I_QS]]) * ez
-        h, hx, hy = _terrain_at(tp, th, tgx, tgy, foot[0], foot[1])
+        h, hx, hy = _terrain_at(tp, th, tgx, tgy, foot[0], foot[1], foot[2] - g_par[7])
         nz = 1.0 / math.sqrt(hx * hx + hy * hy + 1.0)
         gaps[i] = (foot[2] - h) * nz - g_par[7]
     return gaps

@@ -10,6 +10,9 @@ World frame W: z up, origin on the terrain at the lander's nominal touchdown poi
   grid, see below), or a gridded DTM patch (heights relative to the plane);
 * an optional :class:`Obstacle`: the concrete block of the LEM drop tests (Table 4-2, Fig. 4-5),
   a face perpendicular to the ramp and to the downhill direction that blocks the leading pads.
+  In the kernel a pad whose sole is below half the face height is stopped by the face; higher,
+  a pad whose rim overlaps the block's top rests on it (a pad coming down onto the edge is
+  carried by the edge, not thrown sideways by a face it is already past).
 
 Footpad contact (docs/touchdown.md). The pad sits on a ball joint and conforms to the surface,
 so on the plane the sole is the plane itself. A feature is narrower than the pad can follow
@@ -152,7 +155,8 @@ class Terrain:
         (pad radius, clearance sampling radius) [m].
 
         params = [gx, gy, x0, y0, pixel, nx, ny, has_grid, has_wall, n_w (3), w0 (3), wall_height,
-        block_rise, unused (3), n_ramp (3)]; the first three grids hold the pad-dilated feature
+        block_rise, pad radius (the block's top carries a pad whose rim
+        overlaps it), unused (2), n_ramp (3)]; the first three grids hold the pad-dilated feature
         heights (or the DTM) relative to the plane and their gradients, the last the feature
         heights dilated by ``clearance_radius`` only: sampled at points no farther apart than
         that radius, they give the highest protuberance inside the footprint without missing a
@@ -202,6 +206,7 @@ class Terrain:
             params[12:15] = [d * c, d * s, -d * math.tan(self.slope)]
             params[15] = self.obstacle.height
             params[16] = self.obstacle.height / math.cos(self.slope)
+            params[17] = pad_radius
         return (params, np.ascontiguousarray(heights), np.ascontiguousarray(g_x), np.ascontiguousarray(g_y),
                 np.ascontiguousarray(raw))
 
