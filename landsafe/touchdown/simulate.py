@@ -818,7 +818,6 @@ class _Run:
         self.engine_a = np.array([1.0 if engine.enabled else 0.0, engine.thrust, engine.delay, engine.decay_time])
         g_par[20] = critical_damping(spec.primary_absorber.stiffness, model.lower_mass, settings.strut_damping_ratio)
         self.g_par = g_par
-        self.g = g
         self.tp, self.th, self.tgx, self.tgy, self.traw = terrain.kernel_data(
             pad.radius, clearance_radius(spec.footprint_diameter / 2.0))
         self.offsets = footprint_offsets()
