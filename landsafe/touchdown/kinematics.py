@@ -118,3 +118,18 @@ def jacobian_row(nv, p, e, body, p_p, hip, a0, a1, ez, iv):
     row = np.zeros(nv)
     jacobian_row_into(row, p, e, body, p_p, hip, a0, a1, ez, iv)
     return row
+
+
+@numba.njit(cache=True)
+def tangent_basis(n):
+    """Orthonormal tangents (t1, t2) of the unit normal n: t1 = n x e (e the world x or y axis, the
+    one far from n, normalised), t2 = n x t1."""
+    t1 = np.empty(3)
+    if abs(n[0]) < 0.9:  # n x (1, 0, 0)
+        t1[0], t1[1], t1[2] = 0.0, n[2], -n[1]
+    else:                # n x (0, 1, 0)
+        t1[0], t1[1], t1[2] = -n[2], 0.0, n[0]
+    norm = math.sqrt(t1[0] * t1[0] + t1[1] * t1[1] + t1[2] * t1[2])
+    for k in range(3):
+        t1[k] /= norm
+    return t1, cross3(n, t1)

@@ -20,9 +20,9 @@ velocity w
 energy-conserving).
 Stiff springs (contact penalty, k_ps, k_ss, stick friction) are integrated implicitly; dt is
 chosen by the convergence study. Unilateral contacts (pad on ground, pad rim against the
-obstacle face) are resolved by a monotone active-set iteration on the same linear system, so
-there is no explicit penetration impulse at contact onset and identical pads take identical
-branches.
+obstacle face) are resolved by a monotone active-set iteration on the same linear system
+(``unilateral_contact``), so there is no explicit penetration impulse at contact onset and
+identical pads take identical branches.
 
 Why the planning prototype slid and hopped downhill on a 15 deg slope, and the fix: its
 friction did not act in the step of an impact (lagged or regularised friction), so every pad
@@ -57,8 +57,8 @@ from landsafe.touchdown.engine_thrust import EngineParams, engine_thrust
 from landsafe.touchdown.footpad_contact import critical_damping, stick_slip_friction
 from landsafe.touchdown.ground_clearance import clearance_radius, footprint_offsets, ground_clearance_kernel
 from landsafe.touchdown.honeycomb import HoneycombParams, honeycomb_force
-from landsafe.touchdown.kinematics import (cross3, dot, jacobian_row, jacobian_row_into, leg_kinematics, quat_rotation,
-                                           rotate_slice)
+from landsafe.touchdown.kinematics import (dot, jacobian_row, jacobian_row_into, leg_kinematics, quat_rotation,
+                                           rotate_slice, tangent_basis)
 from landsafe.touchdown.mass_matrix import mass_matrix_and_bias
 from landsafe.touchdown.plant import (C_PB, I_QS, I_VS, L_CL, L_CU, L_JLOW, L_JUNC, L_LEN, L_ML, L_MU, L_SECA, L_SECB,
                                       L_SECL, LanderModel, build_model)
@@ -66,6 +66,7 @@ from landsafe.touchdown.soils import GRAVITY, LUNAR_REGOLITH, SOILS, Soil
 from landsafe.touchdown.stability_distance import stability_distance_kernel
 from landsafe.touchdown.strut_friction import normal_force_on_axis, strut_friction_force
 from landsafe.touchdown.terrain import Terrain
+from landsafe.touchdown.unilateral_contact import add_outer, solve_unilateral
 
 MEASURES: dict[str, tuple[str, str]] = {
     "stability_distance": ("m", "minimum stability distance over leg-pair planes and time (eq. 3.10, 6.12)"),
@@ -83,7 +84,6 @@ MEASURES: dict[str, tuple[str, str]] = {
 
 _FD = 1.0e-7          # m (or m/s): step of the finite-difference tangents of the force laws
 _MAX_SPEED = 100.0    # m/s: any generalised speed above this is a diverged run
-_ACTIVE_SET_ITER = 8
 _STOP_TOL = 1.0e-7    # m: the end stop engages beyond round-off of the deployed stroke (s = 0), so
                       # that identical legs take identical branches (symmetric drops stay symmetric)
 _OUT_LEG = 20         # out[]: first per-leg slot (0-19: step scalars, see _step)
@@ -190,116 +190,6 @@ def _terrain_at(tp, th, tgx, tgy, x, y, z):
         if past > -tp[17] and z - h > 0.5 * tp[16]:
             h += tp[16]
     return h, hx, hy
-
-
-@numba.njit(cache=True)
-def _solve_unilateral(a_base, rhs_base, v, dt, theta, c_used, c_on, c_rows, c_gap, c_k, c_c, c_kind, c_f0, n_solves):
-    """Active-set solve of the step's linear system with unilateral contacts: rigid contacts
-    f+ = -k (gap + dt J v+) - c J v+ kept while compressive, added when predicted to penetrate;
-    soil contacts linearised about their law's force f0, dropped when they would pull. The unknown
-    is the theta-point velocity w (= v+ for theta = 1), see ``_step``."""
-    n_c = c_used.shape[0]
-    f_new = np.zeros(n_c)
-    v_new = v.copy()
-    c_released = np.zeros(n_c, dtype=np.bool_)
-    for _ in range(_ACTIVE_SET_ITER):
-        a_mat = a_base.copy()
-        rhs = rhs_base.copy()
-        for c in range(n_c):
-            if c_used[c] and c_on[c]:
-                jr = c_rows[c]
-                _add_outer(a_mat, jr, jr, dt * (theta * dt * c_k[c] + c_c[c]))
-                if c_kind[c] == 0:
-                    rhs -= dt * c_k[c] * c_gap[c] * jr
-                else:
-                    rhs += dt * (c_f0[c] + c_c[c] * dot(jr, v)) * jr
-        v_new = _spd_solve(a_mat, rhs)
-        n_solves[0] += 1
-        changed = False
-        for c in range(n_c):
-            if not c_used[c]:
-                continue
-            rate = dot(c_rows[c], v_new)
-            if c_kind[c] == 0:
-                f = -c_k[c] * (c_gap[c] + theta * dt * rate) - c_c[c] * rate
-                want = f > 0.0 if c_on[c] else c_gap[c] + dt * rate < 0.0
-            else:
-                f = c_f0[c] - (theta * dt * c_k[c] + c_c[c]) * rate + c_c[c] * dot(c_rows[c], v)
-                want = c_on[c] and f > 0.0
-            # monotone switching, so that the iteration ends and identical pads take identical
-            # branches: a closing gap, once added, stays for this step; a penetrating contact
-            # that would pull is released and stays released
-            if want and not c_on[c] and not c_released[c]:
-                c_on[c] = True
-                changed = True
-            elif not want and c_on[c] and c_gap[c] < 0.0:
-                c_on[c] = False
-                c_released[c] = True
-                changed = True
-            f_new[c] = f if (c_on[c] and f > 0.0) else 0.0
-        if not changed:
-            break
-    return v_new, f_new
-
-
-@numba.njit(cache=True)
-def _spd_solve(a_mat, rhs):
-    """Solve a_mat x = rhs for the symmetric positive definite step matrix (in-place Cholesky;
-    a hand-written kernel is several times faster than LAPACK's call overhead at n = 18).
-    Returns a vector of NaN if the matrix is not positive definite."""
-    n = a_mat.shape[0]
-    lo = a_mat.copy()
-    for j in range(n):
-        d = lo[j, j]
-        for k in range(j):
-            d -= lo[j, k] * lo[j, k]
-        if not d > 0.0:
-            return np.full(n, np.nan)
-        d = math.sqrt(d)
-        lo[j, j] = d
-        for i in range(j + 1, n):
-            acc = lo[i, j]
-            for k in range(j):
-                acc -= lo[i, k] * lo[j, k]
-            lo[i, j] = acc / d
-    y = rhs.copy()
-    for i in range(n):
-        acc = y[i]
-        for k in range(i):
-            acc -= lo[i, k] * y[k]
-        y[i] = acc / lo[i, i]
-    for i in range(n - 1, -1, -1):
-        acc = y[i]
-        for k in range(i + 1, n):
-            acc -= lo[k, i] * y[k]
-        y[i] = acc / lo[i, i]
-    return y
-
-
-@numba.njit(cache=True)
-def _add_outer(a_mat, u, w, scale):
-    """a_mat += scale * u w^T, skipping the zero entries of the sparse Jacobian rows."""
-    nv = u.shape[0]
-    for a in range(nv):
-        if u[a] != 0.0:
-            for b in range(nv):
-                if w[b] != 0.0:
-                    a_mat[a, b] += scale * u[a] * w[b]
-
-
-@numba.njit(cache=True)
-def _tangent_basis(n):
-    """Orthonormal tangents (t1, t2) of the unit normal n: t1 = n x e (e the world x or y axis, the
-    one far from n, normalised), t2 = n x t1."""
-    t1 = np.empty(3)
-    if abs(n[0]) < 0.9:  # n x (1, 0, 0)
-        t1[0], t1[1], t1[2] = 0.0, n[2], -n[1]
-    else:                # n x (0, 1, 0)
-        t1[0], t1[1], t1[2] = -n[2], 0.0, n[0]
-    norm = math.sqrt(t1[0] * t1[0] + t1[1] * t1[1] + t1[2] * t1[2])
-    for k in range(3):
-        t1[k] /= norm
-    return t1, cross3(n, t1)
 
 
 @numba.njit(cache=True)
@@ -476,7 +366,7 @@ def _step(x, m_mat, cv, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tg
             c_on[ci] = gap + dt * gap_rate < 0.0
         # friction on the ground: elastic-plastic stick-slip (eq. 3.3 with true stiction), applied
         # between the two unilateral solves below with this step's normal force (no lag)
-        t1, t2 = _tangent_basis(nrm)
+        t1, t2 = tangent_basis(nrm)
         jacobian_row_into(fr_j1[i], foot, t1, 2, p_p, hip, a0, a1, ez, iv)
         jacobian_row_into(fr_j2[i], foot, t2, 2, p_p, hip, a0, a1, ez, iv)
         fr_t1[i] = t1
@@ -502,7 +392,7 @@ def _step(x, m_mat, cv, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tg
                 c_on[cw] = c_gap[cw] + dt * dot(jw, v) < 0.0
                 fw = st_wall[i]
                 if fw > 0.0:  # Coulomb friction on the face, regularised (implicit when slow)
-                    t1, t2 = _tangent_basis(nw)
+                    t1, t2 = tangent_basis(nw)
                     for tvec in (t1, t2):
                         jt = row_a
                         jacobian_row_into(jt, foot, tvec, 2, p_p, hip, a0, a1, ez, iv)
@@ -552,7 +442,7 @@ def _step(x, m_mat, cv, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tg
         rhs_base[a] = acc + dt * tau[a]
     n_solves = np.zeros(1, dtype=np.int64)
     # pass 1: unilateral normal contacts alone -> this step's normal forces
-    v_new, f_new = _solve_unilateral(a_base, rhs_base, v, dt, theta, c_used, c_on, c_rows, c_gap, c_k, c_c, c_kind, c_f0,
+    v_new, f_new = solve_unilateral(a_base, rhs_base, v, dt, theta, c_used, c_on, c_rows, c_gap, c_k, c_c, c_kind, c_f0,
                                      n_solves)
     # pass 2: pad friction (the stick-slip law of footpad_contact, eq. 3.3 with true stiction) with those normal
     # forces -- an impact carries its friction in the step it happens (no lag) -- the sticking
@@ -575,11 +465,11 @@ def _step(x, m_mat, cv, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tg
         rhs_base += g_t
         if anc[0] == 0.0 and anc[1] == 0.0:  # sticking: the tangential spring-damper is implicit
             wt = theta * dt * dt * k_t + dt * c_t
-            _add_outer(a_base, j1, j1, wt)
-            _add_outer(a_base, j2, j2, wt)
+            add_outer(a_base, j1, j1, wt)
+            add_outer(a_base, j2, j2, wt)
             # f1, f2 hold -k_t u - c_t v_n; the implicit part adds -(theta dt k_t + c_t)(w - v_n)
             rhs_base += dt * c_t * (dot(j1, v) * j1 + dot(j2, v) * j2)
-    v_new, f_new = _solve_unilateral(a_base, rhs_base, v, dt, theta, c_used, c_on, c_rows, c_gap, c_k, c_c, c_kind, c_f0,
+    v_new, f_new = solve_unilateral(a_base, rhs_base, v, dt, theta, c_used, c_on, c_rows, c_gap, c_k, c_c, c_kind, c_f0,
                                      n_solves)
     w_pos = v_new  # theta-point velocity: q+ = q + dt w, v+ = (w - (1 - theta) v) / theta
     v_new = (w_pos - (1.0 - theta) * v) / theta
