@@ -1,4 +1,4 @@
-"""Benchmarks that print figures: ``python -m landsafe.bench {touchdown,terrain,dispersion} [options]``.
+"""Benchmarks that print figures: ``python -m landsafe.bench {touchdown,terrain,dispersion,validation} [options]``.
 
 Each stage's benchmark lives in ``landsafe/bench/<stage>.py`` as ``main(argv)``.
 """
@@ -8,7 +8,7 @@ from __future__ import annotations
 import importlib
 import sys
 
-STAGES = ("touchdown", "terrain", "dispersion")
+STAGES = ("touchdown", "terrain", "dispersion", "validation")
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -6,11 +6,13 @@ API (stable)::
     spec = load_lander_spec("config/landers/lem4c.yaml")
     mp = mass_properties(spec)       # mass, com, inertia (about COM), com_height, ground_clearance, footprint_diameter
     legs = leg_points(spec)          # body-frame points of every leg (deployed, unstroked)
+    leg_statics(spec).yield_ratio    # secondary tension at primary crush / its yield (leg_statics)
 """
 
 from landsafe.lander.geometry import LegPoints, leg_points, secondary_strut_length
+from landsafe.lander.leg_statics import LegStatics, leg_statics
 from landsafe.lander.mass_properties import MassProperties, body_list, mass_properties
 from landsafe.lander.spec import LanderSpec, load_lander_spec
 
-__all__ = ["LanderSpec", "LegPoints", "MassProperties", "body_list", "leg_points", "load_lander_spec",
-           "mass_properties", "secondary_strut_length"]
+__all__ = ["LanderSpec", "LegPoints", "LegStatics", "MassProperties", "body_list", "leg_points", "leg_statics",
+           "load_lander_spec", "mass_properties", "secondary_strut_length"]
