@@ -91,6 +91,29 @@ def leg_kinematics(q, legs, index, r_wp, p_p, i):
 
 
 @numba.njit(cache=True)
+def leg_frames(q, legs, index):
+    """(R_WP, hips, R_WU, a0, a1, e_z) of every leg at positions q (``leg_kinematics`` stacked:
+    (n, 3) arrays and R_WU (n, 3, 3)); a step computes them once for its mass matrix and its
+    force laws."""
+    n = legs.shape[0]
+    r_wp = quat_rotation(q[0], q[1], q[2], q[3])
+    p_p = q[4:7]
+    hips = np.empty((n, 3))
+    r_wus = np.empty((n, 3, 3))
+    a0s = np.empty((n, 3))
+    a1s = np.empty((n, 3))
+    ezs = np.empty((n, 3))
+    for i in range(n):
+        hip, r_wu, a0, a1, ez = leg_kinematics(q, legs, index, r_wp, p_p, i)
+        hips[i] = hip
+        r_wus[i] = r_wu
+        a0s[i] = a0
+        a1s[i] = a1
+        ezs[i] = ez
+    return r_wp, hips, r_wus, a0s, a1s, ezs
+
+
+@numba.njit(cache=True)
 def jacobian_row_into(row, p, e, body, p_p, hip, a0, a1, ez, iv):
     """row = e^T J(p), the generalised-velocity row of point p on body (0 platform, 1 upper tube,
     2 lower tube of the leg with velocity indices iv), written into ``row`` (zeroed first)."""

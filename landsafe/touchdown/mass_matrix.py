@@ -24,7 +24,6 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from landsafe.touchdown.kinematics import leg_kinematics, quat_rotation
 from landsafe.touchdown.plant import I_QS, I_VS, L_CL, L_CU, L_IL, L_IU, L_ML, L_MU
 
 
@@ -94,12 +93,12 @@ def _body_columns(jv, jw, r):
 
 
 @numba.njit(cache=True)
-def mass_matrix_and_bias(q, v, legs, index, platform_mass, platform_com, platform_inertia):
+def mass_matrix_and_bias(q, v, legs, index, frames, platform_mass, platform_com, platform_inertia):
     """(M(q), C(q, v) v) of the lander plant (see module docstring).
 
     q, v : Drake positions (quaternion, origin, per leg q0, q1, s) and velocities; legs, index :
-    ``LanderModel`` arrays; platform_mass [kg]; platform_com (3,) [m] in P; platform_inertia (9,)
-    [kg m2] about the platform COM in P, row-major."""
+    ``LanderModel`` arrays; frames : ``kinematics.leg_frames(q, legs, index)``; platform_mass [kg];
+    platform_com (3,) [m] in P; platform_inertia (9,) [kg m2] about the platform COM in P, row-major."""
     nv = v.shape[0]
     m_mat = np.zeros((nv, nv))
     cv = np.zeros(nv)
@@ -121,7 +120,7 @@ def mass_matrix_and_bias(q, v, legs, index, platform_mass, platform_com, platfor
     dofs = np.zeros(9, dtype=np.int64)
     for k in range(6):
         dofs[k] = k
-    r_wp = quat_rotation(q[0], q[1], q[2], q[3])
+    r_wp, hips, r_wus, a0s, a1s, ezs = frames
     p_p = q[4:7]
     for k in range(3):
         w_p[k] = v[k]
@@ -137,7 +136,7 @@ def mass_matrix_and_bias(q, v, legs, index, platform_mass, platform_com, platfor
     _add_body(m_mat, cv, dofs, 6, jv, jw, platform_mass, i_w, w_p, a_bias, alpha, work)
 
     for i in range(legs.shape[0]):
-        hip, r_wu, a0, a1, ez = leg_kinematics(q, legs, index, r_wp, p_p, i)
+        hip, r_wu, a0, a1, ez = hips[i], r_wus[i], a0s[i], a1s[i], ezs[i]
         for k in range(3):
             dofs[6 + k] = index[i, 3 + k]
         u0, u1, sdot = v[index[i, 3]], v[index[i, 4]], v[index[i, I_VS]]

@@ -57,8 +57,8 @@ from landsafe.touchdown.engine_thrust import EngineParams, engine_thrust
 from landsafe.touchdown.footpad_contact import critical_damping, stick_slip_friction
 from landsafe.touchdown.ground_clearance import clearance_radius, footprint_offsets, ground_clearance_kernel
 from landsafe.touchdown.honeycomb import HoneycombParams, honeycomb_force
-from landsafe.touchdown.kinematics import (dot, jacobian_row, jacobian_row_into, leg_kinematics, quat_rotation,
-                                           rotate_slice, tangent_basis)
+from landsafe.touchdown.kinematics import (dot, jacobian_row, jacobian_row_into, leg_frames, leg_kinematics,
+                                           quat_rotation, rotate_slice, tangent_basis)
 from landsafe.touchdown.mass_matrix import mass_matrix_and_bias
 from landsafe.touchdown.plant import (C_PB, I_QS, I_VS, L_CL, L_CU, L_JLOW, L_JUNC, L_LEN, L_ML, L_MU, L_SECA, L_SECB,
                                       L_SECL, LanderModel, build_model)
@@ -193,10 +193,11 @@ def _terrain_at(tp, th, tgx, tgy, x, y, z):
 
 
 @numba.njit(cache=True)
-def _step(x, m_mat, cv, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tgx, tgy, traw,
+def _step(x, m_mat, cv, frames, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tgx, tgy, traw,
           belly, offsets, st_hc, st_br, st_anchor, st_fn, st_soil, st_wall, out, track):
-    """Advance x = [q; v] by one step in place; update force-law states, ``out`` and the run's
-    extremes in ``track`` (``_track``). Returns STEP_OK, STEP_DIVERGED (non-finite or runaway
+    """Advance x = [q; v] by one step in place, given M(q), C(q, v) v and the leg frames
+    (``leg_frames``) at its start; update force-law states, ``out`` and the run's extremes in
+    ``track`` (``_track``). Returns STEP_OK, STEP_DIVERGED (non-finite or runaway
     state), STEP_UNSTABLE (d_stab < 0 after first contact) or STEP_AT_REST.
 
     The force-law parameters arrive packed in float arrays (``_Run``) and are rebuilt
@@ -226,7 +227,7 @@ def _step(x, m_mat, cv, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tg
     k_stop = g_par[16]
     v_reg_wall = g_par[19]
     c_ps = g_par[20]
-    r_wp = quat_rotation(q[0], q[1], q[2], q[3])
+    r_wp, hips, r_wus, a0s, a1s, ezs = frames
     p_p = q[4:7].copy()
 
     # generalised gravity forces sum_b m_b J_b^T g (equal to Drake's CalcGravityGeneralizedForces,
@@ -264,7 +265,7 @@ def _step(x, m_mat, cv, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tg
 
     for i in range(n):
         iv = index[i, 3:6]
-        hip, r_wu, a0, a1, ez = leg_kinematics(q, legs, index, r_wp, p_p, i)
+        hip, r_wu, a0, a1, ez = hips[i], r_wus[i], a0s[i], a1s[i], ezs[i]
         s = q[index[i, I_QS]]
         com_u = hip + rotate_slice(r_wu, legs[i], L_CU)
         com_l = hip + s * ez + rotate_slice(r_wu, legs[i], L_CL)
@@ -550,8 +551,9 @@ def _advance(n_steps, x, legs, index, g_par, hc_a, br_a, soil_a, engine_a, tp, t
         if engine.enabled:
             t0 = track[T_CONTACT]
             g_par[22] = _thrust(track[T_STEP] * g_par[0], math.inf if math.isnan(t0) else t0, engine)
-        m_mat, cv = mass_matrix_and_bias(x[:nq], x[nq:], legs, index, g_par[2], g_par[3:6], g_par[26:35])
-        code = _step(x, m_mat, cv, g_par[1], legs, index, g_par, hc_a, br_a, soil_a, tp, th, tgx, tgy, traw,
+        frames = leg_frames(x[:nq], legs, index)
+        m_mat, cv = mass_matrix_and_bias(x[:nq], x[nq:], legs, index, frames, g_par[2], g_par[3:6], g_par[26:35])
+        code = _step(x, m_mat, cv, frames, g_par[1], legs, index, g_par, hc_a, br_a, soil_a, tp, th, tgx, tgy, traw,
                      belly, offsets, st_hc, st_br, st_anchor, st_fn, st_soil, st_wall, out, track)
         if code != STEP_OK:
             return code, k + 1

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from landsafe.touchdown.config import TouchdownConfig
+from landsafe.touchdown.kinematics import leg_frames
 from landsafe.touchdown.mass_matrix import mass_matrix_and_bias
 from landsafe.touchdown.plant import build_model
 from landsafe.touchdown.simulate import TouchdownConditions, _Run
@@ -25,8 +26,9 @@ def _random_state(model, seed, rate=1.0):
 
 
 def _kernel(model, x):
-    return mass_matrix_and_bias(x[:model.nq], x[model.nq:], model.legs, model.index, model.platform_mass,
-                                model.platform_com, model.platform_inertia.reshape(-1))
+    q = x[:model.nq]
+    return mass_matrix_and_bias(q, x[model.nq:], model.legs, model.index, leg_frames(q, model.legs, model.index),
+                                model.platform_mass, model.platform_com, model.platform_inertia.reshape(-1))
 
 
 def test_mass_matrix_and_bias_equal_drake(any_lander):
