@@ -193,7 +193,7 @@ def _terrain_at(tp, th, tgx, tgy, x, y, z):
 
 
 @numba.njit(cache=True)
-def _step(x, m_mat, cv, frames, grav, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tgx, tgy, traw,
+def _step(x, m_mat, cv, frames, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tgx, tgy, traw,
           belly, offsets, st_hc, st_br, st_anchor, st_fn, st_soil, st_wall, out, track):
     """Advance x = [q; v] by one step in place, given M(q), C(q, v) v and the leg frames
     (``leg_frames``) at its start; update force-law states, ``out`` and the run's extremes in
@@ -214,6 +214,7 @@ def _step(x, m_mat, cv, frames, grav, legs, index, g_par, hc_a, br_a, soil_a, tp
     q = x[:nq]
     v = x[nq:]
     dt = g_par[0]
+    grav = g_par[1]
     r_pad = g_par[6]
     d_sole = g_par[7]
     k_n = g_par[8]
@@ -553,7 +554,7 @@ def _advance(n_steps, x, legs, index, g_par, hc_a, br_a, soil_a, engine_a, tp, t
             g_par[22] = _thrust(track[T_STEP] * g_par[0], math.inf if math.isnan(t0) else t0, engine)
         frames = leg_frames(x[:nq], legs, index)
         m_mat, cv = mass_matrix_and_bias(x[:nq], x[nq:], legs, index, frames, g_par[2], g_par[3:6], g_par[26:35])
-        code = _step(x, m_mat, cv, frames, g_par[1], legs, index, g_par, hc_a, br_a, soil_a, tp, th, tgx, tgy, traw,
+        code = _step(x, m_mat, cv, frames, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tgx, tgy, traw,
                      belly, offsets, st_hc, st_br, st_anchor, st_fn, st_soil, st_wall, out, track)
         if code != STEP_OK:
             return code, k + 1
