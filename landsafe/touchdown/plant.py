@@ -44,8 +44,15 @@ from landsafe.lander.geometry import leg_points
 from landsafe.lander.mass_properties import body_list
 from landsafe.lander.spec import LanderSpec
 
-# Body frame B (x up, y to leg 1) -> plant frame P (z up, x to leg 1): P = C_PB @ B.
+# Body frame B (x up, y to leg 1, z = x cross y; the spec's geometry, leg 2 on +z) -> plant frame P
+# (z up, x to leg 1): P = C_PB @ B.
 C_PB = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
+# Axes of the thesis's attitude angles and body rates (SPEC-INDEX "Sign convention"): x_T = x_B,
+# y_T = y_B, z_T = -z_B, each angle and rate right-handed about its own axis. With the legs where
+# Table 4-2 puts them (Phi = -45 deg: legs 1, 2 leading), only this mirrored z gives the thesis's
+# q ~ r < 0 and Theta ~ Psi < 0 for the 2-2 downhill tilt of tests 1-2 and r < 0 for the trailing
+# impact of test 3 (a right-handed z on +leg 2 gives q < 0 < r). omega_P = C_PT @ omega_T.
+C_PT = C_PB @ np.diag([1.0, 1.0, -1.0])
 
 # Column layout of LanderModel.legs (one row per leg, SI, plant frame P / hip frame F).
 L_HIP, L_RPF, L_LEN, L_JUNC, L_JLOW, L_SECA, L_SECB, L_SECL = 0, 3, 12, 13, 14, 15, 18, 21

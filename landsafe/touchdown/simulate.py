@@ -60,7 +60,7 @@ from landsafe.touchdown.honeycomb import HoneycombParams, honeycomb_force
 from landsafe.touchdown.kinematics import (dot, jacobian_row, jacobian_row_into, leg_frames, leg_kinematics,
                                            quat_rotation, rotate_slice, tangent_basis)
 from landsafe.touchdown.mass_matrix import mass_matrix_and_bias
-from landsafe.touchdown.plant import (C_PB, I_QS, I_VS, L_CL, L_CU, L_JLOW, L_JUNC, L_LEN, L_ML, L_MU, L_SECA, L_SECB,
+from landsafe.touchdown.plant import (C_PT, I_QS, I_VS, L_CL, L_CU, L_JLOW, L_JUNC, L_LEN, L_ML, L_MU, L_SECA, L_SECB,
                                       L_SECL, LanderModel, build_model)
 from landsafe.touchdown.soils import GRAVITY, LUNAR_REGOLITH, SOILS, Soil
 from landsafe.touchdown.stability_distance import stability_distance_kernel
@@ -126,9 +126,10 @@ class TouchdownConditions:
     terrain's downhill azimuth is measured the same way). Attitude (SPEC-INDEX body frame x up,
     order: :func:`attitude_matrix`): ``roll`` Phi about the vertical axis (Phi = 0: leg 1 towards
     +x; Phi = -45 deg is the 2-2 mode with legs 1, 2 leading into +x), ``pitch`` Theta and
-    ``yaw`` Psi the tilts about the body y (towards leg 1) and z axes.
-    ``x_offset``, ``y_offset``: horizontal position of the platform axis relative to the
-    terrain origin (feature centre). Optional body rates p, q, r (rad/s, body frame).
+    ``yaw`` Psi the tilts about the body y (towards leg 1) and z_T axes, in the thesis's sign
+    convention (``plant.C_PT``: z_T = -(x cross y); Theta < 0 and Psi < 0 tilt the 2-2 mode into
+    +x). ``x_offset``, ``y_offset``: horizontal position of the platform axis relative to the
+    terrain origin (feature centre). Optional body rates p, q, r (rad/s, about the same axes).
     """
 
     v_vertical: float = 0.0
@@ -613,17 +614,19 @@ def _foot_gaps(x, legs, index, g_par, tp, th, tgx, tgy):
 # Python driver
 # ---------------------------------------------------------------------------------------------
 def attitude_matrix(roll: float, pitch: float, yaw: float) -> np.ndarray:
-    """R_WP of the plant frame for the attitude angles in the SPEC-INDEX body frame (x up).
+    """R_WP of the plant frame for the attitude angles (Phi, Theta, Psi) [rad] in the thesis's
+    sign convention (axes ``plant.C_PT``: x up, y to leg 1, z = -(x cross y); SPEC-INDEX).
 
     Reading: roll Phi about the vertical body axis first, then pitch Theta about the rotated
-    body y, then yaw Psi about the body z: R_WB = R_x(Phi) R_y(Theta) R_z(Psi) in body axes, i.e.
-    R_WP = R_z(Phi) R_x(Theta) R_y(Psi). This is the order under which the thesis's test 1
-    reading "Psi ~ Theta ~ -15 deg, the effective tilt into the downhill direction is 21.2 deg"
-    (5.2.2, a 2-2 lander rotated by Phi = -45 deg tilting about one horizontal axis) holds.
+    body y, then yaw Psi about the body z_T, each right-handed about its axis. In the plant frame
+    (x to leg 1, y = the spec's body z = -z_T, z up): R_WP = R_z(Phi) R_x(Theta) R_y(-Psi). This
+    order is the one under which the thesis's test 1 reading "Psi ~ Theta ~ -15 deg, the
+    effective tilt into the downhill direction is 21.2 deg" (5.2.2, a 2-2 lander rotated by
+    Phi = -45 deg tilting about one horizontal axis) holds, and with z_T the signs hold too.
     """
     cr, sr = math.cos(roll), math.sin(roll)
     cp, sp = math.cos(pitch), math.sin(pitch)
-    cy, sy = math.cos(yaw), math.sin(yaw)
+    cy, sy = math.cos(-yaw), math.sin(-yaw)
     rz = np.array([[cr, -sr, 0.0], [sr, cr, 0.0], [0.0, 0.0, 1.0]])
     rx = np.array([[1.0, 0.0, 0.0], [0.0, cp, -sp], [0.0, sp, cp]])
     ry = np.array([[cy, 0.0, sy], [0.0, 1.0, 0.0], [-sy, 0.0, cy]])
@@ -631,9 +634,9 @@ def attitude_matrix(roll: float, pitch: float, yaw: float) -> np.ndarray:
 
 
 def attitude_angles(r_wp: np.ndarray) -> tuple[float, float, float]:
-    """Inverse of :func:`attitude_matrix`: (Phi, Theta, Psi) [rad]."""
+    """Inverse of :func:`attitude_matrix`: (Phi, Theta, Psi) [rad], thesis sign convention."""
     theta = math.asin(max(-1.0, min(1.0, r_wp[2, 1])))
-    psi = math.atan2(-r_wp[2, 0], r_wp[2, 2])
+    psi = -math.atan2(-r_wp[2, 0], r_wp[2, 2])
     phi = math.atan2(-r_wp[0, 1], r_wp[1, 1])
     return phi, theta, psi
 
@@ -741,8 +744,8 @@ class _Run:
             x[6] += self.settings.initial_gap - gaps.min()
             gaps = _foot_gaps(x, model.legs, model.index, self.g_par, self.tp, self.th, self.tgx, self.tgy)
         nq = model.nq
-        omega_b = np.array([c.rate_p, c.rate_q, c.rate_r])  # body axes (x up)
-        x[nq:nq + 3] = r_wp @ (C_PB @ omega_b)
+        omega_t = np.array([c.rate_p, c.rate_q, c.rate_r])  # thesis body axes (plant.C_PT)
+        x[nq:nq + 3] = r_wp @ (C_PT @ omega_t)
         x[nq + 3:nq + 6] = [c.v_horizontal * math.cos(c.azimuth), c.v_horizontal * math.sin(c.azimuth),
                             -c.v_vertical]
         if not np.all(np.isfinite(x)):  # bad input (terrain, conditions), not a diverged run
@@ -830,9 +833,9 @@ def _integrate(run: _Run, record: bool) -> TouchdownResult:
 def _record_row(t, x, nq, out, n):
     r_wp = quat_rotation(x[0], x[1], x[2], x[3])
     phi, theta, psi = attitude_angles(r_wp)
-    omega_b = C_PB.T @ (r_wp.T @ x[nq:nq + 3])
+    omega_t = C_PT.T @ (r_wp.T @ x[nq:nq + 3])
     legs_out = out[_OUT_LEG:].reshape(n, _OUT_PER_LEG)
-    return (t, phi, theta, psi, omega_b[0], omega_b[1], omega_b[2], out[11], *x[4:7], *x[nq + 3:nq + 6],
+    return (t, phi, theta, psi, omega_t[0], omega_t[1], omega_t[2], out[11], *x[4:7], *x[nq + 3:nq + 6],
             out[0], out[1], out[2], legs_out.copy())
 
 
@@ -847,7 +850,8 @@ def _dataset(rows, n, name):
     names = [("roll", "rad", "roll attitude Phi about the vertical body axis (LN 9300)"),
              ("pitch", "rad", "pitch attitude Theta"), ("yaw", "rad", "yaw attitude Psi"),
              ("rate_p", "rad s-1", "body rate p about body x (vertical)"),
-             ("rate_q", "rad s-1", "body rate q about body y"), ("rate_r", "rad s-1", "body rate r about body z"),
+             ("rate_q", "rad s-1", "body rate q about body y"),
+             ("rate_r", "rad s-1", "body rate r about body z_T = -(x cross y), the thesis's sign"),
              ("tilt", "rad", "angle of the thrust axis from the vertical"),
              ("x", "m", "platform origin x (world)"), ("y", "m", "platform origin y (world)"),
              ("z", "m", "platform origin z (world)"), ("vx", "m s-1", "platform velocity x"),

@@ -47,6 +47,21 @@ def test_drop_test_1_stable_and_tilts_downhill(test1):
     assert rows["time_to_rest"]["ours"] < 1.5                # thesis: 0.68 s
 
 
+def test_body_rates_and_angles_carry_the_thesis_signs(test1, lem4c):
+    """SPEC-INDEX "Sign convention": the 2-2 downhill tilt of test 1 has q ~ r < 0 and
+    Theta ~ Psi < 0 (5.2.2: q ~ r ~ -125 deg/s, Psi ~ Theta ~ -15 deg); the trailing-pad impact of
+    test 3 gives r ~ -160 deg/s (5.2.4). A mirrored body axis or leg sense flips one of them."""
+    ds = test1.timeseries.sel(time=slice(0.02, 0.1))           # after the trailing pads' impact
+    q, r = np.degrees(ds.rate_q.values), np.degrees(ds.rate_r.values)
+    assert q.max() < -90.0 and r.max() < -90.0
+    assert np.allclose(q, r, atol=5.0)                          # the tilt is about one horizontal axis
+    end = test1.timeseries.sel(time=0.1, method="nearest")
+    assert float(end["pitch"]) < 0.0 and float(end["yaw"]) < 0.0
+    ds3 = run_drop_test(lem4c, 3).timeseries.sel(time=slice(0.02, 0.1))
+    assert np.degrees(ds3.rate_r.values).min() < -120.0
+    assert np.abs(ds3.rate_q.values).max() < 1e-6                # 1-2-1: symmetric about the pitch plane
+
+
 def test_drop_test_4_rebounds(lem4c):
     res = run_drop_test(lem4c, 4)
     rows = {r["quantity"]: r for r in drop_test_rows(4, res)}

@@ -117,7 +117,7 @@ def test_gentle_set_down_on_15_deg_slope(lem4c, mu, holds):
 
     Set down with zero speed, touching, thrust axis along the slope normal, lunar gravity; the
     rest criterion is held off (rest_hold > t_max) so the run lasts 3 s and any creep shows."""
-    cond = TouchdownConditions(v_vertical=0.0, yaw=math.radians(15.0))
+    cond = TouchdownConditions(v_vertical=0.0, yaw=math.radians(-15.0))  # Psi < 0 tilts downhill
     settings = TouchdownConfig(t_max=3.0, rest_hold=5.0, initial_gap=0.0)
     res = simulate_touchdown(lem4c, plane_terrain(15.0), cond, "R", "L", settings, record=True, mu=mu)
     assert res.status == "stable"
