@@ -7,6 +7,10 @@
 ``--obstacle``  drop tests 1-3 with the obstacle face moved by a gap from the leading pad rims at
                 t = 0: when the leading pads reach the ground and the face, and the outcome
                 (docs/touchdown.md, validation section).
+``--pivot [-n N]``  the pivot-energy diagnostic (``landsafe.touchdown.validation.pivot_energy``) per
+                run: drop tests 1-4, then N Table 6-1 lunar touchdowns of the LEM-4C per slope
+                (15 / 20 / 25 deg): angular momentum about the leading-pad line (and its body-spin
+                part), the tipping barrier, E_rot / E_b and the run's outcome.
 ``--friction SPEC [-n N]``  N Table 6-1 lunar touchdowns of SPEC on rigid planes (0 and 15 deg)
                 per pad friction coefficient: quantiles of the secondary tension stroke
                 (docs/lander.md, RLL).
@@ -26,6 +30,7 @@ from landsafe.touchdown.config import TouchdownConfig, ValidationConfig
 from landsafe.touchdown.plant import build_model
 from landsafe.touchdown.terrain import Obstacle, Terrain, plane_terrain
 from landsafe.touchdown.validation.drop_tests import DROP_TESTS, drop_test_setup
+from landsafe.touchdown.validation.pivot_energy import pivot_energy
 
 CONTACT_GRID = {0.0: (5e8, 2e9, 1e10), 0.1: (5e8, 2e9, 1e10), 0.2: (2e7, 1e8, 5e8, 2e9, 1e10),
                 1.0: (2e7, 1e8, 5e8, 2e9, 1e10)}
@@ -89,14 +94,40 @@ def friction_sweep(spec_path: str, n: int, coefficients=(0.5, 0.7, 1.0)) -> list
     return rows
 
 
+PIVOT_SLOPES = (15.0, 20.0, 25.0)
+"""deg: slopes of the lunar part of the pivot-energy table (thesis Table 6-3: P_instable 0.36 / 0.75 / 0.96)."""
+
+
+def pivot_table(n: int) -> list[dict]:
+    """Pivot-energy diagnostic and outcome per drop test and per lunar sample (module docstring)."""
+    spec = load_lander_spec(LEM4C)
+    cfg = ValidationConfig()
+    runs = []
+    for number in DROP_TESTS:
+        terrain, cond, mu = drop_test_setup(spec, DROP_TESTS[number], cfg)
+        runs.append((f"drop test {number}", terrain, cond, "E", mu, TouchdownConfig(t_max=cfg.t_max)))
+    for slope in PIVOT_SLOPES:
+        for k, cond in enumerate(sample_conditions(n, seed=5)):
+            runs.append((f"lunar {slope:.0f} deg #{k}", plane_terrain(slope), cond, "L", None, TouchdownConfig()))
+    rows = []
+    for label, terrain, cond, gravity, mu, settings in runs:
+        piv = pivot_energy(spec, terrain, cond, "R", gravity, settings, mu)
+        res = simulate_touchdown(spec, terrain, cond, "R", gravity, settings=settings, mu=mu)
+        rows.append({"run": label, "status": res.status, "min_d_stab": res.measures["stability_distance"],
+                     "pivot": piv})
+    return rows
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m landsafe.bench validation", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     group = parser.add_mutually_exclusive_group(required=True)
     group.add_argument("--contact", action="store_true", help="pad-contact damping x stiffness sweep")
     group.add_argument("--obstacle", action="store_true", help="obstacle-face position sweep")
+    group.add_argument("--pivot", action="store_true", help="pivot-energy diagnostic per run")
     group.add_argument("--friction", metavar="SPEC", help="secondary tension vs pad friction for a lander spec")
-    parser.add_argument("-n", type=int, default=60, help="with --friction: touchdowns per case (default 60)")
+    parser.add_argument("-n", type=int, default=60, help="with --friction: touchdowns per case (default 60); with --pivot: lunar "
+                                                         "touchdowns per slope (default 60)")
     args = parser.parse_args(argv)
     if args.contact:
         for r in contact_sweep():
@@ -108,6 +139,16 @@ def main(argv: list[str] | None = None) -> int:
             print(f"gap {r['gap']:+.2f} m  test {r['test']}: {r['status']:8s} leading pads on ground {r['t_ground']:.2f} s, "
                   f"on face {r['t_face']:.2f} s;  min d_stab {r['stability_distance']:.2f} m  max tilt "
                   f"{math.degrees(r['max_tilt']):.1f} deg  s_p {1e3 * r['primary_stroke']:.0f} mm", flush=True)
+    elif args.pivot:
+        for r in pivot_table(args.n):
+            p = r["pivot"]
+            head = f"{r['run']:18s} {r['status']:8s} min d_stab {r['min_d_stab']:6.3f} m"
+            if p is None:
+                print(f"{head}  leading pads never touch", flush=True)
+                continue
+            print(f"{head}  leading contact {p.time:.3f} s, line {p.edge[0]}-{p.edge[1]}: L_e {p.angular_momentum:7.1f} "
+                  f"N m s (spin {p.spin:7.1f}), I_e {p.inertia:.0f} kg m2, E_rot {p.rotational_energy:6.1f} J, "
+                  f"E_b {p.barrier:6.1f} J, E_rot/E_b {p.ratio:+.3f}", flush=True)
     else:
         for r in friction_sweep(args.friction, args.n):
             print(f"slope {r['slope_deg']:4.1f} deg  mu {r['mu']:.1f}  n={r['n']}: secondary tension median "
