@@ -11,6 +11,18 @@
                 run: drop tests 1-4, then N Table 6-1 lunar touchdowns of the LEM-4C per slope
                 (15 / 20 / 25 deg): angular momentum about the leading-pad line (and its body-spin
                 part), the tipping barrier, E_rot / E_b and the run's outcome.
+``--calibrate``  joint sweep of the open readings against drop tests 1-4 (issue #17): pad-rock
+                contact damping ratio, pad mass, obstacle face position and height, ramp
+                friction, bending-rod yield forces; a set is admissible when test 1 is stable,
+                test 2 unstable, test 3 stable, test 4 stable with a rebound and the reported
+                peaks are within 20 % (T1 tilt 21.2 deg, s_p1 95 mm; T3 s_p1 140 mm, secondary
+                compression 44-80 mm; T4 tension 10-14 mm, s_p1 84 mm). Test 2 is run first and
+                the others only where it tips (docs/touchdown.md, calibration section).
+``--set-down``  the set-down ladder (issue #17): LEM-4C aligned with a 15 deg rigid slope, mu 0.5,
+                lunar g, 3 s, rest stop held off, from v 0 / gap 0 to 0.5 m/s; per start the
+                drift and a per-step account per pad of its downhill displacement while sticking,
+                slipping and airborne, its releases, and the lander's energy (kinetic at the
+                start vs the potential energy it lost by descending) (docs/touchdown.md, "Open").
 ``--friction SPEC [-n N]``  N Table 6-1 lunar touchdowns of SPEC on rigid planes (0 and 15 deg)
                 per pad friction coefficient: quantiles of the secondary tension stroke
                 (docs/lander.md, RLL).
@@ -39,12 +51,13 @@ GAPS = (0.1, 0.0, -0.04, -0.07, -0.1, -0.15)
 """Obstacle-face offsets [m] of the sweep (+0.1 is the default reading)."""
 
 
-def _drop(spec, number, settings, gap=None, record=False):
-    terrain, cond, mu = drop_test_setup(spec, DROP_TESTS[number], ValidationConfig())
-    default_gap = ValidationConfig().obstacle_gap
-    if gap is not None and gap != default_gap:  # the config keeps gaps >= 0: shift the face instead
-        terrain = Terrain(slope=terrain.slope, obstacle=Obstacle(distance=terrain.obstacle.distance - default_gap + gap,
-                                                                  height=terrain.obstacle.height))
+def _drop(spec, number, settings, gap=None, record=False, cfg=None):
+    cfg = cfg or ValidationConfig()
+    terrain, cond, mu = drop_test_setup(spec, DROP_TESTS[number], cfg)
+    if gap is not None and gap != cfg.obstacle_gap and terrain.obstacle is not None:
+        # the config keeps gaps >= 0: shift the face instead
+        terrain = Terrain(slope=terrain.slope, obstacle=Obstacle(distance=terrain.obstacle.distance - cfg.obstacle_gap
+                                                                  + gap, height=terrain.obstacle.height))
     return simulate_touchdown(spec, terrain, cond, "R", "E", settings=settings, mu=mu, record=record)
 
 
@@ -94,6 +107,120 @@ def friction_sweep(spec_path: str, n: int, coefficients=(0.5, 0.7, 1.0)) -> list
     return rows
 
 
+CALIBRATION_GRID = {
+    "contact_damping_ratio": (0.05, 0.2, 0.5, 1.0),   # pad-rock normal damping (restitution ~0.85 ... 0)
+    "pad_mass": (2.7, 5.4),                           # kg (Annex A2: 2.70)
+    "gap": (0.1, 0.0, -0.05),                         # m, face from the leading rims at t = 0
+    "obstacle_height": (0.1, 0.2),                    # m
+    "mu_ramp": (0.2, 0.25, 0.3, 0.4, 0.5, 0.7),
+    "rod_yield": (0.9, 1.0, 1.1),                     # x the Table 3-3 yield forces
+}
+"""The joint sweep of ``--calibrate`` (4 x 2 x 3 x 2 x 6 x 3 = 864 sets)."""
+TARGETS = {(1, "max_tilt"): (21.2, 21.2), (1, "s_p1"): (95.0, 95.0), (3, "s_p1"): (140.0, 140.0),
+           (3, "s_s11_compression"): (44.0, 80.0), (3, "s_s12_compression"): (44.0, 80.0),
+           (4, "s_s11_tension"): (10.0, 14.0), (4, "s_s12_tension"): (10.0, 14.0), (4, "s_p1"): (84.0, 84.0)}
+"""(test, quantity) -> reported range (thesis 5.2.2-5.2.5, units of ``DROP_TESTS``); admissible within 20 %."""
+
+
+def _variant(spec, pad_mass: float, rod_yield: float):
+    data = spec.model_dump()
+    data["leg"]["footpad"]["mass"] = pad_mass
+    for key in ("tension_a", "tension_c", "compression_a"):
+        data["secondary_absorber"][key] *= rod_yield
+    return type(spec).model_validate(data)
+
+
+def calibration_sweep(grid: dict | None = None) -> list[dict]:
+    """Rows of the joint sweep (module docstring): the set, each test's outcome and peaks, the
+    largest relative miss of the reported peaks and whether the set is admissible."""
+    import itertools
+
+    from landsafe.touchdown.validation.drop_tests import drop_test_rows
+
+    grid = grid or CALIBRATION_GRID
+    base = load_lander_spec(LEM4C)
+    keys = list(grid)
+    rows = []
+    for values in itertools.product(*grid.values()):
+        p = dict(zip(keys, values))
+        spec = _variant(base, p["pad_mass"], p["rod_yield"])
+        settings = TouchdownConfig(t_max=1.5, record_every=1, contact_damping_ratio=p["contact_damping_ratio"])
+        cfg = ValidationConfig(mu_ramp=p["mu_ramp"], obstacle_height=p["obstacle_height"])
+        res2 = _drop(spec, 2, settings, gap=p["gap"], cfg=cfg)
+        row = {**p, "T2": res2.status, "T2_min_d_stab": res2.measures["stability_distance"]}
+        if res2.status == "unstable":
+            ours = {}
+            for number in (1, 3, 4):
+                res = _drop(spec, number, settings, gap=p["gap"], record=True, cfg=cfg)
+                row[f"T{number}"] = res.status
+                for r in drop_test_rows(number, res)[1:]:
+                    ours[(number, r["quantity"])] = r["ours"]
+            miss = 0.0
+            for key, (lo, hi) in TARGETS.items():
+                value = ours.get(key, math.nan)
+                row[f"T{key[0]}_{key[1]}"] = value
+                miss = max(miss, (lo - value) / lo if value < lo else (value - hi) / hi if value > hi else 0.0) \
+                    if math.isfinite(value) else math.inf
+            row["worst_miss"] = miss
+            row["admissible"] = (row["T1"] == "stable" and row["T3"] == "stable" and row["T4"] == "stable"
+                                 and ours.get((4, "rebound")) == 1.0 and miss <= 0.2)
+        else:
+            row["admissible"] = False
+        rows.append(row)
+    return rows
+
+
+SET_DOWN_STARTS = ((0.0, 0.0), (0.0, 1e-3), (0.05, 1e-3), (0.2, 1e-3), (0.5, 1e-3))
+"""(sink speed [m/s], initial gap [m]) of the set-down ladder."""
+
+
+def set_down_account(slope_deg: float = 15.0, t_max: float = 3.0, settings: TouchdownConfig | None = None) -> list[dict]:
+    """Per start of ``SET_DOWN_STARTS``: drift [m], and per pad its downhill displacement [m] while
+    sticking (anchor unchanged), slipping (anchor dragged) and airborne (no normal force), the number
+    of releases, the kinetic energy at the start and the potential energy lost [J]."""
+    from landsafe.touchdown.simulate import _OUT_LEG, _OUT_PER_LEG, TouchdownConditions, _Run
+    from landsafe.touchdown.soils import GRAVITY
+
+    spec = load_lander_spec(LEM4C)
+    model = build_model(spec)
+    n = model.n_legs
+    slope = math.radians(slope_deg)
+    down = np.array([math.cos(slope), 0.0, -math.sin(slope)])  # along the slope, downhill (+x)
+    g = GRAVITY["L"]
+    rows = []
+    for v0, gap in SET_DOWN_STARTS:
+        base = settings or TouchdownConfig()
+        s = base.model_copy(update={"t_max": t_max, "rest_hold": 2.0 * t_max, "initial_gap": gap})
+        run = _Run(model, plane_terrain(slope_deg), TouchdownConditions(v_vertical=v0, yaw=-slope), None, g, s, None)
+        x0 = run.x.copy()
+        model.plant.SetPositionsAndVelocities(model.context, x0)
+        z0 = model.plant.CalcCenterOfMassPositionInWorld(model.context)[2]
+        v = x0[model.nq:]
+        ke0 = 0.5 * v @ model.plant.CalcMassMatrix(model.context) @ v
+        parts = np.zeros((n, 3))  # stick, slip, airborne
+        releases = np.zeros(n, dtype=int)
+        prev = None
+        for _ in range(int(round(t_max / s.dt))):
+            on = run.st_anchor[:, 3].copy()
+            anchor = run.st_anchor[:, :3].copy()
+            run.advance(1)
+            pads = run.out[_OUT_LEG:].reshape(n, _OUT_PER_LEG)[:, 8:11].copy()
+            if prev is not None:
+                d = (pads - prev) @ down
+                for i in range(n):
+                    if on[i] and run.st_anchor[i, 3]:
+                        parts[i, 1 if np.any(run.st_anchor[i, :3] != anchor[i]) else 0] += d[i]
+                    else:
+                        parts[i, 2] += d[i]
+                    releases[i] += int(on[i] and not run.st_anchor[i, 3])
+            prev = pads
+        model.plant.SetPositionsAndVelocities(model.context, run.x)
+        z1 = model.plant.CalcCenterOfMassPositionInWorld(model.context)[2]
+        rows.append({"v": v0, "gap": gap, "drift": float(np.linalg.norm(run.x[4:6] - x0[4:6])), "parts": parts,
+                     "releases": releases, "ke0": float(ke0), "pe_lost": float(model.total_mass * g * (z0 - z1))})
+    return rows
+
+
 PIVOT_SLOPES = (15.0, 20.0, 25.0)
 """deg: slopes of the lunar part of the pivot-energy table (thesis Table 6-3: P_instable 0.36 / 0.75 / 0.96)."""
 
@@ -124,6 +251,8 @@ def main(argv: list[str] | None = None) -> int:
     group = parser.add_mutually_exclusive_group(required=True)
     group.add_argument("--contact", action="store_true", help="pad-contact damping x stiffness sweep")
     group.add_argument("--obstacle", action="store_true", help="obstacle-face position sweep")
+    group.add_argument("--calibrate", action="store_true", help="joint sweep of the readings vs drop tests 1-4")
+    group.add_argument("--set-down", action="store_true", help="set-down ladder with its per-step account")
     group.add_argument("--pivot", action="store_true", help="pivot-energy diagnostic per run")
     group.add_argument("--friction", metavar="SPEC", help="secondary tension vs pad friction for a lander spec")
     parser.add_argument("-n", type=int, default=60, help="with --friction: touchdowns per case (default 60); with --pivot: lunar "
@@ -139,6 +268,25 @@ def main(argv: list[str] | None = None) -> int:
             print(f"gap {r['gap']:+.2f} m  test {r['test']}: {r['status']:8s} leading pads on ground {r['t_ground']:.2f} s, "
                   f"on face {r['t_face']:.2f} s;  min d_stab {r['stability_distance']:.2f} m  max tilt "
                   f"{math.degrees(r['max_tilt']):.1f} deg  s_p {1e3 * r['primary_stroke']:.0f} mm", flush=True)
+    elif args.calibrate:
+        rows = calibration_sweep()
+        for r in rows:
+            head = "  ".join(f"{k} {r[k]:g}" for k in CALIBRATION_GRID)
+            line = f"{head}:  T2 {r['T2']:8s} (min d_stab {r['T2_min_d_stab']:+.3f} m)"
+            if r["T2"] == "unstable":
+                peaks = "  ".join(f"{k} {v:.1f}" for k, v in r.items() if k.startswith(("T1_", "T3_", "T4_")))
+                line += (f"  T1 {r['T1']}  T3 {r['T3']}  T4 {r['T4']}  {peaks}  worst miss "
+                         f"{100 * r['worst_miss']:.0f} %  {'ADMISSIBLE' if r['admissible'] else ''}")
+            print(line, flush=True)
+        n_tip = sum(r["T2"] == "unstable" for r in rows)
+        print(f"{len(rows)} sets: test 2 unstable in {n_tip}, admissible {sum(r['admissible'] for r in rows)}")
+    elif args.set_down:
+        for r in set_down_account():
+            print(f"v {r['v']:.2f} m/s, gap {1e3 * r['gap']:.0f} mm: drift {1e3 * r['drift']:6.1f} mm; KE at start "
+                  f"{r['ke0']:.2f} J, potential energy lost {r['pe_lost']:.2f} J", flush=True)
+            for i, (part, rel) in enumerate(zip(r["parts"], r["releases"])):
+                print(f"    pad {i + 1}: downhill while sticking {1e3 * part[0]:7.2f} mm, slipping {1e3 * part[1]:7.2f} "
+                      f"mm, airborne {1e3 * part[2]:7.2f} mm; {rel} releases", flush=True)
     elif args.pivot:
         for r in pivot_table(args.n):
             p = r["pivot"]

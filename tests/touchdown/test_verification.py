@@ -131,6 +131,22 @@ def test_gentle_set_down_on_15_deg_slope(lem4c, mu, holds):
         assert 0.3 < res.measures["final_drift"] < 0.6
 
 
+_WALKS = pytest.mark.xfail(strict=True, reason="issue #17 item 7, open: set down at 0.05-0.5 m/s the lander hops on "
+                           "its elastic legs and walks 50-320 mm down the slope (docs/touchdown.md, Open)")
+
+
+@pytest.mark.parametrize("v_sink, gap", [(0.0, 1e-3), pytest.param(0.05, 1e-3, marks=_WALKS),
+                                         pytest.param(0.2, 1e-3, marks=_WALKS), pytest.param(0.5, 1e-3, marks=_WALKS)])
+def test_set_down_ladder_stays_put_on_15_deg_slope(lem4c, v_sink, gap):
+    """The set-down ladder: a set-down up to 0.5 m/s (at most 39 J) on a 15 deg slope that static
+    friction holds (mu 0.5, up to 26.6 deg) should not move the 311 kg lander by more than 20 mm
+    in 3 s. Strict xfail where it walks today: it flags the day the walking is fixed."""
+    cond = TouchdownConditions(v_vertical=v_sink, yaw=math.radians(-15.0))
+    settings = TouchdownConfig(t_max=3.0, rest_hold=5.0, initial_gap=gap)
+    res = simulate_touchdown(lem4c, plane_terrain(15.0), cond, "R", "L", settings, mu=0.5)
+    assert res.measures["final_drift"] < 0.02
+
+
 def test_invalid_and_diverging_inputs_never_raise_in_a_campaign(lem4c):
     res = simulate_touchdown(lem4c, plane_terrain(0.0), TouchdownConditions(v_vertical=float("nan")), "R", "L",
                              TouchdownConfig(t_max=0.05))
