@@ -23,6 +23,11 @@
                 drift and a per-step account per pad of its downhill displacement while sticking,
                 slipping and airborne, its releases, and the lander's energy (kinetic at the
                 start vs the potential energy it lost by descending) (docs/touchdown.md, "Open").
+``--leading-impact``  drop test 2 under the candidate mechanisms of issue #17 item 3 (legs'
+                lateral compliance, honeycomb elastic range, pad mass, contact restitution, ramp
+                and strut friction, obstacle face): min d_stab, and every 5 ms from the leading
+                pads' contact the angular momentum about their line, its body-spin part and
+                E_rot / E_b (docs/touchdown.md, "The leading impact of drop test 2").
 ``--friction SPEC [-n N]``  N Table 6-1 lunar touchdowns of SPEC on rigid planes (0 and 15 deg)
                 per pad friction coefficient: quantiles of the secondary tension stroke
                 (docs/lander.md, RLL).
@@ -116,6 +121,12 @@ CALIBRATION_GRID = {
     "rod_yield": (0.9, 1.0, 1.1),                     # x the Table 3-3 yield forces
 }
 """The joint sweep of ``--calibrate`` (4 x 2 x 3 x 2 x 6 x 3 = 864 sets)."""
+CALIBRATION_REFINED = {
+    "contact_damping_ratio": (0.2, 1.0), "pad_mass": (2.7,), "gap": (-0.05, -0.08), "obstacle_height": (0.2,),
+    "mu_ramp": (0.25, 0.26, 0.27), "rod_yield": (1.1, 1.2, 1.3),
+}
+"""``--calibrate refined``: around the sets of the coarse sweep that tip test 2 with the right
+outcomes elsewhere, with rod yields beyond the +-10 % read as Table 3-3's fit tolerance."""
 TARGETS = {(1, "max_tilt"): (21.2, 21.2), (1, "s_p1"): (95.0, 95.0), (3, "s_p1"): (140.0, 140.0),
            (3, "s_s11_compression"): (44.0, 80.0), (3, "s_s12_compression"): (44.0, 80.0),
            (4, "s_s11_tension"): (10.0, 14.0), (4, "s_s12_tension"): (10.0, 14.0), (4, "s_p1"): (84.0, 84.0)}
@@ -128,6 +139,10 @@ def _variant(spec, pad_mass: float, rod_yield: float):
     for key in ("tension_a", "tension_c", "compression_a"):
         data["secondary_absorber"][key] *= rod_yield
     return type(spec).model_validate(data)
+
+
+def _ours_s_p1(result) -> float:
+    return 1e3 * float(result.timeseries.primary_stroke.sel(leg=1).max())
 
 
 def calibration_sweep(grid: dict | None = None) -> list[dict]:
@@ -146,7 +161,7 @@ def calibration_sweep(grid: dict | None = None) -> list[dict]:
         spec = _variant(base, p["pad_mass"], p["rod_yield"])
         settings = TouchdownConfig(t_max=1.5, record_every=1, contact_damping_ratio=p["contact_damping_ratio"])
         cfg = ValidationConfig(mu_ramp=p["mu_ramp"], obstacle_height=p["obstacle_height"])
-        res2 = _drop(spec, 2, settings, gap=p["gap"], cfg=cfg)
+        res2 = _drop(spec, 2, settings, gap=p["gap"], record=True, cfg=cfg)
         row = {**p, "T2": res2.status, "T2_min_d_stab": res2.measures["stability_distance"]}
         if res2.status == "unstable":
             ours = {}
@@ -164,6 +179,18 @@ def calibration_sweep(grid: dict | None = None) -> list[dict]:
             row["worst_miss"] = miss
             row["admissible"] = (row["T1"] == "stable" and row["T3"] == "stable" and row["T4"] == "stable"
                                  and ours.get((4, "rebound")) == 1.0 and miss <= 0.2)
+            row["T1_time_to_rest"] = ours.get((1, "time_to_rest"), math.nan)
+            if row["admissible"]:  # the campaign-step criterion: < 3 % on the peaks when dt halves
+                half = settings.model_copy(update={"dt": settings.dt / 2.0})
+                change = 0.0
+                for number in (1, 2, 3, 4):
+                    fine = _drop(spec, number, half, gap=p["gap"], record=True, cfg=cfg)
+                    for r in drop_test_rows(number, fine)[1:]:
+                        key = (number, r["quantity"])
+                        if key in TARGETS or key == (2, "s_p1"):
+                            ref = ours[key] if number != 2 else _ours_s_p1(res2)
+                            change = max(change, abs(r["ours"] - ref) / abs(ref))
+                row["dt_change"] = change
         else:
             row["admissible"] = False
         rows.append(row)
@@ -221,6 +248,73 @@ def set_down_account(slope_deg: float = 15.0, t_max: float = 3.0, settings: Touc
     return rows
 
 
+LEADING_IMPACT_CASES = (
+    ("defaults", (), {}, {}, None, 2.7),
+    ("legs laterally 10x stiffer (bending rods k_ss x 10)", (("br_a", 0, 10.0),), {}, {}, None, 2.7),
+    ("legs laterally 10x softer (k_ss / 10)", (("br_a", 0, 0.1),), {}, {}, None, 2.7),
+    ("honeycomb elastic range 5x softer (k_ps / 5)", (("hc_a", 0, 0.2),), {}, {}, None, 2.7),
+    ("pad mass x 2 (5.4 kg lumped in the lower tube)", (), {}, {}, None, 5.4),
+    ("contact nearly elastic (damping ratio 0.05)", (), {"contact_damping_ratio": 0.05}, {}, None, 2.7),
+    ("contact critically damped (ratio 1.0)", (), {"contact_damping_ratio": 1.0}, {}, None, 2.7),
+    ("ramp friction 0.3", (), {}, {"mu_ramp": 0.3}, None, 2.7),
+    ("ramp friction 1.0", (), {}, {"mu_ramp": 1.0}, None, 2.7),
+    ("no strut friction (eq. 3.8 off)", (), {"strut_friction": False}, {}, None, 2.7),
+    ("face where the leading pads land (gap -0.05 m)", (), {}, {}, -0.05, 2.7),
+    ("face 0.1 m tall", (), {}, {"obstacle_height": 0.1}, None, 2.7),
+)
+"""(label, scaled kernel parameters (array, index, factor), TouchdownConfig keys, ValidationConfig keys,
+face gap [m], pad mass [kg]) of ``--leading-impact``."""
+
+
+def leading_impact(number: int = 2) -> list[dict]:
+    """Per case of ``LEADING_IMPACT_CASES``: outcome, min d_stab, leading-contact time, L_e and
+    E_rot / E_b at it, the body spin 40 ms later and the largest E_rot / E_b after it."""
+    from landsafe.touchdown.simulate import _OUT_LEG, _OUT_PER_LEG, STEP_AT_REST, STEP_OK, STEP_UNSTABLE, T_DSTAB, _Run
+    from landsafe.touchdown.validation.pivot_energy import line_energy
+
+    base = load_lander_spec(LEM4C)
+    rows = []
+    for label, scaled, settings_keys, cfg_keys, gap, pad_mass in LEADING_IMPACT_CASES:
+        spec = _variant(base, pad_mass, 1.0)
+        cfg = ValidationConfig(**cfg_keys)
+        terrain, cond, mu = drop_test_setup(spec, DROP_TESTS[number], cfg)
+        if gap is not None:
+            terrain = Terrain(slope=terrain.slope, obstacle=Obstacle(
+                distance=terrain.obstacle.distance - cfg.obstacle_gap + gap, height=terrain.obstacle.height))
+        model = build_model(spec)
+        plant, ctx = model.plant, model.context
+        settings = TouchdownConfig(t_max=cfg.t_max, **settings_keys)
+        g = 9.81 if cfg.gravity == "E" else 1.62
+        run = _Run(model, terrain, cond, None, g, settings, mu)
+        for array, index, factor in scaled:
+            getattr(run, array)[index] *= factor
+        n = model.n_legs
+        lead = None
+        row = {"case": label, "status": "stable", "ratio_max": -math.inf}
+        for k in range(int(round(cfg.t_max / settings.dt))):
+            before = run.x.copy()
+            code, _ = run.advance(1)
+            legs = run.out[_OUT_LEG:].reshape(n, _OUT_PER_LEG)
+            if code != STEP_OK:
+                row["status"] = "unstable" if code == STEP_UNSTABLE else "stable" if code == STEP_AT_REST else "failed"
+                break
+            if lead is None and (legs[0, 6] > 0.0 or legs[1, 6] > 0.0):
+                lead = k
+            if lead is not None and (k - lead) % 10 == 0:
+                pads = legs[:, 8:11]
+                plant.SetPositionsAndVelocities(ctx, before)
+                l_e, spin, _, e_rot, barrier = line_energy(plant, ctx, pads[0], pads[1], g, pads.mean(axis=0))
+                ratio = math.copysign(e_rot / barrier, l_e)
+                if k == lead:
+                    row.update(t_lead=k * settings.dt, l_e=l_e, ratio_lead=ratio)
+                if k - lead == 80:
+                    row["spin_after"] = spin
+                row["ratio_max"] = max(row["ratio_max"], ratio)
+        row["min_d_stab"] = run.track[T_DSTAB]
+        rows.append(row)
+    return rows
+
+
 PIVOT_SLOPES = (15.0, 20.0, 25.0)
 """deg: slopes of the lunar part of the pivot-energy table (thesis Table 6-3: P_instable 0.36 / 0.75 / 0.96)."""
 
@@ -251,8 +345,11 @@ def main(argv: list[str] | None = None) -> int:
     group = parser.add_mutually_exclusive_group(required=True)
     group.add_argument("--contact", action="store_true", help="pad-contact damping x stiffness sweep")
     group.add_argument("--obstacle", action="store_true", help="obstacle-face position sweep")
-    group.add_argument("--calibrate", action="store_true", help="joint sweep of the readings vs drop tests 1-4")
+    group.add_argument("--calibrate", nargs="?", const="coarse", choices=("coarse", "refined"),
+                       help="joint sweep of the readings vs drop tests 1-4 (coarse: CALIBRATION_GRID, 864 sets, "
+                            "about 5 min; refined: CALIBRATION_REFINED)")
     group.add_argument("--set-down", action="store_true", help="set-down ladder with its per-step account")
+    group.add_argument("--leading-impact", action="store_true", help="drop test 2's leading impact per candidate")
     group.add_argument("--pivot", action="store_true", help="pivot-energy diagnostic per run")
     group.add_argument("--friction", metavar="SPEC", help="secondary tension vs pad friction for a lander spec")
     parser.add_argument("-n", type=int, default=60, help="with --friction: touchdowns per case (default 60); with --pivot: lunar "
@@ -268,15 +365,18 @@ def main(argv: list[str] | None = None) -> int:
             print(f"gap {r['gap']:+.2f} m  test {r['test']}: {r['status']:8s} leading pads on ground {r['t_ground']:.2f} s, "
                   f"on face {r['t_face']:.2f} s;  min d_stab {r['stability_distance']:.2f} m  max tilt "
                   f"{math.degrees(r['max_tilt']):.1f} deg  s_p {1e3 * r['primary_stroke']:.0f} mm", flush=True)
-    elif args.calibrate:
-        rows = calibration_sweep()
+    elif args.calibrate is not None:
+        grid = CALIBRATION_GRID if args.calibrate == "coarse" else CALIBRATION_REFINED
+        rows = calibration_sweep(grid)
         for r in rows:
-            head = "  ".join(f"{k} {r[k]:g}" for k in CALIBRATION_GRID)
+            head = "  ".join(f"{k} {r[k]:g}" for k in grid)
             line = f"{head}:  T2 {r['T2']:8s} (min d_stab {r['T2_min_d_stab']:+.3f} m)"
             if r["T2"] == "unstable":
                 peaks = "  ".join(f"{k} {v:.1f}" for k, v in r.items() if k.startswith(("T1_", "T3_", "T4_")))
                 line += (f"  T1 {r['T1']}  T3 {r['T3']}  T4 {r['T4']}  {peaks}  worst miss "
-                         f"{100 * r['worst_miss']:.0f} %  {'ADMISSIBLE' if r['admissible'] else ''}")
+                         f"{100 * r['worst_miss']:.0f} %")
+                if r["admissible"]:
+                    line += f"  ADMISSIBLE; peaks change by {100 * r['dt_change']:.1f} % at dt/2"
             print(line, flush=True)
         n_tip = sum(r["T2"] == "unstable" for r in rows)
         print(f"{len(rows)} sets: test 2 unstable in {n_tip}, admissible {sum(r['admissible'] for r in rows)}")
@@ -287,6 +387,12 @@ def main(argv: list[str] | None = None) -> int:
             for i, (part, rel) in enumerate(zip(r["parts"], r["releases"])):
                 print(f"    pad {i + 1}: downhill while sticking {1e3 * part[0]:7.2f} mm, slipping {1e3 * part[1]:7.2f} "
                       f"mm, airborne {1e3 * part[2]:7.2f} mm; {rel} releases", flush=True)
+    elif args.leading_impact:
+        print("| candidate | outcome | min d_stab [m] | leading contact [s] | L_e there [N m s] | E_rot/E_b there | "
+              "spin 40 ms later [N m s] | max E_rot/E_b after |\n|---|---|---|---|---|---|---|---|")
+        for r in leading_impact():
+            print(f"| {r['case']} | {r['status']} | {r['min_d_stab']:.3f} | {r['t_lead']:.3f} | {r['l_e']:.0f} | "
+                  f"{r['ratio_lead']:.2f} | {r['spin_after']:.0f} | {r['ratio_max']:.2f} |", flush=True)
     elif args.pivot:
         for r in pivot_table(args.n):
             p = r["pivot"]
