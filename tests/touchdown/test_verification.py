@@ -131,8 +131,9 @@ def test_gentle_set_down_on_15_deg_slope(lem4c, mu, holds):
         assert 0.3 < res.measures["final_drift"] < 0.6
 
 
-_WALKS = pytest.mark.xfail(strict=True, reason="issue #17 item 7, open: set down at 0.05-0.5 m/s the lander hops on "
-                           "its elastic legs and walks 50-320 mm down the slope (docs/touchdown.md, Open)")
+_WALKS = pytest.mark.xfail(strict=True, reason="issue #17 item 7: set down at 0.05-0.5 m/s the stated lander hops on "
+                           "its undamped elastic legs and walks 50-320 mm down the slope, in the Drake engine too "
+                           "(docs/touchdown.md, Open: the set-down ladder)")
 
 
 @pytest.mark.parametrize("v_sink, gap", [(0.0, 1e-3), pytest.param(0.05, 1e-3, marks=_WALKS),
@@ -140,7 +141,7 @@ _WALKS = pytest.mark.xfail(strict=True, reason="issue #17 item 7, open: set down
 def test_set_down_ladder_stays_put_on_15_deg_slope(lem4c, v_sink, gap):
     """The set-down ladder: a set-down up to 0.5 m/s (at most 39 J) on a 15 deg slope that static
     friction holds (mu 0.5, up to 26.6 deg) should not move the 311 kg lander by more than 20 mm
-    in 3 s. Strict xfail where it walks today: it flags the day the walking is fixed."""
+    in 3 s. Strict xfail where it walks (both engines): it flags any change of these dynamics."""
     cond = TouchdownConditions(v_vertical=v_sink, yaw=math.radians(-15.0))
     settings = TouchdownConfig(t_max=3.0, rest_hold=5.0, initial_gap=gap)
     res = simulate_touchdown(lem4c, plane_terrain(15.0), cond, "R", "L", settings, mu=0.5)
