@@ -394,7 +394,8 @@ def main(argv: list[str] | None = None) -> int:
             print(f"| {r['case']} | {r['status']} | {r['min_d_stab']:.3f} | {r['t_lead']:.3f} | {r['l_e']:.0f} | "
                   f"{r['ratio_lead']:.2f} | {r['spin_after']:.0f} | {r['ratio_max']:.2f} |", flush=True)
     elif args.pivot:
-        for r in pivot_table(args.n):
+        rows = pivot_table(args.n)
+        for r in rows:
             p = r["pivot"]
             head = f"{r['run']:18s} {r['status']:8s} min d_stab {r['min_d_stab']:6.3f} m"
             if p is None:
@@ -403,6 +404,12 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{head}  leading contact {p.time:.3f} s, line {p.edge[0]}-{p.edge[1]}: L_e {p.angular_momentum:7.1f} "
                   f"N m s (spin {p.spin:7.1f}), I_e {p.inertia:.0f} kg m2, E_rot {p.rotational_energy:6.1f} J, "
                   f"E_b {p.barrier:6.1f} J, E_rot/E_b {p.ratio:+.3f}", flush=True)
+        for slope in PIVOT_SLOPES:
+            runs = [r for r in rows if r["run"].startswith(f"lunar {slope:.0f} deg")]
+            over = sum(r["pivot"] is not None and r["pivot"].ratio > 1.0 for r in runs)
+            tipped = sum(r["status"] == "unstable" for r in runs)
+            print(f"lunar {slope:.0f} deg: E_rot/E_b > 1 at the leading contact in {over} of {len(runs)}, "
+                  f"unstable {tipped} of {len(runs)}", flush=True)
     else:
         for r in friction_sweep(args.friction, args.n):
             print(f"slope {r['slope_deg']:4.1f} deg  mu {r['mu']:.1f}  n={r['n']}: secondary tension median "
