@@ -1,16 +1,19 @@
 """Benchmark of the slope/roughness filter: ``python -m landsafe.bench terrain [options]``.
 
 Generates the default synthetic site (5 x 5 km at 2 m/px = 6.25 Mpx, ``SyntheticSiteConfig()``)
-and times ``characterize`` (all five outputs, eq. 7.1-7.13) on one core, numba compilation
-excluded (warmed up on a small raster first); prints Mpx/s per footprint. The default footprint
-list starts with the RLL's 5.6 m (n = 3 at 2 m/px) and adds larger ones on a crop of the site to
-show the cost per pixel per window node (O(n^2) per pixel: the last column stays ~constant).
+and times ``characterize`` (all five outputs, eq. 7.1-7.13), numba compilation excluded (warmed
+up on a small raster first); prints Mpx/s per footprint and thread count. The default footprints
+give n = 3 (the RLL's 5.6 m at 2 m/px, on the whole site), n = 7 and n = 15 (on a crop of the
+site). One thread: the CPU-time figure is the single-core speed (the honest figure on a shared
+machine). Several threads: the wall-time figure and its ratio to one thread's wall time (CPU
+time sums over the threads), so it needs free cores to mean anything.
 It also prints the slope/roughness statistics of the site (Fig. 7-15 style quantiles).
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import time
 
 import numpy as np
@@ -36,9 +39,10 @@ def main(argv: list[str] | None = None) -> int:
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--size", type=float, default=5000.0, help="site edge in m (default 5000)")
     parser.add_argument("--pixel-size", type=float, default=2.0, help="DTM resolution in m (default 2)")
-    parser.add_argument("--footprints", type=float, nargs="+", default=[5.6, 9.6, 17.6, 33.6],
+    parser.add_argument("--footprints", type=float, nargs="+", default=[5.6, 13.6, 29.6],
                         help="footprints d_FP in m; the first runs on the whole site, the others on --crop")
     parser.add_argument("--crop", type=int, default=500, help="edge in px of the crop for the larger footprints")
+    parser.add_argument("--threads", type=int, nargs="+", default=[1, 2], help="thread counts (terrain.threads)")
     parser.add_argument("--repeat", type=int, default=2, help="timing repetitions (best is reported)")
     args = parser.parse_args(argv)
 
@@ -48,21 +52,20 @@ def main(argv: list[str] | None = None) -> int:
           f"{time.perf_counter() - start:.1f} s: {dem.attrs['n_craters']} craters, {dem.attrs['n_boulders']} "
           f"boulders, {100 * dem.attrs['nodata_fraction']:.1f} % nodata")
     p = args.pixel_size
-    print(f"{'d_FP [m]':>9} {'n':>3} {'pixels':>10} {'wall [s]':>9} {'cpu [s]':>8} {'Mpx/s':>7} {'Mpx/s cpu':>9} "
-          f"{'ns/px/n^2':>10}")
+    print(f"{'d_FP [m]':>9} {'n':>3} {'threads':>7} {'pixels':>10} {'wall [s]':>9} {'cpu [s]':>8} {'Mpx/s':>7} "
+          f"{'Mpx/s cpu':>9} {'speed-up':>8}")
     for k, d_fp in enumerate(args.footprints):
         n = window_size(d_fp, p)
         characterize_array(np.zeros((2 * n, 2 * n)), p, d_fp)          # compile / load the cache
+        z = dem if k == 0 else dem[:args.crop, :args.crop]
+        one_wall = None
+        for threads in args.threads:
+            wall, cpu = _timed(lambda: characterize(z, d_fp, threads=threads), args.repeat)
+            one_wall = wall if one_wall is None else one_wall
+            print(f"{d_fp:9.2f} {n:3d} {threads:7d} {z.size:10d} {wall:9.3f} {cpu:8.3f} {z.size / wall / 1e6:7.2f} "
+                  f"{z.size / cpu / 1e6 if threads == 1 else math.nan:9.2f} {one_wall / wall:8.2f}", flush=True)
         if k == 0:
-            z = dem
-            wall, cpu = _timed(lambda: characterize(dem, d_fp), args.repeat)
             result = characterize(dem, d_fp)
-        else:
-            z = dem.values[:args.crop, :args.crop]
-            wall, cpu = _timed(lambda: characterize_array(z, p, d_fp), args.repeat)
-        pixels = z.size
-        print(f"{d_fp:9.2f} {n:3d} {pixels:10d} {wall:9.3f} {cpu:8.3f} {pixels / wall / 1e6:7.2f} "
-              f"{pixels / cpu / 1e6:9.2f} {cpu / pixels / n ** 2 * 1e9:10.1f}")
     print(f"statistics of the site at d_FP = {args.footprints[0]} m (all valid nodes):")
     for name in ("slope", "slope_sigma", "roughness", "roughness_sigma", "n_inliers"):
         v = result[name].values

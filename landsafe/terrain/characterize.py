@@ -51,19 +51,34 @@ def window_size(footprint_m: float, pixel_size: float) -> int:
 
 
 def characterize_array(z: np.ndarray, pixel_size: float, footprint_m: float, reject_outliers: bool = True,
-                       outlier_threshold: float = 1.0, halo_padded: bool = False) -> dict[str, np.ndarray]:
+                       outlier_threshold: float = 1.0, halo_padded: bool = False,
+                       threads: int = 1) -> dict[str, np.ndarray]:
     """The five outputs (SI: slope in rad, roughness in m) of a 2-D height array in m.
 
     ``halo_padded``: ``z`` already carries (n - 1) / 2 extra rows/columns on each side (block path).
+    ``threads``: bands of rows run concurrently (the kernel releases the GIL); every window sees
+    the same nodes whatever the split, so the outputs do not depend on it.
     """
+    if int(threads) < 1:
+        raise ValueError(f"terrain.threads must be >= 1, got {threads}")
     n = window_size(footprint_m, pixel_size)
     h = (n - 1) // 2
     z = np.asarray(z, dtype=np.float64)
-    zpad = z if halo_padded else np.pad(z, h, mode="constant", constant_values=np.nan)
+    zpad = np.ascontiguousarray(z if halo_padded else np.pad(z, h, mode="constant", constant_values=np.nan))
     shape = (zpad.shape[0] - 2 * h, zpad.shape[1] - 2 * h)
     outs = {name: np.empty(shape) for name in OUTPUTS}
-    robust_filter(np.ascontiguousarray(zpad), float(pixel_size), n, *kernel_tables(n, pixel_size, footprint_m),
-                  bool(reject_outliers), float(outlier_threshold), *outs.values())
+    tables = kernel_tables(n, pixel_size, footprint_m)
+
+    def band(r0: int, r1: int) -> None:
+        robust_filter(zpad[r0:r1 + 2 * h], float(pixel_size), n, *tables, bool(reject_outliers),
+                      float(outlier_threshold), *(o[r0:r1] for o in outs.values()))
+
+    bands = np.linspace(0, shape[0], min(int(threads), max(shape[0], 1)) + 1).round().astype(int)
+    if bands.size <= 2:
+        band(0, shape[0])
+    else:
+        with ThreadPoolExecutor(max_workers=bands.size - 1) as pool:
+            list(pool.map(band, bands[:-1], bands[1:]))
     return outs
 
 
@@ -87,15 +102,17 @@ def _check_dem(dem) -> tuple[float, str]:
     return p, wkt
 
 
-def characterize(dem, footprint_m: float, reject_outliers: bool = True, outlier_threshold: float = 1.0):
-    """Slope/roughness Dataset of a DTM DataArray (from ``read_dem``) for footprint d_FP in m."""
+def characterize(dem, footprint_m: float, reject_outliers: bool = True, outlier_threshold: float = 1.0,
+                 threads: int = 1):
+    """Slope/roughness Dataset of a DTM DataArray (from ``read_dem``) for footprint d_FP in m;
+    ``threads`` bands of rows run concurrently (same numbers for any value)."""
     import xarray as xr
 
     p, _ = _check_dem(dem)
     n = window_size(footprint_m, p)
     if min(dem.shape) < n:
         raise ValueError(f"DTM of {dem.shape[0]} x {dem.shape[1]} px is smaller than the {n} x {n} footprint window")
-    outs = characterize_array(dem.values, p, footprint_m, reject_outliers, outlier_threshold)
+    outs = characterize_array(dem.values, p, footprint_m, reject_outliers, outlier_threshold, threads=threads)
     if not np.isfinite(outs["slope"]).any():
         warnings.warn(f"no window of {n} x {n} nodes is free of nodata: every output is NaN", stacklevel=2)
     data = {}

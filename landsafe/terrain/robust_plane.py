@@ -23,7 +23,9 @@ the 4 corner triangles (a corner and its two adjacent edge midpoints). Generalis
 n = 2h + 1 > 3: the same 12 triangles on the coarse 3 x 3 lattice {-s, 0, s}^2 of node offsets,
 for the spacings s = h and s = ceil(h / 2) (24 triplets for n >= 5). N stays bounded, so the
 consensus costs O(N n^2) = O(n^2) per window, as does the least-squares step; eq. 7.1 gives the
-probability that at least one triplet is outlier-free.
+probability that at least one triplet is outlier-free. For n >= 5 most triplets are ruled out
+by a vectorised count against a bound instead of their median (:func:`_consensus`); the winner
+is the same as that of a median per triplet.
 
 Numerical conventions: heights are taken relative to the window's centre node (so a constant
 offset cancels and a flat window gives exactly zero), node coordinates are in pixels inside the
@@ -249,6 +251,120 @@ def _lmeds_row3(zpad, i, mats, tri, others, x, y, inv_p2, best, bgx, bgy, bb):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
+def _count_below(w, x, y, tri, t, gx, gy, b0, thr, or_equal):
+    """Number of the other nodes of triplet t whose squared vertical residual is below thr
+    (``or_equal``: at or below). The loop runs over all n^2 nodes (contiguous, vectorised) and
+    takes the triplet's own three back out, evaluated by the same expression."""
+    below = 0
+    if or_equal:
+        for k in range(w.size):
+            r = w[k] - (gx * x[k] + gy * y[k] + b0)
+            below += r * r <= thr
+    else:
+        for k in range(w.size):
+            r = w[k] - (gx * x[k] + gy * y[k] + b0)
+            below += r * r < thr
+    for q in range(3):
+        k = tri[t, q]
+        r = w[k] - (gx * x[k] + gy * y[k] + b0)
+        below -= (r * r <= thr) if or_equal else (r * r < thr)
+    return below
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _median_below(w, x, y, others, t, gx, gy, b0, thr, or_equal, below, k_lo, buf):
+    """Median of the squared vertical residuals of the other nodes of triplet t (the value of
+    :func:`_median`) when ``below`` >= k_lo + 1 of them lie below thr (``or_equal``: at or
+    below): the two middle values, the k_lo-th and (k_lo + 1)-th smallest, are then the top of
+    the values below (and, for exactly k_lo + 1 below, the smallest value above)."""
+    m = 0
+    above = math.inf
+    for q in range(others.shape[1]):
+        k = others[t, q]
+        r = w[k] - (gx * x[k] + gy * y[k] + b0)
+        sq = r * r
+        if (sq <= thr) if or_equal else (sq < thr):
+            buf[m] = sq
+            m += 1
+        elif sq < above:
+            above = sq
+    d = m - k_lo  # the lower middle value is the d-th largest below
+    if d <= 6:
+        # d passes of selection of the largest (the bound is close to the median: d is small)
+        for i in range(d):
+            top = i
+            for q in range(i + 1, m):
+                if buf[q] > buf[top]:
+                    top = q
+            buf[i], buf[top] = buf[top], buf[i]
+        lower = buf[d - 1]
+        upper = buf[d - 2] if d >= 2 else above
+    else:
+        lower = _kth_smallest(buf, m, k_lo)
+        upper = above
+        for q in range(k_lo + 1, m):  # after selection buf[k_lo + 1:m] holds the larger values
+            if buf[q] < upper:
+                upper = buf[q]
+    return 0.5 * (lower + upper)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _consensus(w, x, y, mats, tri, others, inv_p2, k_lo, buf, planes, alive, bound):
+    """LMedS reference plane of one window: the first triplet (in table order) of least median.
+
+    Distances are vertical residuals scaled by cos(slope of the candidate plane), i.e.
+    point-to-plane distances (in m). Exact, with few medians: ``bound`` (twice the previous
+    window's least median; inf for none) is the first bound. Every living triplet's distances
+    are counted below the bound (for a triplet before the current winner in table order, and
+    while no median has been reached: at or below it). With at most k_lo below, its median
+    exceeds the bound (strictly where an equal one would win) and it is dropped for good, as the
+    bound only falls. Of the others, the one with the most below (the likeliest winner) gets its
+    median, from the values below the bound (:func:`_median_below`), and becomes the bound if it
+    wins; the survivors are counted again. If no median lies at or below the first bound, the
+    search starts again from inf. The winner is the triplet the plain loop "first minimum
+    wins" finds, up to rounding of the bound times the norm.
+    ``planes`` (N x 4) and ``alive`` (N) are scratch. Returns (g_x, g_y, b, least median).
+    """
+    n_tri = tri.shape[0]
+    m_other = others.shape[1]
+    for t in range(n_tri):
+        za, zb, zt = w[tri[t, 0]], w[tri[t, 1]], w[tri[t, 2]]
+        gx = mats[t, 0, 0] * za + mats[t, 0, 1] * zb + mats[t, 0, 2] * zt
+        gy = mats[t, 1, 0] * za + mats[t, 1, 1] * zb + mats[t, 1, 2] * zt
+        planes[t, 0], planes[t, 1] = gx, gy
+        planes[t, 2] = mats[t, 2, 0] * za + mats[t, 2, 1] * zb + mats[t, 2, 2] * zt
+        planes[t, 3] = 1.0 + (gx * gx + gy * gy) * inv_p2
+        alive[t] = True
+    best = bound
+    bt = n_tri          # no median reached yet: an equal one wins, whatever its place
+    while True:
+        pick = -1
+        most = k_lo
+        for t in range(n_tri):
+            if alive[t]:
+                below = _count_below(w, x, y, tri, t, planes[t, 0], planes[t, 1], planes[t, 2],
+                                     best * planes[t, 3], t < bt)
+                if below <= k_lo:
+                    alive[t] = False
+                elif below > most:
+                    pick, most = t, below
+        if pick < 0:
+            if bt < n_tri:
+                break
+            # no median is at or below the guessed bound: start again without one
+            best = math.inf
+            for t in range(n_tri):
+                alive[t] = True
+            continue
+        gx, gy, b0, norm = planes[pick, 0], planes[pick, 1], planes[pick, 2], planes[pick, 3]
+        med = _median_below(w, x, y, others, pick, gx, gy, b0, best * norm, pick < bt, most, k_lo, buf) / norm
+        alive[pick] = False
+        if med < best or (med == best and pick < bt):
+            best, bt = med, pick
+    return planes[bt, 0], planes[bt, 1], planes[bt, 2], best
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_sigma, slope, slope_sigma,
                   rough, rough_sigma, n_inliers):
     """Eq. 7.1-7.13 on every window of ``zpad`` (the output grid padded by h = (n-1)/2 nodes).
@@ -266,13 +382,15 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_
     buf = np.empty(nn)
     use = np.empty(nn, dtype=np.bool_)
     inv = np.empty((3, 3))
-    n_tri = tri.shape[0]
     m_other = nn - 3
     k_lo = (m_other - 1) // 2
     inv_p2 = 1.0 / (pixel_size * pixel_size)
     row3 = reject and n == 3
+    planes = np.empty((tri.shape[0], 4))
+    alive = np.empty(tri.shape[0], dtype=np.bool_)
     best_row, bgx_row, bgy_row, bb_row = np.empty(cols), np.empty(cols), np.empty(cols), np.empty(cols)
     for i in range(rows):
+        guess = math.inf
         if row3:
             _lmeds_row3(zpad, i, mats, tri, others, x, y, inv_p2, best_row, bgx_row, bgy_row, bb_row)
         for j in range(cols):
@@ -286,6 +404,7 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_
                     w[k] = v
                     k += 1
             if bad:
+                guess = math.inf
                 slope[i, j] = math.nan
                 slope_sigma[i, j] = math.nan
                 rough[i, j] = math.nan
@@ -297,26 +416,11 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_
             if reject:
                 # LMedS over the predefined triplets; distances are vertical residuals scaled by
                 # cos(slope of the candidate plane), i.e. point-to-plane distances (in m).
-                best = math.inf
-                bgx, bgy, bb = bgx_row[j], bgy_row[j], bb_row[j]
-                for t in range(0 if row3 else n_tri):
-                    za, zb, zt = w[tri[t, 0]], w[tri[t, 1]], w[tri[t, 2]]
-                    gx = mats[t, 0, 0] * za + mats[t, 0, 1] * zb + mats[t, 0, 2] * zt
-                    gy = mats[t, 1, 0] * za + mats[t, 1, 1] * zb + mats[t, 1, 2] * zt
-                    b0 = mats[t, 2, 0] * za + mats[t, 2, 1] * zb + mats[t, 2, 2] * zt
-                    norm = 1.0 + (gx * gx + gy * gy) * inv_p2
-                    thr = best * norm
-                    below = 0
-                    for q in range(m_other):
-                        k = others[t, q]
-                        r = w[k] - (gx * x[k] + gy * y[k] + b0)
-                        buf[q] = r * r
-                        below += buf[q] < thr
-                    if below <= k_lo:  # the lower middle value is >= best: this median cannot win
-                        continue
-                    med = _median(buf, m_other) / norm
-                    if med < best:
-                        best, bgx, bgy, bb = med, gx, gy, b0
+                if row3:
+                    bgx, bgy, bb = bgx_row[j], bgy_row[j], bb_row[j]
+                else:
+                    bgx, bgy, bb, guess = _consensus(w, x, y, mats, tri, others, inv_p2, k_lo, buf, planes, alive,
+                                                   2.0 * guess)
                 mean = 0.0
                 for k in range(nn):
                     e[k] = w[k] - (bgx * x[k] + bgy * y[k] + bb)
