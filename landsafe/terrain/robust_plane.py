@@ -48,6 +48,7 @@ __all__ = ["triplets", "triplet_spacings", "footprint_mask", "outlier_free_proba
 
 N_PLANE_PARAMETERS = 3      # phi of eq. 7.6: g_x, g_y, b
 PLANAR_TOLERANCE = 1e-9     # m; deviations from the reference plane below this are rounding noise
+_NEAR = 6                   # a median with at most this many values between it and the bound: by selection passes
 
 # The 12 triplets of Fig. 7-6 on the 3 x 3 lattice, as (row, column) offsets in units of s.
 _CORNERS = [(-1, -1), (-1, 1), (1, 1), (1, -1)]
@@ -272,11 +273,12 @@ def _count_below(w, x, y, tri, t, gx, gy, b0, thr, or_equal):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _median_below(w, x, y, others, t, gx, gy, b0, thr, or_equal, below, k_lo, buf):
+def _median_near(w, x, y, others, t, gx, gy, b0, thr, or_equal, below, k_lo, buf):
     """Median of the squared vertical residuals of the other nodes of triplet t (the value of
-    :func:`_median`) when ``below`` >= k_lo + 1 of them lie below thr (``or_equal``: at or
-    below): the two middle values, the k_lo-th and (k_lo + 1)-th smallest, are then the top of
-    the values below (and, for exactly k_lo + 1 below, the smallest value above)."""
+    :func:`_median`) when few, d = ``below`` - k_lo, more than k_lo of them lie below thr
+    (``or_equal``: at or below): the lower middle value is the d-th largest of those below,
+    the upper one the (d - 1)-th (for d = 1: the smallest value above); d passes of a selection
+    of the largest."""
     m = 0
     above = math.inf
     for q in range(others.shape[1]):
@@ -288,45 +290,92 @@ def _median_below(w, x, y, others, t, gx, gy, b0, thr, or_equal, below, k_lo, bu
             m += 1
         elif sq < above:
             above = sq
-    d = m - k_lo  # the lower middle value is the d-th largest below
-    if d <= 6:
-        # d passes of selection of the largest (the bound is close to the median: d is small)
-        for i in range(d):
-            top = i
-            for q in range(i + 1, m):
-                if buf[q] > buf[top]:
-                    top = q
-            buf[i], buf[top] = buf[top], buf[i]
-        lower = buf[d - 1]
-        upper = buf[d - 2] if d >= 2 else above
-    else:
-        lower = _kth_smallest(buf, m, k_lo)
-        upper = above
-        for q in range(k_lo + 1, m):  # after selection buf[k_lo + 1:m] holds the larger values
-            if buf[q] < upper:
-                upper = buf[q]
+    d = below - k_lo
+    for i in range(d):
+        top = i
+        for q in range(i + 1, m):
+            if buf[q] > buf[top]:
+                top = q
+        buf[i], buf[top] = buf[top], buf[i]
+    return 0.5 * (buf[d - 1] + (buf[d - 2] if d >= 2 else above))
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _median_by_counts(w, x, y, tri, t, gx, gy, b0, thr, k_lo, sq, small):
+    """Median of the squared vertical residuals of the other nodes of triplet t: the value of
+    :func:`_median` on them, found by vectorised counts instead of a selection.
+
+    All n^2 squared residuals go to ``sq`` with the triplet's own three set to -1 (below every
+    square), so the two middle values of the others are the (k_lo + 3)-th and (k_lo + 4)-th
+    smallest (0-based). A bracket [lo, hi) known to hold both (hi starts at thr, the bound, if
+    at least k_lo + 2 others lie below it) is narrowed by counting below an interpolated pivot
+    until it holds at most 16 values; those are gathered into ``small`` and selected.
+    """
+    nn = w.size
+    top = 0.0
+    for k in range(nn):
+        r = w[k] - (gx * x[k] + gy * y[k] + b0)
+        sq[k] = r * r
+        top = max(top, sq[k])
+    for q in range(3):
+        sq[tri[t, q]] = -1.0
+    rank = k_lo + 3
+    lo, c_lo = -0.5, 3
+    hi, c_hi = 2.0 * top + 1e-300, nn
+    pivot = thr
+    for _ in range(40):
+        if c_hi - c_lo <= 16:
+            break
+        if not (lo < pivot < hi):
+            pivot = 0.5 * (lo + hi)
+            if not (lo < pivot < hi):
+                break
+        below = 0
+        for k in range(nn):
+            below += sq[k] < pivot
+        if below <= rank:
+            lo, c_lo = pivot, below
+        elif below >= rank + 2:
+            hi, c_hi = pivot, below
+        else:
+            break  # the lower middle value is below the pivot, the upper one is not: rare; select
+        # linear interpolation of the rank between the bracket ends, kept off the ends
+        f = (rank + 1.0 - c_lo) / (c_hi - c_lo)
+        f = min(max(f, 0.05), 0.95)
+        pivot = lo + f * (hi - lo)
+    m = 0
+    for k in range(nn):
+        v = sq[k]
+        if lo <= v and v < hi:
+            small[m] = v
+            m += 1
+    lower = _kth_smallest(small, m, rank - c_lo)
+    upper = hi
+    for q in range(rank - c_lo + 1, m):  # after selection small[k + 1:m] holds the larger values
+        if small[q] < upper:
+            upper = small[q]
     return 0.5 * (lower + upper)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _consensus(w, x, y, mats, tri, others, inv_p2, k_lo, buf, planes, alive, bound):
+def _consensus(w, x, y, mats, tri, others, inv_p2, k_lo, buf, small, planes, alive, bound):
     """LMedS reference plane of one window: the first triplet (in table order) of least median.
 
     Distances are vertical residuals scaled by cos(slope of the candidate plane), i.e.
-    point-to-plane distances (in m). Exact, with few medians: ``bound`` (twice the previous
+    point-to-plane distances (in m). Exact, with few medians: ``bound`` (1.5 times the previous
     window's least median; inf for none) is the first bound. Every living triplet's distances
     are counted below the bound (for a triplet before the current winner in table order, and
     while no median has been reached: at or below it). With at most k_lo below, its median
     exceeds the bound (strictly where an equal one would win) and it is dropped for good, as the
     bound only falls. Of the others, the one with the most below (the likeliest winner) gets its
-    median, from the values below the bound (:func:`_median_below`), and becomes the bound if it
+    median (:func:`_median_near` when few more than k_lo lie below the bound, else
+    :func:`_median_by_counts`), and becomes the bound if it
     wins; the survivors are counted again. If no median lies at or below the first bound, the
     search starts again from inf. The winner is the triplet the plain loop "first minimum
     wins" finds, up to rounding of the bound times the norm.
     ``planes`` (N x 4) and ``alive`` (N) are scratch. Returns (g_x, g_y, b, least median).
     """
     n_tri = tri.shape[0]
-    m_other = others.shape[1]
     for t in range(n_tri):
         za, zb, zt = w[tri[t, 0]], w[tri[t, 1]], w[tri[t, 2]]
         gx = mats[t, 0, 0] * za + mats[t, 0, 1] * zb + mats[t, 0, 2] * zt
@@ -357,7 +406,11 @@ def _consensus(w, x, y, mats, tri, others, inv_p2, k_lo, buf, planes, alive, bou
                 alive[t] = True
             continue
         gx, gy, b0, norm = planes[pick, 0], planes[pick, 1], planes[pick, 2], planes[pick, 3]
-        med = _median_below(w, x, y, others, pick, gx, gy, b0, best * norm, pick < bt, most, k_lo, buf) / norm
+        if most - k_lo <= _NEAR:
+            med = _median_near(w, x, y, others, pick, gx, gy, b0, best * norm, pick < bt, most, k_lo, buf)
+        else:
+            med = _median_by_counts(w, x, y, tri, pick, gx, gy, b0, best * norm, k_lo, buf, small)
+        med /= norm
         alive[pick] = False
         if med < best or (med == best and pick < bt):
             best, bt = med, pick
@@ -387,6 +440,7 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_
     inv_p2 = 1.0 / (pixel_size * pixel_size)
     row3 = reject and n == 3
     planes = np.empty((tri.shape[0], 4))
+    small = np.empty(nn)
     alive = np.empty(tri.shape[0], dtype=np.bool_)
     best_row, bgx_row, bgy_row, bb_row = np.empty(cols), np.empty(cols), np.empty(cols), np.empty(cols)
     for i in range(rows):
@@ -419,8 +473,8 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_
                 if row3:
                     bgx, bgy, bb = bgx_row[j], bgy_row[j], bb_row[j]
                 else:
-                    bgx, bgy, bb, guess = _consensus(w, x, y, mats, tri, others, inv_p2, k_lo, buf, planes, alive,
-                                                   2.0 * guess)
+                    bgx, bgy, bb, guess = _consensus(w, x, y, mats, tri, others, inv_p2, k_lo, buf, small, planes, alive,
+                                                   1.5 * guess)
                 mean = 0.0
                 for k in range(nn):
                     e[k] = w[k] - (bgx * x[k] + bgy * y[k] + bb)
