@@ -191,17 +191,18 @@ def _solve_normal(sxx, sxy, sx, syy, sy, s1, sxz, syz, sz, inv):
 def _least_squares(w, x, y, use, inv):
     sxx = sxy = sx = syy = sy = s1 = sxz = syz = sz = 0.0
     for k in range(w.size):
-        if use[k]:
-            xk, yk, zk = x[k], y[k], w[k]
-            sxx += xk * xk
-            sxy += xk * yk
-            sx += xk
-            syy += yk * yk
-            sy += yk
-            s1 += 1.0
-            sxz += xk * zk
-            syz += yk * zk
-            sz += zk
+        # branch-free (outliers fall at random): a node not used adds exact zeros
+        u = 1.0 if use[k] else 0.0
+        xk, yk, zk = x[k] * u, y[k] * u, w[k] * u
+        sxx += xk * x[k]
+        sxy += xk * y[k]
+        sx += xk
+        syy += yk * y[k]
+        sy += yk
+        s1 += u
+        sxz += xk * w[k]
+        syz += yk * w[k]
+        sz += zk
     return _solve_normal(sxx, sxy, sx, syy, sy, s1, sxz, syz, sz, inv)
 
 
@@ -500,9 +501,8 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_
                 gx, gy, b0 = _least_squares(w, x, y, use, inv)
             rss = 0.0
             for k in range(nn):
-                if use[k]:
-                    r = w[k] - (gx * x[k] + gy * y[k] + b0)
-                    rss += r * r
+                r = w[k] - (gx * x[k] + gy * y[k] + b0)
+                rss += r * r * (1.0 if use[k] else 0.0)
             s2 = rss / (eta - N_PLANE_PARAMETERS)                 # eq. 7.6 (reading: eta - phi)
             mx, my = gx / pixel_size, gy / pixel_size             # m/m
             g = math.sqrt(mx * mx + my * my)
