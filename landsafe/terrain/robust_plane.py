@@ -450,15 +450,15 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_
             _lmeds_row3(zpad, i, mats, tri, others, x, y, inv_p2, best_row, bgx_row, bgy_row, bb_row)
         for j in range(cols):
             zc = zpad[i + h, j + h]
-            bad = not math.isfinite(zc)
+            finite = 0.0  # stays 0 unless a height (or zc) is NaN or infinite: branch-free test
             k = 0
             for a in range(n):
                 for c in range(n):
                     v = zpad[i + a, j + c] - zc
-                    bad = bad or not math.isfinite(v)
+                    finite += v - v
                     w[k] = v
                     k += 1
-            if bad:
+            if not (finite == 0.0):
                 guess = math.inf
                 slope[i, j] = math.nan
                 slope_sigma[i, j] = math.nan
