@@ -23,7 +23,9 @@ the 4 corner triangles (a corner and its two adjacent edge midpoints). Generalis
 n = 2h + 1 > 3: the same 12 triangles on the coarse 3 x 3 lattice {-s, 0, s}^2 of node offsets,
 for the spacings s = h and s = ceil(h / 2) (24 triplets for n >= 5). N stays bounded, so the
 consensus costs O(N n^2) = O(n^2) per window, as does the least-squares step; eq. 7.1 gives the
-probability that at least one triplet is outlier-free.
+probability that at least one triplet is outlier-free. For n >= 5 most triplets are ruled out
+by a vectorised count against a bound instead of their median (:func:`_consensus`); the winner
+is the same as that of a median per triplet.
 
 Numerical conventions: heights are taken relative to the window's centre node (so a constant
 offset cancels and a flat window gives exactly zero), node coordinates are in pixels inside the
@@ -46,6 +48,7 @@ __all__ = ["triplets", "triplet_spacings", "footprint_mask", "outlier_free_proba
 
 N_PLANE_PARAMETERS = 3      # phi of eq. 7.6: g_x, g_y, b
 PLANAR_TOLERANCE = 1e-9     # m; deviations from the reference plane below this are rounding noise
+_NEAR = 6                   # a median with at most this many values between it and the bound: by selection passes
 
 # The 12 triplets of Fig. 7-6 on the 3 x 3 lattice, as (row, column) offsets in units of s.
 _CORNERS = [(-1, -1), (-1, 1), (1, 1), (1, -1)]
@@ -188,17 +191,18 @@ def _solve_normal(sxx, sxy, sx, syy, sy, s1, sxz, syz, sz, inv):
 def _least_squares(w, x, y, use, inv):
     sxx = sxy = sx = syy = sy = s1 = sxz = syz = sz = 0.0
     for k in range(w.size):
-        if use[k]:
-            xk, yk, zk = x[k], y[k], w[k]
-            sxx += xk * xk
-            sxy += xk * yk
-            sx += xk
-            syy += yk * yk
-            sy += yk
-            s1 += 1.0
-            sxz += xk * zk
-            syz += yk * zk
-            sz += zk
+        # branch-free (outliers fall at random): a node not used adds exact zeros
+        u = 1.0 if use[k] else 0.0
+        xk, yk, zk = x[k] * u, y[k] * u, w[k] * u
+        sxx += xk * x[k]
+        sxy += xk * y[k]
+        sx += xk
+        syy += yk * y[k]
+        sy += yk
+        s1 += u
+        sxz += xk * w[k]
+        syz += yk * w[k]
+        sz += zk
     return _solve_normal(sxx, sxy, sx, syy, sy, s1, sxz, syz, sz, inv)
 
 
@@ -249,6 +253,172 @@ def _lmeds_row3(zpad, i, mats, tri, others, x, y, inv_p2, best, bgx, bgy, bb):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
+def _count_below(w, x, y, tri, t, gx, gy, b0, thr, or_equal):
+    """Number of the other nodes of triplet t whose squared vertical residual is below thr
+    (``or_equal``: at or below). The loop runs over all n^2 nodes (contiguous, vectorised) and
+    takes the triplet's own three back out, evaluated by the same expression."""
+    below = 0
+    if or_equal:
+        for k in range(w.size):
+            r = w[k] - (gx * x[k] + gy * y[k] + b0)
+            below += r * r <= thr
+    else:
+        for k in range(w.size):
+            r = w[k] - (gx * x[k] + gy * y[k] + b0)
+            below += r * r < thr
+    for q in range(3):
+        k = tri[t, q]
+        r = w[k] - (gx * x[k] + gy * y[k] + b0)
+        below -= (r * r <= thr) if or_equal else (r * r < thr)
+    return below
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _median_near(w, x, y, others, t, gx, gy, b0, thr, or_equal, below, k_lo, buf):
+    """Median of the squared vertical residuals of the other nodes of triplet t (the value of
+    :func:`_median`) when few, d = ``below`` - k_lo, more than k_lo of them lie below thr
+    (``or_equal``: at or below): the lower middle value is the d-th largest of those below,
+    the upper one the (d - 1)-th (for d = 1: the smallest value above); d passes of a selection
+    of the largest."""
+    m = 0
+    above = math.inf
+    for q in range(others.shape[1]):
+        k = others[t, q]
+        r = w[k] - (gx * x[k] + gy * y[k] + b0)
+        sq = r * r
+        if (sq <= thr) if or_equal else (sq < thr):
+            buf[m] = sq
+            m += 1
+        elif sq < above:
+            above = sq
+    d = below - k_lo
+    for i in range(d):
+        top = i
+        for q in range(i + 1, m):
+            if buf[q] > buf[top]:
+                top = q
+        buf[i], buf[top] = buf[top], buf[i]
+    return 0.5 * (buf[d - 1] + (buf[d - 2] if d >= 2 else above))
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _median_by_counts(w, x, y, tri, t, gx, gy, b0, thr, k_lo, sq, small):
+    """Median of the squared vertical residuals of the other nodes of triplet t: the value of
+    :func:`_median` on them, found by vectorised counts instead of a selection.
+
+    All n^2 squared residuals go to ``sq`` with the triplet's own three set to -1 (below every
+    square), so the two middle values of the others are the (k_lo + 3)-th and (k_lo + 4)-th
+    smallest (0-based). A bracket [lo, hi) known to hold both (hi starts at thr, the bound, if
+    at least k_lo + 2 others lie below it) is narrowed by counting below an interpolated pivot
+    until it holds at most 16 values; those are gathered into ``small`` and selected.
+    """
+    nn = w.size
+    top = 0.0
+    for k in range(nn):
+        r = w[k] - (gx * x[k] + gy * y[k] + b0)
+        sq[k] = r * r
+        top = max(top, sq[k])
+    for q in range(3):
+        sq[tri[t, q]] = -1.0
+    rank = k_lo + 3
+    lo, c_lo = -0.5, 3
+    hi, c_hi = 2.0 * top + 1e-300, nn
+    pivot = thr
+    for _ in range(40):
+        if c_hi - c_lo <= 16:
+            break
+        if not (lo < pivot < hi):
+            pivot = 0.5 * (lo + hi)
+            if not (lo < pivot < hi):
+                break
+        below = 0
+        for k in range(nn):
+            below += sq[k] < pivot
+        if below <= rank:
+            lo, c_lo = pivot, below
+        elif below >= rank + 2:
+            hi, c_hi = pivot, below
+        else:
+            break  # the lower middle value is below the pivot, the upper one is not: rare; select
+        # linear interpolation of the rank between the bracket ends, kept off the ends
+        f = (rank + 1.0 - c_lo) / (c_hi - c_lo)
+        f = min(max(f, 0.05), 0.95)
+        pivot = lo + f * (hi - lo)
+    m = 0
+    for k in range(nn):
+        v = sq[k]
+        if lo <= v and v < hi:
+            small[m] = v
+            m += 1
+    lower = _kth_smallest(small, m, rank - c_lo)
+    upper = hi
+    for q in range(rank - c_lo + 1, m):  # after selection small[k + 1:m] holds the larger values
+        if small[q] < upper:
+            upper = small[q]
+    return 0.5 * (lower + upper)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _consensus(w, x, y, mats, tri, others, inv_p2, k_lo, buf, small, planes, alive, bound):
+    """LMedS reference plane of one window: the first triplet (in table order) of least median.
+
+    Distances are vertical residuals scaled by cos(slope of the candidate plane), i.e.
+    point-to-plane distances (in m). Exact, with few medians: ``bound`` (1.5 times the previous
+    window's least median; inf for none) is the first bound. Every living triplet's distances
+    are counted below the bound (for a triplet before the current winner in table order, and
+    while no median has been reached: at or below it). With at most k_lo below, its median
+    exceeds the bound (strictly where an equal one would win) and it is dropped for good, as the
+    bound only falls. Of the others, the one with the most below (the likeliest winner) gets its
+    median (:func:`_median_near` when few more than k_lo lie below the bound, else
+    :func:`_median_by_counts`), and becomes the bound if it
+    wins; the survivors are counted again. If no median lies at or below the first bound, the
+    search starts again from inf. The winner is the triplet the plain loop "first minimum
+    wins" finds, up to rounding of the bound times the norm.
+    ``planes`` (N x 4) and ``alive`` (N) are scratch. Returns (g_x, g_y, b, least median).
+    """
+    n_tri = tri.shape[0]
+    for t in range(n_tri):
+        za, zb, zt = w[tri[t, 0]], w[tri[t, 1]], w[tri[t, 2]]
+        gx = mats[t, 0, 0] * za + mats[t, 0, 1] * zb + mats[t, 0, 2] * zt
+        gy = mats[t, 1, 0] * za + mats[t, 1, 1] * zb + mats[t, 1, 2] * zt
+        planes[t, 0], planes[t, 1] = gx, gy
+        planes[t, 2] = mats[t, 2, 0] * za + mats[t, 2, 1] * zb + mats[t, 2, 2] * zt
+        planes[t, 3] = 1.0 + (gx * gx + gy * gy) * inv_p2
+        alive[t] = True
+    best = bound
+    bt = n_tri          # no median reached yet: an equal one wins, whatever its place
+    while True:
+        pick = -1
+        most = k_lo
+        for t in range(n_tri):
+            if alive[t]:
+                below = _count_below(w, x, y, tri, t, planes[t, 0], planes[t, 1], planes[t, 2],
+                                     best * planes[t, 3], t < bt)
+                if below <= k_lo:
+                    alive[t] = False
+                elif below > most:
+                    pick, most = t, below
+        if pick < 0:
+            if bt < n_tri:
+                break
+            # no median is at or below the guessed bound: start again without one
+            best = math.inf
+            for t in range(n_tri):
+                alive[t] = True
+            continue
+        gx, gy, b0, norm = planes[pick, 0], planes[pick, 1], planes[pick, 2], planes[pick, 3]
+        if most - k_lo <= _NEAR:
+            med = _median_near(w, x, y, others, pick, gx, gy, b0, best * norm, pick < bt, most, k_lo, buf)
+        else:
+            med = _median_by_counts(w, x, y, tri, pick, gx, gy, b0, best * norm, k_lo, buf, small)
+        med /= norm
+        alive[pick] = False
+        if med < best or (med == best and pick < bt):
+            best, bt = med, pick
+    return planes[bt, 0], planes[bt, 1], planes[bt, 2], best
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_sigma, slope, slope_sigma,
                   rough, rough_sigma, n_inliers):
     """Eq. 7.1-7.13 on every window of ``zpad`` (the output grid padded by h = (n-1)/2 nodes).
@@ -266,26 +436,30 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_
     buf = np.empty(nn)
     use = np.empty(nn, dtype=np.bool_)
     inv = np.empty((3, 3))
-    n_tri = tri.shape[0]
     m_other = nn - 3
     k_lo = (m_other - 1) // 2
     inv_p2 = 1.0 / (pixel_size * pixel_size)
     row3 = reject and n == 3
+    planes = np.empty((tri.shape[0], 4))
+    small = np.empty(nn)
+    alive = np.empty(tri.shape[0], dtype=np.bool_)
     best_row, bgx_row, bgy_row, bb_row = np.empty(cols), np.empty(cols), np.empty(cols), np.empty(cols)
     for i in range(rows):
+        guess = math.inf
         if row3:
             _lmeds_row3(zpad, i, mats, tri, others, x, y, inv_p2, best_row, bgx_row, bgy_row, bb_row)
         for j in range(cols):
             zc = zpad[i + h, j + h]
-            bad = not math.isfinite(zc)
+            finite = 0.0  # stays 0 unless a height (or zc) is NaN or infinite: branch-free test
             k = 0
             for a in range(n):
                 for c in range(n):
                     v = zpad[i + a, j + c] - zc
-                    bad = bad or not math.isfinite(v)
+                    finite += v - v
                     w[k] = v
                     k += 1
-            if bad:
+            if not (finite == 0.0):
+                guess = math.inf
                 slope[i, j] = math.nan
                 slope_sigma[i, j] = math.nan
                 rough[i, j] = math.nan
@@ -297,26 +471,11 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_
             if reject:
                 # LMedS over the predefined triplets; distances are vertical residuals scaled by
                 # cos(slope of the candidate plane), i.e. point-to-plane distances (in m).
-                best = math.inf
-                bgx, bgy, bb = bgx_row[j], bgy_row[j], bb_row[j]
-                for t in range(0 if row3 else n_tri):
-                    za, zb, zt = w[tri[t, 0]], w[tri[t, 1]], w[tri[t, 2]]
-                    gx = mats[t, 0, 0] * za + mats[t, 0, 1] * zb + mats[t, 0, 2] * zt
-                    gy = mats[t, 1, 0] * za + mats[t, 1, 1] * zb + mats[t, 1, 2] * zt
-                    b0 = mats[t, 2, 0] * za + mats[t, 2, 1] * zb + mats[t, 2, 2] * zt
-                    norm = 1.0 + (gx * gx + gy * gy) * inv_p2
-                    thr = best * norm
-                    below = 0
-                    for q in range(m_other):
-                        k = others[t, q]
-                        r = w[k] - (gx * x[k] + gy * y[k] + b0)
-                        buf[q] = r * r
-                        below += buf[q] < thr
-                    if below <= k_lo:  # the lower middle value is >= best: this median cannot win
-                        continue
-                    med = _median(buf, m_other) / norm
-                    if med < best:
-                        best, bgx, bgy, bb = med, gx, gy, b0
+                if row3:
+                    bgx, bgy, bb = bgx_row[j], bgy_row[j], bb_row[j]
+                else:
+                    bgx, bgy, bb, guess = _consensus(w, x, y, mats, tri, others, inv_p2, k_lo, buf, small, planes, alive,
+                                                   1.5 * guess)
                 mean = 0.0
                 for k in range(nn):
                     e[k] = w[k] - (bgx * x[k] + bgy * y[k] + bb)
@@ -342,9 +501,8 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_
                 gx, gy, b0 = _least_squares(w, x, y, use, inv)
             rss = 0.0
             for k in range(nn):
-                if use[k]:
-                    r = w[k] - (gx * x[k] + gy * y[k] + b0)
-                    rss += r * r
+                r = w[k] - (gx * x[k] + gy * y[k] + b0)
+                rss += r * r * (1.0 if use[k] else 0.0)
             s2 = rss / (eta - N_PLANE_PARAMETERS)                 # eq. 7.6 (reading: eta - phi)
             mx, my = gx / pixel_size, gy / pixel_size             # m/m
             g = math.sqrt(mx * mx + my * my)
