@@ -10,19 +10,40 @@
 #  * Masses: Annex A2 bodies, 4 legs x (4.60 + 4.10 + 2 x 0.65 + 1.50) + platform 604 + trim 100
 #    = 750.0 kg exactly (one trim mass, two secondary struts per leg).
 #  * Footprint 5.6 m -> pad joints at r = 2.80 m.
-#  * Primary attachment at the top edge of the platform cylinder (x = 1.658 = L, r = 1.28 = R_a),
-#    as on the LEM-4C.
-#  * Platform height above ground b (pad soles at x = -b) and trim-mass height x_t are fixed by
-#    h_COM = 1.820 m and Iyy = 1000 kg m2: b = 0.732 m, x_t = 3.079 m. So the soles are at
-#    x = -0.732, the pad joints at -0.692; the strut (attachment to pad joint) is 2.799 m and
-#    the tubes (2.03 + 1.07 m) overlap by 0.301 m >= the 0.280 m stroke. The 100 kg trim mass
+#  * Load-limiter design rule (SPEC-INDEX, binding): at primary crush onset under a vertical pad
+#    load the secondary tension is at most 0.9 x its yield (LEM-4C 0.86). Checked by
+#    `python -m landsafe.lander.leg_statics config/landers/rll.yaml` (test: tests/lander).
+#    Moment balance about the primary joint h for a vertical pad force F: the struts' moment,
+#    at most 2 t d (d = junction distance, lever at most d), must equal F (r_FP - r_h); the
+#    honeycomb sees F cos(tilt). So at crush (F cos(tilt) = 7.5 kN) and any secondary layout
+#        ratio >= (r_FP - r_h) 7.5 kN / (2 d cos(tilt) 3.5 kN).
+#    The junction is on the upper tube (cantilever): d <= 2.03 - 0.04 m collar margin (as
+#    LEM) = 1.99 m. With the primary strut on the platform's top edge (r_h = 1.28 m, tilt
+#    32.9 deg; the former reading) the bound is 0.97 > 0.9: no junction or azimuth can meet
+#    the rule there (the former layout gave 1.51). The primary attachment therefore sits on
+#    an outrigger of the top deck (the Annex A2 'Platform' is a smeared mass-equivalent solid,
+#    rho_eff 71 kg/m3, not the structure's outline; Fig. 8-1 gives no attachment dimension).
+#  * Chosen: primary attachment at the top deck, x = 1.658, r_h = 1.650 m; junction on the
+#    upper tube 1.880 m from it (0.15 m above the tube's lower end); secondary struts from the
+#    lower platform rim (x = 0, r = 1.28). Their member = body 1.24 m (Annex A2) + bending rod
+#    0.135 m (LEM, 3.3.2.2) = 1.375 m fixes the azimuth offset: 22.06 deg (the struts open
+#    +-20.3 deg about the leg plane at the junction; LEM 39 deg). Leg statics: tilt 26.0 deg,
+#    primary 0.899 F, secondaries 0.368 F each -> 3.07 kN at crush = 0.88 x 3.5 kN.
+#    Smallest attachment radius with margin found by a sweep over (r_h, d, r_s) with the member
+#    length held: r_h ~1.6 m is the limit at d = 1.99 m (0.90); r_h = 1.65 m with d = 1.88 m
+#    leaves 2 % margin and a wider strut pair than d = 1.99 m would.
+#  * Platform height above ground b (pad soles at x = -b) and trim-mass height x_t are then fixed
+#    by h_COM = 1.820 m and Iyy = 1000 kg m2: b = 0.740 m, x_t = 3.037 m. So the soles are at
+#    x = -0.740, the pad joints at -0.700; the strut (attachment to pad joint) is 2.623 m and
+#    the tubes (2.03 + 1.07 m) overlap by 0.477 m >= the 0.280 m stroke. The 100 kg trim mass
 #    stands for the upper structure (payload, mast, solar array) that the annex does not list:
-#    its centre is 1.42 m above the platform top. Ixx then is 727 kg m2 (+3.9 % of ~700).
+#    its centre is 1.38 m above the platform top.
+#  * Cost of the rule: Ixx = 754 kg m2, +7.7 % of Table 8-1's ~700 (the platform-edge layout
+#    had +3.9 %): the legs sit further out. Every layout that meets the rule has Ixx >= ~750
+#    (sweep above), so the rule and "Ixx within 5 % of ~700" cannot both hold with the Annex A2
+#    bodies; the binding design rule wins, Iyy / Izz / mass / h_COM / d_FP / clearance are exact.
 #  * Design ground clearance 0.630 m: the belly envelope (engine nozzle exit plane, radius 0.8 m)
-#    lies 0.102 m below the platform cylinder, at x = -0.732 + 0.630 = -0.102.
-#  * Secondary struts: member = body 1.24 m (Annex A2) + bending rod 0.135 m (LEM, 3.3.2.2)
-#    = 1.375 m, from the lower platform rim (x = 0, r = 1.28) to the upper tube 1.60 m from the
-#    attachment; azimuth offset 35.75 deg gives the 1.375 m.
+#    lies 0.110 m below the platform cylinder, at x = -0.740 + 0.630 = -0.110.
 #  * Absorbers (Table 8-2): primary one stage 7.5 kN over 280 mm (2.10 kJ). k_ps is not given:
 #    we keep the LEM's elastic deflection at crush onset (3.7 kN / 1.91 MN/m = 1.94 mm):
 #    k_ps = 7.5 kN / 1.937 mm = 3.87 MN/m. Secondary: Table 8-2 laws; k_ss is not given: with
@@ -49,15 +70,15 @@ platform:
     outer_radius: 0.250
     inner_radius: 0.0
     length: 0.500
-    positions: [[3.079, 0.0, 0.0]]   # derived from h_COM = 1.82 m (see header)
+    positions: [[3.037, 0.0, 0.0]]   # derived from h_COM = 1.82 m (see header)
 
 leg:
-  primary_attachment: {height: 1.658, radial: 1.280}   # m: top edge of the platform
-  footpad_joint: {height: -0.692, radial: 2.800}       # m: d_FP = 5.6 m, soles at x = -0.732
+  primary_attachment: {height: 1.658, radial: 1.650}   # m: top-level outrigger, load-limiter rule (header)
+  footpad_joint: {height: -0.700, radial: 2.800}       # m: d_FP = 5.6 m, soles at x = -0.740
   upper_tube: {outer_radius: 0.043, inner_radius: 0.035, length: 2.030, mass: 4.60}   # Annex A2 'Leg'
   lower_tube: {outer_radius: 0.035, inner_radius: 0.025, length: 1.070, mass: 4.10}   # Annex A2 'Primary Strut'
-  secondary_attachment: {height: 0.0, radial: 1.280, azimuth_offset_deg: 35.75}
-  junction_distance: 1.600    # m from the primary attachment, on the upper tube
+  secondary_attachment: {height: 0.0, radial: 1.280, azimuth_offset_deg: 22.06}
+  junction_distance: 1.880    # m from the primary attachment, on the upper tube (header)
   secondary_tube: {outer_radius: 0.025, inner_radius: 0.020, length: 1.240, mass: 0.65}
   footpad:
     radius: 0.175             # m (350 mm pad)
@@ -87,7 +108,7 @@ limits:                       # Table 8-2 max. strokes
   secondary_tension: 0.050
   secondary_compression: 0.140
 
-belly: {height: -0.102, radius: 0.800}
+belly: {height: -0.110, radius: 0.800}
 
 engine: {enabled: false}      # eq. 3.9 available; off by default
 

@@ -16,6 +16,10 @@ the interesting case is a vertical pad force that just crushes the primary strut
 stage limit): if the secondary struts then exceed their tension yield, they stretch plastically
 on every firm landing whose pad is not held by friction (docs/lander.md, RLL).
 
+The design rule (SPEC-INDEX, "RLL leg geometry"): that ratio is at most
+:data:`MAX_YIELD_RATIO` = 0.9 (LEM-4C: 0.86). ``load_lander_spec`` warns, naming the ratio, when a
+spec breaks it (:func:`check_load_limiter_rule`).
+
 ``python -m landsafe.lander.leg_statics config/landers/*.yaml`` prints the check.
 """
 
@@ -23,12 +27,21 @@ from __future__ import annotations
 
 import math
 import sys
+import warnings
 from typing import NamedTuple
 
 import numpy as np
 
 from landsafe.lander.geometry import leg_points
 from landsafe.lander.spec import LanderSpec, load_lander_spec
+
+
+MAX_YIELD_RATIO = 0.9
+"""Load-limiter design rule: secondary tension at primary crush onset / its yield (SPEC-INDEX)."""
+
+
+class LoadLimiterWarning(UserWarning):
+    """A lander spec whose secondary struts yield in tension before its primary strut crushes."""
 
 
 class LegStatics(NamedTuple):
@@ -87,6 +100,17 @@ def leg_statics(spec: LanderSpec) -> LegStatics:
     return LegStatics(tilt, axial, (t_a, t_b), max(t_a, t_b) * crush / axial, sec.tension_a + sec.tension_c)
 
 
+def check_load_limiter_rule(spec: LanderSpec, source: str = "lander spec") -> float:
+    """Warn (:class:`LoadLimiterWarning`) when ``spec`` breaks the design rule; return the ratio."""
+    ratio = leg_statics(spec).yield_ratio
+    if ratio > MAX_YIELD_RATIO:
+        warnings.warn(f"{source}: {spec.name} breaks the load-limiter design rule: at primary crush onset "
+                      f"(vertical pad load) the secondary tension is {ratio:.2f} x its yield (rule: <= "
+                      f"{MAX_YIELD_RATIO}); its secondary struts will stretch plastically on firm landings "
+                      f"(python -m landsafe.lander.leg_statics {source})", LoadLimiterWarning, stacklevel=3)
+    return ratio
+
+
 def main(argv: list[str]) -> int:
     if not argv:
         print(__doc__.strip().splitlines()[-1], file=sys.stderr)
@@ -97,7 +121,8 @@ def main(argv: list[str]) -> int:
         print(f"{spec.name:8s} strut tilt {math.degrees(s.strut_tilt):5.1f} deg; per unit vertical pad force: "
               f"primary {s.axial_per_vertical:.3f}, secondary {s.secondary_per_vertical[0]:.3f} / "
               f"{s.secondary_per_vertical[1]:.3f}; at primary crush onset the secondary tension is "
-              f"{s.secondary_at_crush:.0f} N = {s.yield_ratio:.2f} x its yield {s.tension_yield:.0f} N")
+              f"{s.secondary_at_crush:.0f} N = {s.yield_ratio:.2f} x its yield {s.tension_yield:.0f} N"
+              f" ({'meets' if s.yield_ratio <= MAX_YIELD_RATIO else 'BREAKS'} the <= {MAX_YIELD_RATIO} rule)")
     return 0
 
 

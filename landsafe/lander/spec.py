@@ -243,7 +243,8 @@ def load_lander_spec(path: str | Path) -> LanderSpec:
     """Read and validate a lander spec YAML file.
 
     Raises ValueError naming the file and the offending key path on a missing file, bad YAML
-    or a schema violation.
+    or a schema violation. Warns (``LoadLimiterWarning``, naming the ratio) when the spec breaks
+    the load-limiter design rule of ``landsafe.lander.leg_statics``.
     """
     path = Path(path)
     try:
@@ -257,10 +258,15 @@ def load_lander_spec(path: str | Path) -> LanderSpec:
     if not isinstance(data, dict):
         raise ValueError(f"lander spec {path}: top level must be a mapping, got {type(data).__name__}")
     try:
-        return LanderSpec.model_validate(data)
+        spec = LanderSpec.model_validate(data)
     except ValidationError as exc:
         problems = "; ".join(
             f"{'.'.join(str(p) for p in err['loc']) or '<root>'}: {err['msg']}"
             + (f" (got {err['input']!r})" if "input" in err and not isinstance(err["input"], dict) else "")
             for err in exc.errors())
         raise ValueError(f"lander spec {path}: {problems}") from exc
+    # leg_statics builds on this module, hence the late import
+    from landsafe.lander.leg_statics import check_load_limiter_rule
+
+    check_load_limiter_rule(spec, str(path))
+    return spec

@@ -60,7 +60,9 @@ def test_rll_matches_table_8_1():
     assert mp.footprint_diameter == pytest.approx(5.6, rel=1e-9)
     assert mp.com_height == pytest.approx(1.82, rel=0.01)
     assert mp.ground_clearance == pytest.approx(0.63, rel=1e-9)
-    assert np.diag(mp.inertia) == pytest.approx([700.0, 1000.0, 1000.0], rel=0.05)
+    assert np.diag(mp.inertia)[1:] == pytest.approx([1000.0, 1000.0], rel=0.05)
+    # Ixx ~700: the load-limiter design rule moves the legs out, +7.7 % (rll.yaml header)
+    assert mp.inertia[0, 0] == pytest.approx(700.0, rel=0.08)
     assert mp.com_height == pytest.approx(0.65 * 2.8, rel=0.01)   # h_COM ~ 0.65 r_FP
 
 
