@@ -9,9 +9,18 @@ a stroke reaching its limit). The one-sided upper bound is eq. 6.10,
 (the thesis's "alpha = 10 -> 95 %" of 6.1 is this one-sided q). With unequal weights the
 number of samples N overstates the information; Kish's effective sample size
 ESS = (sum w)^2 / sum w^2 is reported too, and by default the bound uses the smaller of the
-two (SPEC-INDEX reading). Eq. 6.10 collapses to P_ub = P when P is 0 or 1; the
-Clopper-Pearson bound at the same confidence and sample size is reported beside it so an
-all-safe series is never read as "certainly safe".
+two (SPEC-INDEX reading).
+
+Bound rule (SPEC-INDEX "6.10 with weighted samples"): eq. 6.10 collapses to P_ub = P when no
+(or every) sample exceeds the limit, and under-covers when few do. The reported upper bound is
+
+    upper_bound = max(eq. 6.10, Clopper-Pearson upper bound),
+
+both on the same sample size n_b (N, ESS or the smaller) and confidence c. The exact binomial
+(Clopper-Pearson) one-sided bound with k = P n_b exceedances is the c-quantile of
+Beta(k + 1, n_b - k); at k = 0 it is 1 - (1 - c)^(1/n_b) (about 3 / n_b at 95 %), so a limit
+that was never exceeded still has a positive bound. Where exceedances are many the two agree
+closely and eq. 6.10 (the thesis) is kept whenever it is the larger.
 """
 
 from __future__ import annotations
@@ -24,7 +33,7 @@ from scipy import stats
 
 from landsafe.stats.weighted_ecdf import check_weights
 
-__all__ = ["Exceedance", "exceedance_probability", "kish_ess", "wald_t_bound"]
+__all__ = ["Exceedance", "clopper_pearson_upper", "exceedance_probability", "kish_ess", "wald_t_bound"]
 
 
 def kish_ess(weights) -> float:
@@ -42,11 +51,20 @@ def wald_t_bound(p: float, n: float, confidence: float) -> float:
     return float(min(1.0, p + t * np.sqrt(p * (1.0 - p) / n)))
 
 
-def _clopper_pearson_upper(p: float, n: float, confidence: float) -> float:
+def clopper_pearson_upper(p: float, n: float, confidence: float) -> float:
+    """One-sided exact binomial upper bound for a fraction ``p`` of ``n`` samples (k = p n).
+
+    The ``confidence`` quantile of Beta(k + 1, n - k); 1 - (1 - c)^(1/n) at k = 0; 1 if k >= n or
+    n <= 0. ``n`` may be an effective (non-integer) sample size.
+    """
     if n <= 0:
         return 1.0
     k = p * n
-    return 1.0 if k >= n else float(stats.beta.ppf(confidence, k + 1.0, n - k))
+    if k >= n:
+        return 1.0
+    if k == 0.0:  # closed form, exact where the Beta quantile would round
+        return float(-np.expm1(np.log1p(-confidence) / n))
+    return float(stats.beta.ppf(confidence, k + 1.0, n - k))
 
 
 @dataclass(frozen=True)
@@ -55,10 +73,20 @@ class Exceedance:
 
     estimate: float
     upper_bound: float
+    """max(upper_bound_wald, upper_bound_clopper_pearson): the bound used downstream (module doc)."""
+    upper_bound_wald: float
+    """Eq. 6.10 on the bound's sample size n_b."""
     upper_bound_n: float
+    """Eq. 6.10 on N."""
     upper_bound_ess: float
+    """Eq. 6.10 on Kish's ESS."""
     upper_bound_clopper_pearson: float
+    """Exact binomial upper bound on n_b."""
     bound_basis: str
+    bound_binding: str
+    """Which term sets upper_bound: "wald" (eq. 6.10) or "clopper_pearson"."""
+    n_exceeding: int
+    """Number of samples beyond the limit (failed runs included when counted as exceedances)."""
     n: int
     ess: float
     n_missing: int
@@ -112,10 +140,12 @@ def exceedance_probability(values, weights=None, limit: float = 0.0, side: Liter
         basis, n_bound = "ess", ess
     else:
         basis, n_bound = ("ess", ess) if ess < n else ("n", n)
-    upper = ub_ess if basis == "ess" else ub_n
+    wald = ub_ess if basis == "ess" else ub_n
+    exact = clopper_pearson_upper(p, n_bound, confidence)
     return Exceedance(
-        estimate=p, upper_bound=upper, upper_bound_n=ub_n, upper_bound_ess=ub_ess,
-        upper_bound_clopper_pearson=_clopper_pearson_upper(p, n_bound, confidence), bound_basis=basis,
+        estimate=p, upper_bound=max(wald, exact), upper_bound_wald=wald, upper_bound_n=ub_n, upper_bound_ess=ub_ess,
+        upper_bound_clopper_pearson=exact, bound_basis=basis,
+        bound_binding="wald" if wald >= exact else "clopper_pearson", n_exceeding=int(beyond.sum()),
         n=n, ess=ess, n_missing=n_missing, unweighted_estimate=float(np.mean(beyond)) if n else float("nan"),
         limit=float(limit), side=side, confidence=float(confidence),
         t_quantile=float(stats.t.ppf(confidence, n_bound - 1.0)) if n_bound >= 2 else float("nan"))

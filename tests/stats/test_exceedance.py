@@ -11,9 +11,10 @@ from landsafe.stats.weighted_ecdf import weighted_ecdf
 def test_all_safe_and_all_fail():
     y = np.linspace(0.1, 1.0, 50)
     safe = exceedance_probability(y, None, limit=0.0, side="below")
-    assert safe.estimate == 0.0 and safe.upper_bound == 0.0  # eq. 6.10 collapses at P = 0 ...
-    assert 0.0 < safe.upper_bound_clopper_pearson < 0.1      # ... the reported CP bound does not
-    assert safe.upper_bound_clopper_pearson == pytest.approx(1 - 0.05 ** (1 / 50))
+    assert safe.estimate == 0.0 and safe.upper_bound_wald == 0.0  # eq. 6.10 collapses at P = 0 ...
+    # ... the bound used is the exact binomial one: 1 - (1 - c)^(1/N) at zero failures
+    assert safe.upper_bound == safe.upper_bound_clopper_pearson == pytest.approx(1 - 0.05 ** (1 / 50), rel=1e-12)
+    assert safe.bound_binding == "clopper_pearson" and safe.n_exceeding == 0
     fail = exceedance_probability(y, None, limit=2.0, side="below")
     assert fail.estimate == 1.0 and fail.upper_bound == 1.0 and np.isfinite(fail.upper_bound_clopper_pearson)
 
@@ -22,8 +23,11 @@ def test_eq_6_10_with_t_quantile_and_equal_weights():
     y = np.r_[np.zeros(10), np.ones(90)]
     r = exceedance_probability(y, np.full(100, 3.0), limit=0.0, side="below")
     assert r.estimate == pytest.approx(0.1) and r.n == 100 and r.ess == pytest.approx(100)
-    assert r.upper_bound == pytest.approx(0.1 + stats.t.ppf(0.95, 99) * np.sqrt(0.1 * 0.9 / 100))
-    assert r.unweighted_estimate == pytest.approx(0.1)
+    assert r.upper_bound_wald == pytest.approx(0.1 + stats.t.ppf(0.95, 99) * np.sqrt(0.1 * 0.9 / 100))
+    # rule: the larger of eq. 6.10 and the exact binomial bound (Beta(k + 1, n - k) quantile, k = 10)
+    assert r.upper_bound_clopper_pearson == pytest.approx(stats.beta.ppf(0.95, 11, 90))
+    assert r.upper_bound == max(r.upper_bound_wald, r.upper_bound_clopper_pearson)
+    assert r.unweighted_estimate == pytest.approx(0.1) and r.n_exceeding == 10
 
 
 def test_ess_gives_the_more_conservative_bound():
@@ -32,8 +36,29 @@ def test_ess_gives_the_more_conservative_bound():
     w = rng.exponential(size=400) ** 2
     r = exceedance_probability(y, w, limit=0.2, side="below")
     assert r.ess == pytest.approx(kish_ess(w)) and r.ess < r.n
-    assert r.bound_basis == "ess" and r.upper_bound == r.upper_bound_ess > r.upper_bound_n > r.estimate
-    assert exceedance_probability(y, w, 0.2, "below", sample_size="n").upper_bound == r.upper_bound_n
+    assert r.bound_basis == "ess" and r.upper_bound_wald == r.upper_bound_ess > r.upper_bound_n > r.estimate
+    assert exceedance_probability(y, w, 0.2, "below", sample_size="n").upper_bound_wald == r.upper_bound_n
+    assert r.upper_bound >= r.upper_bound_ess
+
+
+def test_zero_exceedances_bound_on_the_conservative_sample_size():
+    """0 of N: exactly 1 - (1 - c)^(1/n_b) with n_b = min(N, ESS) (SPEC-INDEX), never 0."""
+    rng = np.random.default_rng(3)
+    w = rng.exponential(size=300)
+    r = exceedance_probability(np.full(300, 0.01), w, limit=0.05, side="above", confidence=0.95)
+    assert r.estimate == 0.0 and r.ess < 300
+    assert r.upper_bound == pytest.approx(1.0 - 0.05 ** (1.0 / r.ess), rel=1e-12)
+    assert r.upper_bound == pytest.approx(3.0 / r.ess, rel=0.01 * 300 / r.ess)   # the "rule of three"
+    n = exceedance_probability(np.full(300, 0.01), w, limit=0.05, side="above", sample_size="n", confidence=0.9)
+    assert n.upper_bound == pytest.approx(1.0 - 0.1 ** (1.0 / 300), rel=1e-12)
+
+
+def test_few_exceedances_take_the_exact_bound():
+    """1 of 300: eq. 6.10 under-covers (0.89 %), the Clopper-Pearson bound (1.57 %) is used."""
+    y = np.r_[1.0, np.zeros(299)]
+    r = exceedance_probability(y, None, limit=0.5, side="above")
+    assert r.n_exceeding == 1 and r.bound_binding == "clopper_pearson"
+    assert r.upper_bound == pytest.approx(stats.beta.ppf(0.95, 2, 299)) and r.upper_bound > r.upper_bound_wald
 
 
 def test_zero_weights_count_in_n_not_in_p():
