@@ -27,5 +27,7 @@ hillshade = read_raster(sm.input.hillshade).data
 plot_failure_maps(result["maps"], result["grid"].transform, list(params.class_thresholds), sm.output.png,
                   hillshade=hillshade, window=result["window"],
                   title=f"{params.lander} at {site}, landing zone: zones of failure probability (Fig. 8-9)",
-                  dpi=int(params.plot_dpi))
+                  dpi=int(params.plot_dpi), fits=result["summary"]["fits"],
+                  unassessed=list(result["summary"]["unfitted"]) + ([] if result["summary"]["composite_modes"] else ["any"]),
+                  bound_only=result["summary"]["bound_only"])
 log.info("failure maps of %s written", site)

@@ -23,7 +23,8 @@ rows, agg = build_safety(maps, {"p0": sm.input.p0, "p1": sm.input.p1})
 units = {c: "1" for c in SAFETY_COLUMNS}
 write_table(sm.output.csv, rows, units=units, provenance=prov, descriptions=SAFETY_COLUMNS)
 with atomic_output(sm.output.md) as tmp:
-    tmp.write_text(safety_markdown(rows, site, sm.params.lander, summary.get("unfitted"))
+    tmp.write_text(safety_markdown(rows, site, sm.params.lander, summary.get("unfitted"), summary.get("bound_only"),
+                                   summary.get("fits"))
                    + f"\nProvenance: config_hash {prov['config_hash']}, landsafe {prov['landsafe_version']}.\n")
 disp = agg["dispersion"]
 plot_contributions(agg["cells"]["any"].p_fail, agg["cells"]["any"].assessed,

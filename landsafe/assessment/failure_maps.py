@@ -2,7 +2,8 @@
 
 Each failure mode's map holds P_fail | land in pixel i on the DTM grid:
 
-- ``instability``: the P_fail(slope) CDF (lognormal eq. 8.1, or Weibull) at S_ub (eq. 8.2);
+- ``instability``: the P_fail(slope) CDF (lognormal eq. 8.1, or Weibull) at S_ub (eq. 8.2), or,
+  when no CDF could be fitted to the bounds (none unstable), their trend eq. 8.3 at S_ub;
 - ``ground_contact``: eq. 8.7 with the flat-ground clearance N(mu_gc, sigma_gc^2) (eq. 8.4)
   and the roughness N(R, sigma_R^2) (eq. 8.5, 8.6);
 - ``primary_stroke``, ``secondary_compression``: the trend eq. 8.3 at S_ub;
@@ -18,7 +19,9 @@ nodata) is NaN in the composite: nodata is never read as safe.
 Failure-model JSON (results/failure_models/{group}.json): a mode is one
 of ``{"kind": "cdf", "family": "lognormal"|"weibull", "params": {...}}``,
 ``{"kind": "trend", "a": .., "b": ..}``, ``{"kind": "clearance_normal", "mean": .., "std": ..}``
-or ``{"kind": "none", "reason": ..}`` (not fitted -> an all-NaN map, i.e. unassessed).
+or ``{"kind": "none", "reason": ..}`` (not fitted -> an all-NaN map, i.e. unassessed). A model
+with ``bound_only: true`` was fitted to zero-failure bounds (no exceedance observed): its map is
+an upper bound of P_fail (``landsafe.stats.failure_models``).
 """
 
 from __future__ import annotations
@@ -31,14 +34,16 @@ from typing import Mapping
 import numpy as np
 
 from landsafe.assessment.contact import contact_probability
-from landsafe.assessment.instability import instability_probability, weibull_instability_probability
-from landsafe.assessment.stroke import BOUND_OF_MODE, stroke_probability_map
+from landsafe.assessment.instability import (instability_probability, slope_confidence_bounds,
+                                             weibull_instability_probability)
+from landsafe.assessment.stroke import BOUND_OF_MODE, stroke_exceedance_probability, stroke_probability_map
 
 __all__ = [
     "MODES",
     "MODE_LABELS",
     "FIGURE_8_9_ORDER",
     "TerrainLayers",
+    "fit_description",
     "load_failure_model",
     "failure_map",
     "failure_maps",
@@ -63,7 +68,7 @@ FIGURE_8_9_ORDER = ("instability", "ground_contact", "secondary_tension", "secon
                     "primary_stroke")
 
 _KINDS = {
-    "instability": {"cdf"},
+    "instability": {"cdf", "trend"},
     "ground_contact": {"clearance_normal"},
     "primary_stroke": {"trend"},
     "secondary_compression": {"trend"},
@@ -144,6 +149,22 @@ def validate_mode_model(mode: str, model: Mapping, where: str = "failure model")
             raise ValueError(f"{where}: units {model.get('units')!r}; expected 'm'")
 
 
+def fit_description(model: Mapping) -> str:
+    """What a mode's map was fitted from, for titles and tables: kind, bound and sample size."""
+    kind = model.get("kind")
+    if kind == "none":
+        return "unassessed: no failure model"
+    size = ""
+    if model.get("n"):
+        size = f", N = {int(model['n'])}" + (f" (ESS {float(model['ess']):.0f})" if model.get("ess") else "")
+    if kind == "clearance_normal":
+        return f"normal clearance fit of {model.get('case', 'the flat case')}{size}"
+    what = f"{model.get('family', '')} fit" if kind == "cdf" else "trend a e^(bS)"
+    if model.get("bound_only"):
+        return f"bound only: {what} to zero-failure bounds, no exceedance observed{size}"
+    return f"{what} to {model.get('bound', 'upper95')} points, {model.get('n_exceedances', '?')} exceedances{size}"
+
+
 def load_failure_model(path: str | Path, mode: str) -> dict:
     """Read mode ``mode`` of a failure-model JSON and validate it."""
     path = Path(path)
@@ -167,7 +188,10 @@ def failure_map(mode: str, model: Mapping, terrain: TerrainLayers, confidence: f
     kind = model["kind"]
     if kind == "none":
         return np.full(terrain.shape, np.nan)
-    if mode == "instability":
+    if mode == "instability" and kind == "trend":
+        _, upper = slope_confidence_bounds(terrain.slope_deg, terrain.slope_sigma_deg, terrain.n_inliers, confidence)
+        out = stroke_exceedance_probability(upper, float(model["a"]), float(model["b"]))
+    elif mode == "instability":
         p = model["params"]
         if model["family"] == "lognormal":
             out = instability_probability(terrain.slope_deg, terrain.slope_sigma_deg, terrain.n_inliers,

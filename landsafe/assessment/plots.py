@@ -10,7 +10,12 @@ from affine import Affine
 
 from landsafe.assessment.failure_maps import FIGURE_8_9_ORDER, MODE_LABELS, classify
 
-__all__ = ["zone_window", "plot_failure_maps", "plot_contributions"]
+__all__ = ["NODATA_COLOR", "UNASSESSED_COLOR", "zone_window", "panel_images", "plot_failure_maps", "plot_contributions"]
+
+#: Pixels without elevation data (terrain nodata) in a mode that has a failure model.
+NODATA_COLOR = (1.0, 0.0, 1.0, 0.85)
+#: Every pixel of a mode without a failure model: unassessed, never "no elevation data".
+UNASSESSED_COLOR = (0.35, 0.45, 0.70, 0.85)
 
 _MAX_PLOT_PX = 1200  # display decimation only; the GeoTIFFs keep full resolution
 
@@ -49,7 +54,7 @@ def _class_colors(n_classes: int):
     from matplotlib import colormaps
 
     colors = np.zeros((n_classes + 1, 4))
-    colors[0] = (1.0, 0.0, 1.0, 0.85)
+    colors[0] = NODATA_COLOR
     if n_classes >= 2:
         ramp = colormaps["autumn_r"](np.linspace(0.0, 1.0, n_classes - 1))  # yellow -> red
         colors[2:] = ramp
@@ -57,13 +62,39 @@ def _class_colors(n_classes: int):
     return colors
 
 
+def panel_images(maps: Mapping[str, np.ndarray], thresholds, fits: Mapping[str, str] | None = None,
+                 unassessed=(), bound_only=()) -> dict[str, tuple[np.ndarray, str]]:
+    """RGBA image and title of every Fig. 8-9 panel, the data :func:`plot_failure_maps` draws.
+
+    A mode in ``unassessed`` (no failure model) is drawn all in :data:`UNASSESSED_COLOR`, never in
+    the no-elevation-data colour; its title says so. A mode in ``bound_only`` gets a title note.
+    Each title states what was fitted and on how many samples (``fits``, ``fit_description``).
+    """
+    fits = fits or {}
+    colors = _class_colors(len(thresholds) + 1)
+    out = {}
+    for name in [m for m in FIGURE_8_9_ORDER if m in maps] + (["any"] if "any" in maps else []):
+        m = np.asarray(maps[name], dtype=float)
+        if name in unassessed:
+            rgba = np.broadcast_to(np.asarray(UNASSESSED_COLOR), m.shape + (4,)).copy()
+        else:
+            rgba = colors[classify(m, thresholds)]
+        note = fits.get(name, "unassessed: no failure model" if name in unassessed else "")
+        if name in bound_only and "bound only" not in note:
+            note = f"bound only (no exceedance observed); {note}"
+        out[name] = (rgba, MODE_LABELS[name] + (f"\n{note}" if note else ""))
+    return out
+
+
 def plot_failure_maps(maps: Mapping[str, np.ndarray], transform: Affine, thresholds, path: str | Path, *,
                       hillshade: np.ndarray | None = None, window: tuple[slice, slice] | None = None,
-                      title: str = "", dpi: int = 150) -> None:
+                      title: str = "", dpi: int = 150, fits: Mapping[str, str] | None = None,
+                      unassessed=(), bound_only=()) -> None:
     """Fig. 8-9: classes of P_fail per mode (a)-(e) and composite (f) over the hillshade.
 
     ``window`` (rows, cols), e.g. from :func:`zone_window`, crops to the landing zone as the
-    thesis's figure does; the GeoTIFFs keep the whole DTM.
+    thesis's figure does; the GeoTIFFs keep the whole DTM. ``fits``, ``unassessed`` and
+    ``bound_only`` (``failure_maps.json``) label the panels (:func:`panel_images`).
     """
     import matplotlib
 
@@ -73,21 +104,22 @@ def plot_failure_maps(maps: Mapping[str, np.ndarray], transform: Affine, thresho
 
     names = [m for m in FIGURE_8_9_ORDER if m in maps] + (["any"] if "any" in maps else [])
     rows, cols = window if window is not None else (slice(None), slice(None))
-    maps = {n: np.asarray(maps[n])[rows, cols] for n in names}
+    shape = np.shape(np.asarray(maps[names[0]])[rows, cols])
+    k = _stride(shape)
+    panels = panel_images({n: np.asarray(maps[n])[rows, cols][::k, ::k] for n in names}, thresholds, fits,
+                          unassessed, bound_only)
     if hillshade is not None:
         hillshade = np.asarray(hillshade)[rows, cols]
     transform = transform @ Affine.translation(cols.start or 0, rows.start or 0)
-    shape = np.shape(maps[names[0]])
-    k = _stride(shape)
     ext = _extent(transform, shape)
     colors = _class_colors(len(thresholds) + 1)
-    fig, axes = plt.subplots(2, 3, figsize=(13, 8.6), constrained_layout=True)
+    fig, axes = plt.subplots(2, 3, figsize=(13, 9.0), constrained_layout=True)
     for ax, name, letter in zip(axes.ravel(), names, "abcdef"):
         if hillshade is not None:
             ax.imshow(hillshade[::k, ::k], cmap="gray", extent=ext, interpolation="nearest")
-        cls = classify(maps[name][::k, ::k], thresholds)
-        ax.imshow(colors[cls], extent=ext, interpolation="nearest")
-        ax.set_title(f"({letter}) {MODE_LABELS[name]}", fontsize=9)
+        rgba, panel_title = panels[name]
+        ax.imshow(rgba, extent=ext, interpolation="nearest")
+        ax.set_title(f"({letter}) {panel_title}", fontsize=8)
         ax.set_xlabel("easting [m]", fontsize=8)
         ax.set_ylabel("northing [m]", fontsize=8)
         ax.tick_params(labelsize=7)
@@ -97,6 +129,8 @@ def plot_failure_maps(maps: Mapping[str, np.ndarray], transform: Affine, thresho
     labels += [f"P_fail <= {t:g}" for t in thresholds[1:]] + [f"P_fail > {thresholds[-1]:g}"]
     handles = [Patch(facecolor=colors[i + 1] if i else (1, 1, 1, 0), edgecolor="k", label=lab)
                for i, lab in enumerate(labels)] + [Patch(facecolor=colors[0], label="no elevation data")]
+    if any(n in unassessed for n in names):
+        handles.append(Patch(facecolor=UNASSESSED_COLOR, label="unassessed: no failure model"))
     fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=8, bbox_to_anchor=(0.5, -0.04))
     if title:
         fig.suptitle(title)

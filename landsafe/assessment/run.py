@@ -23,6 +23,7 @@ from landsafe.assessment.failure_maps import (
     classify,
     composite_map,
     failure_map,
+    fit_description,
     load_failure_model,
 )
 from landsafe.assessment.plots import zone_window
@@ -109,14 +110,17 @@ def build_failure_maps(terrain_paths: Mapping[str, str | Path], model_paths: Map
 
     Returns the maps, the grid, the landing-zone window (``landing_zone`` = the site's
     ``{center, size}``; None = whole DTM) and a summary: per map the share of pixels per class
-    (class 0 = nodata) over the DTM and over the landing zone, and the unfitted modes.
+    (class 0 = nodata) over the DTM and over the landing zone, the unfitted modes (``unfitted``,
+    unassessed), the modes whose model is fitted to zero-failure bounds only (``bound_only``; in
+    the composite, as upper bounds) and what each map was fitted from (``fits``).
     """
     from landsafe.io import write_raster
 
     terrain, ref = read_terrain(terrain_paths)
     maps: dict[str, np.ndarray] = {}
     modelled: list[str] = []
-    summary: dict = {"unfitted": {}, "groups": {}, "classes": {}, "classes_landing_zone": {}}
+    summary: dict = {"unfitted": {}, "bound_only": [], "fits": {}, "groups": {}, "classes": {},
+                     "classes_landing_zone": {}}
     window = (zone_window(ref.transform, terrain.shape, landing_zone.get("center"), float(landing_zone["size"]))
               if landing_zone else (slice(None), slice(None)))
     for mode in MODES:
@@ -125,6 +129,11 @@ def build_failure_maps(terrain_paths: Mapping[str, str | Path], model_paths: Map
             raise ValueError(f"failure model {model_paths[mode]} is for lander {model['lander']!r}, "
                              f"the assessment is for {lander!r} (assessment.lander)")
         summary["groups"][mode] = model.get("group")
+        summary["fits"][mode] = fit_description(model)
+        if model.get("bound_only") and model["kind"] != "none":
+            summary["bound_only"].append(mode)
+            log.warning("mode %s: no exceedance observed in group %s; its map is the conservative model fitted "
+                        "to the zero-failure bounds (P_safe from it is a lower bound)", mode, model.get("group"))
         if model["kind"] == "none":
             summary["unfitted"][mode] = model.get("reason", "")
             log.warning("mode %s has no fitted model (%s): its map is all nodata (unassessed)",
@@ -134,6 +143,8 @@ def build_failure_maps(terrain_paths: Mapping[str, str | Path], model_paths: Map
         maps[mode] = failure_map(mode, model, terrain, confidence)
     maps["any"] = composite_map(maps, modelled) if modelled else np.full(terrain.shape, np.nan)
     summary["composite_modes"] = modelled
+    summary["fits"]["any"] = (f"composite of {len(modelled)} modes" + (", upper bound (includes bound-only modes)"
+                              if summary["bound_only"] else "")) if modelled else "unassessed: no failure model"
     for name, m in maps.items():
         cls = classify(m, thresholds)
         summary["classes"][name] = {int(k): float(np.mean(cls == k)) for k in range(len(thresholds) + 2)}
@@ -195,8 +206,15 @@ def _read_own(path: str | Path) -> Raster:
         return Raster(src.read(1).astype(float), src.crs.to_wkt(), src.transform, str(path))
 
 
-def safety_markdown(rows: list[dict], site: str, lander: str, unfitted: Mapping[str, str] | None = None) -> str:
-    """Table 8-8 as Markdown (percent), with the unassessed mass and the thesis's values beside it."""
+def safety_markdown(rows: list[dict], site: str, lander: str, unfitted: Mapping[str, str] | None = None,
+                    bound_only: list[str] | None = None, fits: Mapping[str, str] | None = None) -> str:
+    """Table 8-8 as Markdown (percent), with the unassessed mass and the thesis's values beside it.
+
+    Modes in ``bound_only`` (no exceedance observed, model fitted to zero-failure bounds) and the
+    composite that includes them read as lower bounds on P_safe (">= x") and upper bounds on P_fail.
+    ``fits`` (mode -> text, ``failure_maps.json``'s ``fits``) fills the "failure model" column.
+    """
+    bound_only = list(bound_only or [])
 
     def pct(v: float) -> str:
         if v is None or not np.isfinite(v):
@@ -207,6 +225,15 @@ def safety_markdown(rows: list[dict], site: str, lander: str, unfitted: Mapping[
             return "< 0.01"
         return f"{100 * v:.2f}"
 
+    def bounded(row: dict, key: str) -> str:
+        text = pct(row[key])
+        if not (row["mode"] in bound_only or (row["mode"] == "any" and bound_only)) or text == "n/a":
+            return text
+        if key.startswith("p_safe"):  # a lower bound on P_safe: truncate, never round up
+            v = row[key]
+            return ">= 99.99" if text == "> 99.99" else f">= {np.floor(1e4 * v) / 1e2:.2f}"
+        return "<= 0.01" if text == "< 0.01" else f"<= {np.ceil(1e4 * row[key]) / 1e2:.2f}"
+
     lines = [
         f"# Probabilities of a safe landing: {lander} at site {site} (layout of thesis Table 8-8)",
         "",
@@ -216,21 +243,28 @@ def safety_markdown(rows: list[dict], site: str, lander: str, unfitted: Mapping[
         "",
         "| Probability of safety with regard to ... | P_safe [%] without HDA | P_safe [%] with HDA "
         "| P_fail [%] without / with | no terrain data [%] without / with | outside zone [%] without / with "
-        "| thesis Table 8-8 [%] without / with |",
-        "|---|---:|---:|---:|---:|---:|---:|",
+        "| thesis Table 8-8 [%] without / with | failure model |",
+        "|---|---:|---:|---:|---:|---:|---:|---|",
     ]
     for r in rows:
         if r["mode"] == "any" and unfitted:
             r = {**r, "label": f"{r['label']}; excludes unfitted {', '.join(unfitted)}"}
-        lines.append(f"| {r['label']} | {pct(r['p_safe_p0'])} | {pct(r['p_safe_p1'])} "
-                     f"| {pct(r['p_fail_p0'])} / {pct(r['p_fail_p1'])} "
+        if r["mode"] in bound_only:
+            r = {**r, "label": f"{r['label']} (bound only: no exceedance observed)"}
+        lines.append(f"| {r['label']} | {bounded(r, 'p_safe_p0')} | {bounded(r, 'p_safe_p1')} "
+                     f"| {bounded(r, 'p_fail_p0')} / {bounded(r, 'p_fail_p1')} "
                      f"| {pct(r['p_nodata_p0'])} / {pct(r['p_nodata_p1'])} "
                      f"| {pct(r['p_outside_p0'])} / {pct(r['p_outside_p1'])} "
-                     f"| {pct(r['thesis_p_safe_p0'])} / {pct(r['thesis_p_safe_p1'])} |")
+                     f"| {pct(r['thesis_p_safe_p0'])} / {pct(r['thesis_p_safe_p1'])} | {(fits or {}).get(r['mode'], '')} |")
     lines += ["", "The thesis column is the Connecting Ridge site (thesis 8.4), shown for orientation only.",
               "The composite row assumes the failure modes independent given the touchdown pixel.",
               "Per dispersion cell, P_fail is the mean of the failure-map pixels whose centres lie in the cell; "
               "the cell's share of pixels without data carries its landing probability to 'no terrain data'."]
+    if bound_only:
+        lines += ["", "Bound-only modes (" + ", ".join(bound_only) + "): no sample of any case exceeded the limit. "
+                  "Their failure model is a trend fitted to the exact binomial (Clopper-Pearson) upper bounds "
+                  "(at zero failures 1 - (1 - c)^(1/N)), so their P_fail is an upper bound and P_safe a lower bound "
+                  "('>='); the composite includes them and reads the same way."]
     if unfitted:
         lines += ["", "Modes without a fitted failure model (all unassessed): "
                   + "; ".join(f"{m}: {why}" for m, why in unfitted.items())]

@@ -10,8 +10,16 @@ From the per-case statistics of a group (one case per slope):
   ``kind: "clearance_normal"``; its mean and std are the QQ-regression estimates of 6.18).
 
 The points are the confidence bounds of eq. 6.10 (``bound: "upper95"``, as in 8.2) or the
-nominal estimates (``statistics.failure_model_bound``). A mode that cannot be fitted is
-``{"kind": "none", "reason": ...}``. Weibull parameters are written as shape ``k`` and scale
+nominal estimates (``statistics.failure_model_bound``). The bound of a case is never 0: with no
+or few exceedances it is the exact binomial bound (``landsafe.stats.exceedance``), so a limit
+that was never exceeded in any case still gets a conservative model, a trend fitted to the
+bounds as Fig. 8-6 is fitted to 95 % data (SPEC-INDEX). Such a model has ``bound_only: true``
+(no exceedance observed; its P is an upper bound, P_safe from it a lower bound); with
+``failure_model_bound: nominal`` a mode without exceedances falls back to the bounds. When the
+instability CDF cannot be fitted to the points (e.g. none unstable: the bounds are flat), the
+mode takes the trend of the same points (``kind: "trend"``, ``cdf_error``). Every model records
+``n_exceedances`` (summed over the cases) and the smallest per-case ``n`` and ``ess``. A mode is
+``{"kind": "none", "reason": ...}`` only when no case of the group has data for it. Weibull parameters are written as shape ``k`` and scale
 ``lambda`` (deg), F = 1 - exp(-(S/lambda)^k); ``lambda_eq_6_20`` is the thesis's lambda of
 F = 1 - exp(-lambda S^tau) (Table 6-4).
 """
@@ -25,7 +33,7 @@ from landsafe.stats.config import StatisticsConfig
 from landsafe.stats.probability_curve import FitError, fit_probability_curve
 from landsafe.stats.trend import fit_trend
 
-__all__ = ["build_failure_model", "group_points", "clearance_case_of", "TREND_MODES"]
+__all__ = ["build_failure_model", "group_counts", "group_points", "clearance_case_of", "TREND_MODES"]
 
 TREND_MODES = ("primary_stroke", "secondary_tension", "secondary_compression")
 
@@ -52,6 +60,25 @@ def group_points(records: Sequence[Mapping], mode: str, bound: str) -> tuple[lis
     return [p[0] for p in pts], [p[1] for p in pts]
 
 
+def group_counts(records: Sequence[Mapping], mode: str) -> dict:
+    """Observed exceedances summed over a group's cases and the smallest per-case N and ESS."""
+    ok = [rec["modes"][mode] for rec in records if rec["modes"].get(mode, {}).get("status") == "ok"]
+    if not ok:
+        return {"n_exceedances": 0, "n": 0, "ess": 0.0}
+    return {"n_exceedances": int(sum(m.get("n_exceeding", round(m["unweighted_estimate"] * m["n"])) for m in ok)),
+            "n": int(min(m["n"] for m in ok)), "ess": float(min(m["ess"] for m in ok))}
+
+
+def _points(records, mode, settings) -> tuple[list[float], list[float], str, dict]:
+    """Slopes, P and the bound they are (``nominal`` falls back to ``upper95`` with no exceedance)."""
+    counts = group_counts(records, mode)
+    bound = settings.failure_model_bound
+    if bound == "nominal" and counts["n_exceedances"] == 0:
+        bound = "upper95"
+    slopes, p = group_points(records, mode, bound)
+    return slopes, p, bound, {**counts, "bound_only": counts["n_exceedances"] == 0}
+
+
 def _curve(slopes, p, family, settings) -> dict:
     c = fit_probability_curve(slopes, p, family, min_points=settings.min_fit_points)
     d = c.to_dict()
@@ -64,20 +91,24 @@ def _curve(slopes, p, family, settings) -> dict:
 
 
 def _instability(records, settings) -> dict:
-    slopes, p = group_points(records, "instability", settings.failure_model_bound)
+    slopes, p, bound, counts = _points(records, "instability", settings)
     families = ["lognormal", "weibull"] if settings.instability_family == "best" else [settings.instability_family]
     fits, errors = [], []
-    for fam in families:
-        try:
-            fits.append(_curve(slopes, p, fam, settings))
-        except FitError as exc:
-            errors.append(f"{fam}: {exc}")
+    if counts["bound_only"]:  # flat zero-failure bounds carry no CDF shape
+        errors.append("no unstable touchdown observed: the points are zero-failure bounds")
+    else:
+        for fam in families:
+            try:
+                fits.append(_curve(slopes, p, fam, settings))
+            except FitError as exc:
+                errors.append(f"{fam}: {exc}")
     if not fits:
-        return {"kind": "none", "reason": "; ".join(errors), "points": [[s, q] for s, q in zip(slopes, p)]}
+        trend = _trend_of(slopes, p, bound, counts, settings)
+        return trend if trend["kind"] == "none" else {**trend, "cdf_error": "; ".join(errors)}
     best = max(fits, key=lambda f: f["gof"]["r"])
-    best["bound"] = settings.failure_model_bound
+    best.update(bound=bound, **counts)
     # the other set (nominal vs bound) for comparison, as Tables 6-4 / 6-5 give both
-    other = "nominal" if settings.failure_model_bound == "upper95" else "upper95"
+    other = "nominal" if bound == "upper95" else "upper95"
     try:
         s2, p2 = group_points(records, "instability", other)
         best["alternative"] = {**_curve(s2, p2, best["family"], settings), "bound": other}
@@ -86,15 +117,19 @@ def _instability(records, settings) -> dict:
     return best
 
 
-def _trend(records, mode, settings) -> dict:
-    slopes, p = group_points(records, mode, settings.failure_model_bound)
+def _trend_of(slopes, p, bound, counts, settings) -> dict:
     try:
         t = fit_trend(slopes, p, min_points=max(2, settings.min_fit_points))
     except FitError as exc:
-        return {"kind": "none", "reason": str(exc), "points": [[s, q] for s, q in zip(slopes, p)]}
+        return {"kind": "none", "reason": str(exc), "points": [[s, q] for s, q in zip(slopes, p)], **counts}
     d = t.to_dict()
     return {"kind": "trend", "a": t.a, "b": t.b, "slope_unit": "deg", "points": d["points"], "gof": d["gof"],
-            "residuals": d["residuals"], "excluded": d["excluded"], "bound": settings.failure_model_bound}
+            "residuals": d["residuals"], "excluded": d["excluded"], "bound": bound, **counts}
+
+
+def _trend(records, mode, settings) -> dict:
+    slopes, p, bound, counts = _points(records, mode, settings)
+    return _trend_of(slopes, p, bound, counts, settings)
 
 
 def _clearance(record: Mapping | None, case_id: str | None) -> dict:
@@ -105,7 +140,8 @@ def _clearance(record: Mapping | None, case_id: str | None) -> dict:
         why = cand.get("reason", "not identified") if cand else "no ground_clearance data"
         return {"kind": "none", "reason": f"normal clearance of {case_id}: {why}"}
     return {"kind": "clearance_normal", "mean": cand["params"]["mu"], "std": cand["params"]["sigma"], "units": "m",
-            "case": case_id, "gof": {"r": cand["r"]}}
+            "case": case_id, "gof": {"r": cand["r"]}, "n": int(record.get("n_samples", 0)),
+            "ess": float(record.get("ess", 0.0))}
 
 
 def build_failure_model(group: Mapping, records: Sequence[Mapping], clearance_record: Mapping | None = None,

@@ -91,7 +91,11 @@ def plot_case_qq(ds, weights, record: Mapping, path: str | Path) -> None:
 
 
 def plot_failure_model(model: Mapping, records: Sequence[Mapping], path: str | Path) -> None:
-    """P_fail(slope) per mode: nominal and bound points with the fitted curve or trend."""
+    """P_fail(slope) per mode: nominal and bound points with the fitted curve or trend.
+
+    The bound points are never 0 (Clopper-Pearson at zero exceedances, ``landsafe.stats.exceedance``),
+    so they show on the log axis of a trend; a bound-only mode says so in its title.
+    """
     modes = [m for m in model["modes"] if m != "ground_contact"]
     fig, axes = plt.subplots(1, len(modes), figsize=(4 * len(modes), 3.4), squeeze=False)
     for ax, mode in zip(axes[0], modes):
@@ -111,7 +115,9 @@ def plot_failure_model(model: Mapping, records: Sequence[Mapping], path: str | P
             elif spec.get("kind") == "trend":
                 ax.plot(xs, spec["a"] * np.exp(spec["b"] * xs), "k-", label=f"trend a e^(bS) ({spec['bound']})")
                 ax.set_yscale("log")
-        ax.set_title(f"{mode} ({spec.get('kind')})", fontsize=8)
+        note = ", bound only: no exceedance observed" if spec.get("bound_only") else ""
+        size = f"; N >= {spec['n']}, ESS >= {spec['ess']:.0f}" if spec.get("n") else ""
+        ax.set_title(f"{mode} ({spec.get('kind')}{note}{size})", fontsize=7)
         ax.set_xlabel("slope [deg]")
         ax.set_ylabel("P_fail")
         ax.legend(fontsize=6)

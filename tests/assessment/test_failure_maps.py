@@ -4,6 +4,7 @@ import json
 
 import numpy as np
 import pytest
+from scipy import stats
 
 from landsafe.assessment.failure_maps import (
     MODES,
@@ -87,8 +88,19 @@ def test_model_json_validation(tmp_path):
         load_failure_model(path, "primary_stroke")
     with pytest.raises(ValueError, match="no mode 'foo'"):
         load_failure_model(path, "foo")
-    with pytest.raises(ValueError, match="kind 'trend' cannot be mapped"):
-        failure_map("instability", THESIS_MODELS["primary_stroke"], terrain([[1.0]], [[0.0]]))
+    with pytest.raises(ValueError, match="kind 'clearance_normal' cannot be mapped"):
+        failure_map("instability", THESIS_MODELS["ground_contact"], terrain([[1.0]], [[0.0]]))
+    with pytest.raises(ValueError, match="kind 'cdf' cannot be mapped"):
+        failure_map("secondary_tension", THESIS_MODELS["instability"], terrain([[1.0]], [[0.0]]))
+
+
+def test_bound_only_instability_trend_is_evaluated_at_s_ub():
+    """No unstable touchdown observed: the trend of the zero-failure bounds, at the upper slope bound (eq. 8.2)."""
+    model = {"kind": "trend", "a": 0.01, "b": 0.02, "bound_only": True}
+    lay = TerrainLayers(np.array([[11.3]]), np.array([[1.2]]), np.array([[0.1]]), np.array([[0.01]]),
+                        np.array([[20.0]]))
+    s_ub = 11.3 + 1.2 / np.sqrt(20) * stats.t.ppf(0.95, 19)   # 11.76 deg (8.2.1)
+    assert failure_map("instability", model, lay)[0, 0] == pytest.approx(0.01 * np.exp(0.02 * s_ub), rel=1e-12)
 
 
 def test_terrain_shapes_checked():

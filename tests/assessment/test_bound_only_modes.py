@@ -1,0 +1,111 @@
+"""Bound-only and unassessed modes: in the composite, read as bounds, never drawn as 'no elevation data'."""
+
+import json
+
+import numpy as np
+import pytest
+from affine import Affine
+from rasterio.crs import CRS
+
+from landsafe.assessment.failure_maps import MODES, fit_description
+from landsafe.assessment.plots import NODATA_COLOR, UNASSESSED_COLOR, panel_images
+from landsafe.assessment.run import build_failure_maps, build_safety, safety_markdown
+from landsafe.io import write_raster
+
+MOON_SPS = CRS.from_proj4("+proj=stere +lat_0=-90 +lon_0=0 +k=1 +x_0=0 +y_0=0 +R=1737400 +units=m +no_defs").to_wkt()
+PIX = Affine(2.0, 0.0, 1000.0, 0.0, -2.0, -2000.0)
+CELL = Affine(10.0, 0.0, 1000.0, 0.0, -10.0, -2000.0)
+#: 0 of 300 primary-stroke exceedances at every slope: a flat trend at the zero-failure bound
+ZERO_BOUND = 1.0 - 0.05 ** (1.0 / 300)
+MODELS = {
+    "instability": {"kind": "cdf", "family": "lognormal", "params": {"mu": 3.3158, "sigma": 0.2081},
+                    "n": 300, "ess": 180.0, "n_exceedances": 40, "bound": "upper95"},
+    "primary_stroke": {"kind": "trend", "a": ZERO_BOUND, "b": 0.0, "bound_only": True, "n_exceedances": 0,
+                       "n": 300, "ess": 180.0, "bound": "upper95"},
+    "secondary_compression": {"kind": "trend", "a": 1.5e-3, "b": 0.1618, "n": 300, "ess": 180.0},
+    "secondary_tension": {"kind": "none", "reason": "no campaign"},
+    "ground_contact": {"kind": "clearance_normal", "mean": 0.523, "std": 0.0134, "units": "m", "n": 300},
+}
+
+
+@pytest.fixture
+def chain(tmp_path):
+    n = 20
+    slope = np.tile(np.linspace(0.0, 20.0, n), (n, 1))
+    slope[0:5, 0:5] = np.nan                      # terrain nodata in cell (0, 0)
+    layers = {"slope": slope, "slope_sigma": np.full((n, n), 1.0), "roughness": np.where(np.isnan(slope), np.nan, 0.0),
+              "roughness_sigma": np.full((n, n), 0.05), "n_inliers": np.full((n, n), 9.0)}
+    terrain = {}
+    for name, arr in layers.items():
+        terrain[name] = tmp_path / f"{name}.tif"
+        write_raster(terrain[name], arr, crs_wkt=MOON_SPS, transform=PIX, provenance={}, units="1", description=name)
+    models = {}
+    for mode in MODES:
+        models[mode] = tmp_path / f"{mode}.json"
+        models[mode].write_text(json.dumps({"group": "g", "lander": "RLL", "modes": {mode: MODELS[mode]}}))
+    out = {m: tmp_path / f"failure_{m}.tif" for m in [*MODES, "any"]}
+    res = build_failure_maps(terrain, models, out, tmp_path / "c.tif", lander="RLL", confidence=0.95,
+                             thresholds=[0.005, 0.01], provenance={})
+    p = np.zeros((4, 4))
+    p[2, 2] = 1.0
+    disp = {}
+    for name in ("p0", "p1"):
+        disp[name] = tmp_path / f"{name}.tif"
+        write_raster(disp[name], p, crs_wkt=MOON_SPS, transform=CELL, provenance={}, units="1", description=name,
+                     dtype="float64")
+    return res, out, disp
+
+
+def test_bound_only_mode_is_in_the_composite(chain):
+    res, _, _ = chain
+    s = res["summary"]
+    assert s["bound_only"] == ["primary_stroke"] and "primary_stroke" in s["composite_modes"]
+    assert "secondary_tension" not in s["composite_modes"] and "secondary_tension" in s["unfitted"]
+    maps = res["maps"]
+    ok = np.isfinite(maps["any"])
+    assert np.allclose(maps["primary_stroke"][ok], ZERO_BOUND)
+    others = 1.0 - (1 - maps["instability"]) * (1 - maps["ground_contact"]) * (1 - maps["secondary_compression"])
+    assert maps["any"][ok] == pytest.approx(1.0 - (1.0 - others[ok]) * (1.0 - ZERO_BOUND), rel=1e-12)
+    assert "bound only" in s["fits"]["primary_stroke"] and "N = 300 (ESS 180)" in s["fits"]["primary_stroke"]
+    assert s["fits"]["instability"].startswith("lognormal fit")
+    assert s["fits"]["secondary_compression"].startswith("trend") and s["fits"]["secondary_tension"].startswith("unassessed")
+
+
+def test_bound_only_rows_read_as_lower_bounds_on_p_safe(chain):
+    res, out, disp = chain
+    rows, _ = build_safety(out, disp)
+    by = {r["mode"]: r for r in rows}
+    assert by["primary_stroke"]["p_fail_p0"] == pytest.approx(ZERO_BOUND, rel=1e-6)   # float32 maps
+    md = safety_markdown(rows, "t", "RLL", res["summary"]["unfitted"], res["summary"]["bound_only"],
+                         res["summary"]["fits"])
+    line = next(ln for ln in md.splitlines() if ln.startswith("| Exceedance of primary strut stroke limit"))
+    floor = np.floor(1e4 * (1 - ZERO_BOUND)) / 1e2          # 99.00 %: truncated, never rounded up
+    assert f"| >= {floor:.2f} | >= {floor:.2f} |" in line and "bound only" in line
+    assert f"<= {np.ceil(1e4 * ZERO_BOUND) / 1e2:.2f}" in line
+    composite = next(ln for ln in md.splitlines() if ln.startswith("| Any failure"))
+    assert "| >= " in composite
+    plain = next(ln for ln in md.splitlines() if ln.startswith("| Instability"))
+    assert ">=" not in plain
+
+
+def test_panels_never_draw_unassessed_as_no_elevation_data(chain):
+    res, _, _ = chain
+    s = res["summary"]
+    panels = panel_images(res["maps"], [0.005, 0.01], s["fits"], unassessed=list(s["unfitted"]),
+                          bound_only=s["bound_only"])
+    rgba, title = panels["secondary_tension"]
+    assert np.all(rgba == UNASSESSED_COLOR) and not np.any(np.all(rgba == NODATA_COLOR, axis=-1))
+    assert "unassessed" in title
+    # a mode with a model keeps the no-elevation-data colour for the terrain hole only
+    rgba, title = panels["primary_stroke"]
+    hole = np.all(rgba == NODATA_COLOR, axis=-1)
+    assert hole.sum() == 25 and hole[0:5, 0:5].all()
+    assert "bound only" in title and "N = 300" in title
+    assert "lognormal fit" in panels["instability"][1] and "N = 300" in panels["ground_contact"][1]
+
+
+def test_fit_description_names_kind_and_size():
+    assert fit_description({"kind": "none", "reason": "x"}) == "unassessed: no failure model"
+    text = fit_description({"kind": "trend", "a": 1e-3, "b": 0.1, "n": 250, "ess": 99.6, "n_exceedances": 4,
+                            "bound": "upper95"})
+    assert text == "trend a e^(bS) to upper95 points, 4 exceedances, N = 250 (ESS 100)"

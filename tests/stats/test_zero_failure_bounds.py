@@ -1,0 +1,82 @@
+"""Zero observed failures never mean zero probability (SPEC-INDEX "6.10 with weighted samples")."""
+
+import numpy as np
+import pytest
+
+from landsafe.campaigns.aggregate import aggregate_shards
+from landsafe.campaigns.config import SamplingConfig
+from landsafe.campaigns.sampling import ranges_si, sample_conditions
+from landsafe.campaigns.shards import SampleResult, run_shard
+from landsafe.stats import plots
+from landsafe.stats.case_statistics import case_statistics
+from landsafe.stats.failure_models import build_failure_model
+
+RANGES = ranges_si(SamplingConfig().ranges)
+MEASURES = {"stability_distance": ("m", "d_stab"), "ground_clearance": ("m", "d_gc"),
+            "primary_stroke": ("m", "s_ps"), "secondary_tension": ("m", "s_ss,t"),
+            "secondary_compression": ("m", "s_ss,c")}
+#: primary stroke never reaches 10 m, and the toy never tips over: both modes see 0 exceedances
+LIMITS = {"instability": 0.0, "ground_contact": 0.0, "primary_stroke": 10.0, "secondary_tension": 0.05,
+          "secondary_compression": 0.06}
+GROUP = {"name": "TOY-F-R-L", "lander": "TOY", "feature": "F", "soil": "R", "gravity": "L", "slopes_deg": [5, 10, 20]}
+
+
+def toy_case(slope_deg, n=300):
+    s = np.radians(slope_deg)
+
+    def simulate(c):
+        return SampleResult("stable", "", {
+            "stability_distance": 0.6 - 0.2 * s, "ground_clearance": 0.55 - 0.02 * (c["v_vertical"] - 2),
+            "primary_stroke": 0.06 * c["v_vertical"] ** 2, "secondary_tension": 0.02 + 0.01 * c["v_vertical"] * (1 - s),
+            "secondary_compression": 0.02 + 0.015 * c["v_vertical"] * (1 + s)})
+
+    case = f"TOY-S{slope_deg:02d}-F-R-L"
+    idx = list(range(n))
+    ds = aggregate_shards([run_shard(sample_conditions(7, case, idx, RANGES), idx, simulate, MEASURES)], n, RANGES)
+    ds.attrs["case_id"] = case
+    return ds
+
+
+@pytest.fixture(scope="module")
+def records():
+    return [case_statistics(toy_case(s), LIMITS) for s in GROUP["slopes_deg"]]
+
+
+def test_case_bound_at_zero_exceedances_is_exact(records):
+    for rec in records:
+        m = rec["modes"]["primary_stroke"]
+        n_b = min(m["n"], m["ess"])
+        assert m["estimate"] == 0.0 and m["n_exceeding"] == 0 and m["upper_bound_wald"] == 0.0
+        assert m["upper_bound"] == pytest.approx(1.0 - 0.05 ** (1.0 / n_b), rel=1e-12)
+        assert m["upper_bound"] > 0.0
+
+
+@pytest.mark.parametrize("bound", ["upper95", "nominal"])
+def test_never_exceeded_mode_gets_a_conservative_trend(records, bound):
+    model = build_failure_model(GROUP, records, settings={"failure_model_bound": bound})
+    for mode in ("primary_stroke", "instability"):
+        m = model["modes"][mode]
+        assert m["kind"] == "trend" and m["bound_only"] and m["n_exceedances"] == 0, mode
+        assert m["bound"] == "upper95"        # 'nominal' has no positive point: the bounds are used
+        bounds = [r["modes"][mode]["upper_bound"] for r in records]
+        # a trend through the zero-failure bounds: within their (small, ESS-driven) spread
+        fitted = m["a"] * np.exp(m["b"] * np.array(GROUP["slopes_deg"], float))
+        assert fitted == pytest.approx(bounds, rel=0.25)
+        assert m["n"] == 300 and 0 < m["ess"] < 300
+    assert "no unstable touchdown observed" in model["modes"]["instability"]["cdf_error"]
+    # a mode with exceedances is not bound-only
+    comp = model["modes"]["secondary_compression"]
+    assert comp["kind"] == "trend" and comp["bound_only"] is False and comp["n_exceedances"] > 0
+
+
+def test_plotted_bound_markers_are_positive(records, monkeypatch, tmp_path):
+    captured = {}
+    monkeypatch.setattr(plots, "_save", lambda fig, path: captured.setdefault("fig", fig))
+    model = build_failure_model(GROUP, records)
+    plots.plot_failure_model(model, records, tmp_path / "pfail.png")
+    axes = {ax.get_title().split(" ")[0]: ax for ax in captured["fig"].axes}
+    for mode in ("primary_stroke", "instability"):
+        bound_lines = [ln for ln in axes[mode].get_lines() if ln.get_marker() == "^"]
+        assert len(bound_lines) == 1
+        y = np.asarray(bound_lines[0].get_ydata(), float)
+        assert y.size == 3 and np.all(y > 0), mode
