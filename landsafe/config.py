@@ -84,11 +84,14 @@ def _describe(error: dict[str, Any]) -> str:
 
 
 def load_config(source: dict | str | Path, base_dir: str | Path | None = None,
-                check_landers: bool = True) -> Config:
+                check_landers: bool = True, check_sites: bool = True) -> Config:
     """Validate a configuration (a dict or a YAML path) and return it with defaults filled in.
 
-    ``base_dir`` resolves the relative paths of lander files (default: the current directory, which
-    is the workflow directory under Snakemake). ``check_landers`` also validates every lander file.
+    ``base_dir`` resolves the relative paths of lander and DTM files (default: the current
+    directory, which is the workflow directory under Snakemake). ``check_landers`` also validates
+    every lander file; ``check_sites`` reads every site's DTM header (no pixels) and refuses a
+    landing zone that leaves it or a landing dispersion far larger than it
+    (``landsafe.terrain.extent``).
     """
     origin = "config"
     if not isinstance(source, dict):
@@ -106,7 +109,23 @@ def load_config(source: dict | str | Path, base_dir: str | Path | None = None,
         raise ConfigError(f"invalid {origin}:\n{lines}") from None
     if check_landers:
         _check_lander_files(config, Path(base_dir) if base_dir else Path.cwd())
+    if check_sites:
+        _check_sites(config, Path(base_dir) if base_dir else Path.cwd())
     return config
+
+
+def _check_sites(config: Config, base_dir: Path) -> None:
+    from landsafe.terrain.extent import check_site
+
+    for name, site in config.sites.items():
+        if site.dtm is not None:
+            file = Path(site.dtm) if Path(site.dtm).is_absolute() else base_dir / site.dtm
+            if not file.is_file():
+                raise ConfigError(f"config key 'sites.{name}.dtm': DTM file {file} does not exist")
+        try:
+            check_site(name, site, config.dispersion, base_dir)
+        except ValueError as exc:
+            raise ConfigError(str(exc)) from None
 
 
 def _check_lander_files(config: Config, base_dir: Path) -> None:

@@ -40,7 +40,7 @@ import numpy as np
 from landsafe.terrain.dem import QUALITY_INTERPOLATED, QUALITY_MATCHED, QUALITY_NODATA, QUALITY_MEANINGS
 from landsafe.terrain.features import PikeCrater
 
-__all__ = ["MOON_RADIUS", "SOUTH_POLAR_STEREOGRAPHIC_WKT", "polar_stereographic_xy", "generate_site",
+__all__ = ["MOON_RADIUS", "SOUTH_POLAR_STEREOGRAPHIC_WKT", "polar_stereographic_xy", "generate_site", "site_grid",
            "crater_population", "boulder_population", "fractal_surface", "golombek_rapp_q"]
 
 MOON_RADIUS = 1737400.0  # m, the reference sphere of LOLA/LROC products (IAU mean radius)
@@ -150,6 +150,16 @@ def permanent_shadow(z: np.ndarray, pixel_size: float, sun_elevation_deg: float,
     return always
 
 
+def site_grid(cfg) -> tuple[int, float, float]:
+    """(pixels per edge, west edge x0, north edge y0) [m] of the synthetic site's grid, from its config alone."""
+    p = float(cfg.pixel_size)
+    npx = int(round(cfg.size / p))
+    cx, cy = polar_stereographic_xy(cfg.center_lat, cfg.center_lon)
+    x0 = math.floor((cx - 0.5 * npx * p) / p) * p   # snap the grid to whole pixels
+    y0 = math.ceil((cy + 0.5 * npx * p) / p) * p    # top edge
+    return npx, x0, y0
+
+
 def generate_site(cfg):
     """The synthetic DTM of ``cfg`` (``SyntheticSiteConfig``) as an ``xr.DataArray`` like ``read_dem``'s.
 
@@ -161,10 +171,7 @@ def generate_site(cfg):
     from scipy import ndimage
 
     p = float(cfg.pixel_size)
-    npx = int(round(cfg.size / p))
-    cx, cy = polar_stereographic_xy(cfg.center_lat, cfg.center_lon)
-    x0 = math.floor((cx - 0.5 * npx * p) / p) * p   # snap the grid to whole pixels
-    y0 = math.ceil((cy + 0.5 * npx * p) / p) * p    # top edge
+    npx, x0, y0 = site_grid(cfg)
     seeds = np.random.SeedSequence(cfg.seed).spawn(4)
     rng_craters, rng_boulders, rng_fractal, rng_ridge = (np.random.Generator(np.random.PCG64(s)) for s in seeds)
     xs = x0 + p * (np.arange(npx) + 0.5)

@@ -69,7 +69,7 @@ def wd(tmp_path_factory):
     wd = tmp_path_factory.mktemp("assessment_wf")
     cfg = config_dict(load_config({"sites": {"demo": {"dtm": "dem.tif"}},
                                    "assessment": {"failure_models": {"ground_contact": "RLL-soil"}, "plot_dpi": 50}},
-                                  check_landers=False))
+                                  check_landers=False, check_sites=False))
     (wd / "config.yaml").write_text(yaml.safe_dump(cfg))
     (wd / "Snakefile").write_text(SNAKEFILE)
     n = 40

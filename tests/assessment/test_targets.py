@@ -10,7 +10,7 @@ def cfg(**assessment):
     return config_dict(load_config({"sites": {"a": {"dtm": "a.tif"}, "b": {"dtm": "b.tif"}},
                                     "analysis_groups": [{"name": "RLL-C40-R-L", "lander": "RLL", "feature": "C40",
                                                          "slopes_deg": [15]}],
-                                    "assessment": assessment}, check_landers=False))
+                                    "assessment": assessment}, check_landers=False, check_sites=False))
 
 
 def test_targets_cover_every_site_and_mode():
