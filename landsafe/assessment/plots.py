@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 from typing import Mapping
 
@@ -82,7 +83,7 @@ def panel_images(maps: Mapping[str, np.ndarray], thresholds, fits: Mapping[str, 
         note = fits.get(name, "unassessed: no failure model" if name in unassessed else "")
         if name in bound_only and "bound only" not in note:
             note = f"bound only (no exceedance observed); {note}"
-        out[name] = (rgba, MODE_LABELS[name] + (f"\n{note}" if note else ""))
+        out[name] = (rgba, MODE_LABELS[name] + (f"\n{textwrap.fill(note, 62)}" if note else ""))
     return out
 
 
