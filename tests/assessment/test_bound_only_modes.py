@@ -4,17 +4,12 @@ import json
 
 import numpy as np
 import pytest
-from affine import Affine
-from rasterio.crs import CRS
+from test_run import site  # noqa: F401 (the fixture: a synthetic site's rasters and dispersions)
 
 from landsafe.assessment.failure_maps import MODES, fit_description
 from landsafe.assessment.plots import NODATA_COLOR, UNASSESSED_COLOR, panel_images
 from landsafe.assessment.run import build_failure_maps, build_safety, safety_markdown
-from landsafe.io import write_raster
 
-MOON_SPS = CRS.from_proj4("+proj=stere +lat_0=-90 +lon_0=0 +k=1 +x_0=0 +y_0=0 +R=1737400 +units=m +no_defs").to_wkt()
-PIX = Affine(2.0, 0.0, 1000.0, 0.0, -2.0, -2000.0)
-CELL = Affine(10.0, 0.0, 1000.0, 0.0, -10.0, -2000.0)
 #: 0 of 300 primary-stroke exceedances at every slope: a flat trend at the zero-failure bound
 ZERO_BOUND = 1.0 - 0.05 ** (1.0 / 300)
 MODELS = {
@@ -29,30 +24,14 @@ MODELS = {
 
 
 @pytest.fixture
-def chain(tmp_path):
-    n = 20
-    slope = np.tile(np.linspace(0.0, 20.0, n), (n, 1))
-    slope[0:5, 0:5] = np.nan                      # terrain nodata in cell (0, 0)
-    layers = {"slope": slope, "slope_sigma": np.full((n, n), 1.0), "roughness": np.where(np.isnan(slope), np.nan, 0.0),
-              "roughness_sigma": np.full((n, n), 0.05), "n_inliers": np.full((n, n), 9.0)}
-    terrain = {}
-    for name, arr in layers.items():
-        terrain[name] = tmp_path / f"{name}.tif"
-        write_raster(terrain[name], arr, crs_wkt=MOON_SPS, transform=PIX, provenance={}, units="1", description=name)
-    models = {}
+def chain(site):
+    """The synthetic site of test_run (terrain hole in cell (0, 0), P1 all on a gentle cell) with MODELS."""
+    tmp, terrain, models, disp = site
     for mode in MODES:
-        models[mode] = tmp_path / f"{mode}.json"
         models[mode].write_text(json.dumps({"group": "g", "lander": "RLL", "modes": {mode: MODELS[mode]}}))
-    out = {m: tmp_path / f"failure_{m}.tif" for m in [*MODES, "any"]}
-    res = build_failure_maps(terrain, models, out, tmp_path / "c.tif", lander="RLL", confidence=0.95,
+    out = {m: tmp / f"failure_{m}.tif" for m in [*MODES, "any"]}
+    res = build_failure_maps(terrain, models, out, tmp / "c.tif", lander="RLL", confidence=0.95,
                              thresholds=[0.005, 0.01], provenance={})
-    p = np.zeros((4, 4))
-    p[2, 2] = 1.0
-    disp = {}
-    for name in ("p0", "p1"):
-        disp[name] = tmp_path / f"{name}.tif"
-        write_raster(disp[name], p, crs_wkt=MOON_SPS, transform=CELL, provenance={}, units="1", description=name,
-                     dtype="float64")
     return res, out, disp
 
 
@@ -75,12 +54,13 @@ def test_bound_only_rows_read_as_lower_bounds_on_p_safe(chain):
     res, out, disp = chain
     rows, _ = build_safety(out, disp)
     by = {r["mode"]: r for r in rows}
-    assert by["primary_stroke"]["p_fail_p0"] == pytest.approx(ZERO_BOUND, rel=1e-6)   # float32 maps
+    assert by["primary_stroke"]["p_fail_p1"] == pytest.approx(ZERO_BOUND, rel=1e-6)   # float32 maps
     md = safety_markdown(rows, "t", "RLL", res["summary"]["unfitted"], res["summary"]["bound_only"],
                          res["summary"]["fits"])
     line = next(ln for ln in md.splitlines() if ln.startswith("| Exceedance of primary strut stroke limit"))
-    floor = np.floor(1e4 * (1 - ZERO_BOUND)) / 1e2          # 99.00 %: truncated, never rounded up
-    assert f"| >= {floor:.2f} | >= {floor:.2f} |" in line and "bound only" in line
+    # P0: a quarter of the mass on the terrain hole (unassessed), P1: all on an assessed cell
+    p0, p1 = (np.floor(1e4 * m * (1 - ZERO_BOUND)) / 1e2 for m in (0.75, 1.0))   # truncated, never rounded up
+    assert f"| >= {p0:.2f} | >= {p1:.2f} |" in line and "bound only" in line
     assert f"<= {np.ceil(1e4 * ZERO_BOUND) / 1e2:.2f}" in line
     composite = next(ln for ln in md.splitlines() if ln.startswith("| Any failure"))
     assert "| >= " in composite

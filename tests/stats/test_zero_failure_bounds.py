@@ -2,44 +2,22 @@
 
 import numpy as np
 import pytest
+from test_case_statistics import LIMITS, synthetic_case
 
-from landsafe.campaigns.aggregate import aggregate_shards
-from landsafe.campaigns.config import SamplingConfig
-from landsafe.campaigns.sampling import ranges_si, sample_conditions
-from landsafe.campaigns.shards import SampleResult, run_shard
 from landsafe.stats import plots
 from landsafe.stats.case_statistics import case_statistics
 from landsafe.stats.failure_models import build_failure_model
 
-RANGES = ranges_si(SamplingConfig().ranges)
-MEASURES = {"stability_distance": ("m", "d_stab"), "ground_clearance": ("m", "d_gc"),
-            "primary_stroke": ("m", "s_ps"), "secondary_tension": ("m", "s_ss,t"),
-            "secondary_compression": ("m", "s_ss,c")}
-#: primary stroke never reaches 10 m, and the toy never tips over: both modes see 0 exceedances
-LIMITS = {"instability": 0.0, "ground_contact": 0.0, "primary_stroke": 10.0, "secondary_tension": 0.05,
-          "secondary_compression": 0.06}
+#: the toy never strokes 10 m nor reaches d_stab <= -10 m: both modes see 0 exceedances
+NEVER = {**LIMITS, "instability": -10.0, "primary_stroke": 10.0}
+#: its diverged runs (v_v > 2.97) are left out, so that they are not counted as exceedances
+SETTINGS = {"failed_runs": "exclude"}
 GROUP = {"name": "TOY-F-R-L", "lander": "TOY", "feature": "F", "soil": "R", "gravity": "L", "slopes_deg": [5, 10, 20]}
-
-
-def toy_case(slope_deg, n=300):
-    s = np.radians(slope_deg)
-
-    def simulate(c):
-        return SampleResult("stable", "", {
-            "stability_distance": 0.6 - 0.2 * s, "ground_clearance": 0.55 - 0.02 * (c["v_vertical"] - 2),
-            "primary_stroke": 0.06 * c["v_vertical"] ** 2, "secondary_tension": 0.02 + 0.01 * c["v_vertical"] * (1 - s),
-            "secondary_compression": 0.02 + 0.015 * c["v_vertical"] * (1 + s)})
-
-    case = f"TOY-S{slope_deg:02d}-F-R-L"
-    idx = list(range(n))
-    ds = aggregate_shards([run_shard(sample_conditions(7, case, idx, RANGES), idx, simulate, MEASURES)], n, RANGES)
-    ds.attrs["case_id"] = case
-    return ds
 
 
 @pytest.fixture(scope="module")
 def records():
-    return [case_statistics(toy_case(s), LIMITS) for s in GROUP["slopes_deg"]]
+    return [case_statistics(synthetic_case(s, n=300), NEVER, settings=SETTINGS) for s in GROUP["slopes_deg"]]
 
 
 def test_case_bound_at_zero_exceedances_is_exact(records):
@@ -53,7 +31,7 @@ def test_case_bound_at_zero_exceedances_is_exact(records):
 
 @pytest.mark.parametrize("bound", ["upper95", "nominal"])
 def test_never_exceeded_mode_gets_a_conservative_trend(records, bound):
-    model = build_failure_model(GROUP, records, settings={"failure_model_bound": bound})
+    model = build_failure_model(GROUP, records, settings={**SETTINGS, "failure_model_bound": bound})
     for mode in ("primary_stroke", "instability"):
         m = model["modes"][mode]
         assert m["kind"] == "trend" and m["bound_only"] and m["n_exceedances"] == 0, mode
@@ -62,7 +40,7 @@ def test_never_exceeded_mode_gets_a_conservative_trend(records, bound):
         # a trend through the zero-failure bounds: within their (small, ESS-driven) spread
         fitted = m["a"] * np.exp(m["b"] * np.array(GROUP["slopes_deg"], float))
         assert fitted == pytest.approx(bounds, rel=0.25)
-        assert m["n"] == 300 and 0 < m["ess"] < 300
+        assert m["n"] < 300 and 0 < m["ess"] < m["n"]       # the diverged runs are excluded
     assert "no unstable touchdown observed" in model["modes"]["instability"]["cdf_error"]
     # a mode with exceedances is not bound-only
     comp = model["modes"]["secondary_compression"]
@@ -72,7 +50,7 @@ def test_never_exceeded_mode_gets_a_conservative_trend(records, bound):
 def test_plotted_bound_markers_are_positive(records, monkeypatch, tmp_path):
     captured = {}
     monkeypatch.setattr(plots, "_save", lambda fig, path: captured.setdefault("fig", fig))
-    model = build_failure_model(GROUP, records)
+    model = build_failure_model(GROUP, records, settings=SETTINGS)
     plots.plot_failure_model(model, records, tmp_path / "pfail.png")
     axes = {ax.get_title().split(" ")[0]: ax for ax in captured["fig"].axes}
     for mode in ("primary_stroke", "instability"):
