@@ -19,9 +19,11 @@ bounds as Fig. 8-6 is fitted to 95 % data (SPEC-INDEX). Such a model has ``bound
 instability CDF cannot be fitted to the points (e.g. none unstable: the bounds are flat), the
 mode takes the trend of the same points (``kind: "trend"``, ``cdf_error``). Every model records
 ``n_exceedances`` (summed over the cases) and the smallest per-case ``n`` and ``ess``. A mode is
-``{"kind": "none", "reason": ...}`` only when no case of the group has data for it. Weibull parameters are written as shape ``k`` and scale
-``lambda`` (deg), F = 1 - exp(-(S/lambda)^k); ``lambda_eq_6_20`` is the thesis's lambda of
-F = 1 - exp(-lambda S^tau) (Table 6-4).
+``{"kind": "none", "reason": ...}`` only when no case of the group has data for it.
+
+Weibull parameters are written as shape ``k`` and scale ``lambda`` (deg),
+F = 1 - exp(-(S/lambda)^k); ``lambda_eq_6_20`` is the thesis's lambda of F = 1 - exp(-lambda S^tau)
+(Table 6-4).
 """
 
 from __future__ import annotations
@@ -65,6 +67,7 @@ def group_counts(records: Sequence[Mapping], mode: str) -> dict:
     ok = [rec["modes"][mode] for rec in records if rec["modes"].get(mode, {}).get("status") == "ok"]
     if not ok:
         return {"n_exceedances": 0, "n": 0, "ess": 0.0}
+    # records written before n_exceeding existed carry the unweighted fraction of N
     return {"n_exceedances": int(sum(m.get("n_exceeding", round(m["unweighted_estimate"] * m["n"])) for m in ok)),
             "n": int(min(m["n"] for m in ok)), "ess": float(min(m["ess"] for m in ok))}
 
