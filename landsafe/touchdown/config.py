@@ -15,6 +15,17 @@ from landsafe.schema import StrictModel, field
 class TouchdownConfig(StrictModel):
     """Numerical settings of one touchdown simulation (thesis ch. 3; docs/touchdown.md)."""
 
+    engine: Literal["compiled", "drake"] = field(
+        "compiled", unit="1",
+        description="Simulation engine: 'compiled' (the numba step loop of simulate.py, fast) or 'drake' "
+                    "(Drake's Simulator on a discrete SAP MultibodyPlant with footpad bodies and Drake "
+                    "contact geometry, the independent cross-check; rigid planes and the drop-test kerb "
+                    "only; docs/touchdown.md 'The Drake engine').")
+    drake_time_step: float = field(2.5e-4, unit="s",
+                                   description="Fixed time step of the discrete Drake plant (engine 'drake'; "
+                                               "convergence in docs/touchdown.md 'The Drake engine').",
+                                   gt=0, le=2e-3)
+
     t_max: float = field(5.0, unit="s", description="Simulated time after first contact at which a run stops.", gt=0)
     dt: float = field(5.0e-4, unit="s",
                       description="Fixed time step of the linearly implicit integrator; halving it changes "

@@ -774,6 +774,9 @@ def simulate_touchdown(spec: LanderSpec, terrain: Terrain, initial: TouchdownCon
     Invalid arguments (unknown codes) raise ValueError before any simulation.
     """
     settings = settings or TouchdownConfig()
+    if settings.engine == "drake":  # Drake's own simulator, the cross-check engine (drake_engine.py)
+        from landsafe.touchdown.drake_engine import simulate_touchdown_drake
+        return simulate_touchdown_drake(spec, terrain, initial, soil, gravity, settings, record, mu)
     g_code, g = _resolve_gravity(gravity)
     soil_model = _resolve_soil(soil, g_code)
     try:

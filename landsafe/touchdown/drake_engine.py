@@ -1,0 +1,276 @@
+"""The Drake engine: one touchdown simulated by Drake's ``Simulator`` (``touchdown.engine: drake``).
+
+``simulate_touchdown_drake(spec, terrain, initial, soil, gravity, settings, record, mu)`` has the
+contract of ``simulate.simulate_touchdown`` (which dispatches here): same conditions, measures,
+status and reason rules, and with ``record=True`` the same Dataset variables.
+
+What is shared with the compiled loop, so that a fix there applies here:
+
+* the initial state: the compiled run's own construction (``simulate._Run``: attitude matrix,
+  body-rate convention ``C_PB``, initial pad gap) gives the platform pose and velocity; the legs
+  start deployed, moving with the platform; the pads are set level with the terrain under them;
+* the measures: ``stability_distance_kernel`` (eq. 3.10) on the system COM and the pad joints,
+  ``ground_clearance_kernel`` (eq. 3.11) on the spec's belly points, the same running extremes,
+  instability stop, rest rule, acceleration filter and record rows (``simulate._track`` logic,
+  ``_record_row``, ``_dataset``);
+* the force laws, through ``AbsorberForces``.
+
+What differs (docs/touchdown.md, "The Drake engine"): the pad is a body on a ball joint with a
+hydroelastic contact patch, the contact and friction are Drake's SAP (implicit, regularised
+friction), the kerb is a finite box, the time step is ``drake_time_step``, and the absorber
+forces are explicit in the step. Diagrams are built once per (spec, terrain, g, mu, settings)
+and reused with a fresh context.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from pydrake.math import RollPitchYaw, RotationMatrix
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import EventStatus
+
+from landsafe.lander.spec import LanderSpec
+from landsafe.touchdown.absorber_forces import D_EXT_A, D_EXT_B, D_F_A, D_F_B, D_F_PS, D_STROKE
+from landsafe.touchdown.config import TouchdownConfig
+from landsafe.touchdown.drake_diagram import KERB_DEPTH, LanderDiagram, build_diagram, check_supported
+from landsafe.touchdown.ground_clearance import clearance_radius, footprint_offsets, ground_clearance_kernel
+from landsafe.touchdown.plant import _spec_key, build_model
+from landsafe.touchdown.simulate import (_MAX_SPEED, MEASURES, TouchdownConditions, TouchdownResult, _dataset,
+                                         _nan_measures, _record_row, _resolve_gravity, _resolve_soil, _Run)
+from landsafe.touchdown.stability_distance import stability_distance_kernel
+from landsafe.touchdown.terrain import Terrain
+
+_CACHE: dict[tuple, LanderDiagram] = {}
+
+
+def _diagram(spec: LanderSpec, terrain: Terrain, g: float, mu: float, settings: TouchdownConfig,
+             kerb_depth: float) -> LanderDiagram:
+    ob = terrain.obstacle
+    key = (_spec_key(spec), terrain.slope, terrain.downhill_azimuth, None if ob is None else (ob.distance, ob.height),
+           g, mu, settings.drake_time_step, settings.contact_stiffness, settings.contact_damping_ratio,
+           settings.strut_damping_ratio, settings.strut_friction, settings.v_reg, kerb_depth)
+    if key not in _CACHE:
+        if len(_CACHE) > 16:
+            _CACHE.clear()
+        _CACHE[key] = build_diagram(spec, terrain, g, mu, settings, kerb_depth)
+    return _CACHE[key]
+
+
+def simulate_touchdown_drake(spec: LanderSpec, terrain: Terrain, initial: TouchdownConditions, soil="R",
+                             gravity="L", settings: TouchdownConfig | None = None, record: bool = False,
+                             mu: float | None = None, kerb_depth: float = KERB_DEPTH) -> TouchdownResult:
+    """One touchdown on the Drake engine (module docstring); never raises on a numerical failure.
+
+    Unknown codes, granular soil and height-field terrain raise ValueError before simulating."""
+    settings = settings or TouchdownConfig()
+    g_code, g = _resolve_gravity(gravity)
+    soil_model = _resolve_soil(soil, g_code)
+    check_supported(terrain, soil_model)
+    pad = spec.leg.footpad
+    mu_pad = mu if mu is not None else pad.friction_rigid
+    try:
+        x0 = _Run(build_model(spec), terrain, initial, None, g, settings, mu_pad).x
+        built = _diagram(spec, terrain, g, mu_pad, settings, kerb_depth)
+        return _Drive(built, spec, terrain, x0, g, settings, record).run()
+    except Exception as exc:  # a campaign must get a flagged sample, never an exception
+        return TouchdownResult("failed", f"{type(exc).__name__}: {exc}", _nan_measures())
+
+
+class _Drive:
+    """One run: the simulator, the monitor that takes the measures after every step."""
+
+    def __init__(self, built: LanderDiagram, spec: LanderSpec, terrain: Terrain, x0: np.ndarray, g: float,
+                 settings: TouchdownConfig, record: bool):
+        self.b = built
+        self.s = settings
+        self.record = record
+        self.n = spec.n_legs
+        self.name = spec.name
+        model = build_model(spec)
+        self.belly = model.belly_points
+        self.total_mass = model.total_mass
+        self.tp, _, _, _, self.traw = terrain.kernel_data(spec.leg.footpad.radius,
+                                                          clearance_radius(spec.footprint_diameter / 2.0))
+        self.offsets = footprint_offsets()
+        self.n_ramp = terrain.plane_normal
+        self.simulator = Simulator(built.diagram)
+        self.root = self.simulator.get_mutable_context()
+        self.pc = built.plant.GetMyMutableContextFromRoot(self.root)
+        self.ac = built.absorbers.GetMyContextFromRoot(self.root)
+        self._set_initial(x0, terrain)
+        self.dt = built.time_step
+        self.alpha = min(1.0, self.dt / settings.acceleration_filter)
+        self.hold = max(1, int(round(settings.rest_hold / self.dt)))
+        self.rows = []
+        self.code = "ok"
+
+    def _set_initial(self, x0: np.ndarray, terrain: Terrain) -> None:
+        plant = self.b.plant
+        nq_c = 7 + 3 * self.n  # compiled layout: quaternion, position, 3 joints per leg
+        q = plant.GetPositions(self.pc).copy()
+        v = np.zeros(plant.num_velocities())
+        q[0:7] = x0[0:7]
+        v[0:6] = x0[nq_c:nq_c + 6]
+        plant.SetPositions(self.pc, q)
+        plant.SetVelocities(self.pc, v)
+        # pads level with the terrain (they conform to it on their ball joints)
+        r_level = RotationMatrix.MakeFromOneVector(self.n_ramp, 2)
+        world = plant.world_frame()
+        for joint, frame in zip(self.b.pad_joints, self.b.pad_parent_frames):
+            r_wf = plant.CalcRelativeTransform(self.pc, world, frame).rotation()
+            joint.set_angles(self.pc, RollPitchYaw(r_wf.inverse() @ r_level).vector())
+        # the pads' angular velocity stays that of the platform (ball-joint rates 0): a rigid lander
+
+    def run(self) -> TouchdownResult:
+        s = self.s
+        n = self.n
+        self.track = {"contact": math.nan, "dstab": math.inf, "dgc": math.inf, "acc": 0.0, "sp": 0.0, "st": 0.0,
+                      "sc": 0.0, "tilt": 0.0, "rest_count": 0, "rest": math.nan}
+        self.acc = np.zeros(3)
+        self.v_prev = self.b.plant.GetVelocities(self.pc)[3:6].copy()
+        self.start_xy = self.b.plant.GetPositions(self.pc)[4:6].copy()
+        self.steps = 0
+        self.simulator.set_monitor(self._monitor)
+        self.simulator.Initialize()
+        self.simulator.AdvanceTo(s.t_max)
+        status, reason = "stable", ""
+        if self.code == "diverged":
+            status, reason = "failed", "diverged: non-finite or runaway state"
+        elif self.code == "unstable":
+            status, reason = "unstable", f"stability distance < 0 at t = {self.root.get_time():.3f} s"
+        tr = self.track
+        if status == "stable" and math.isnan(tr["contact"]):
+            status, reason = "failed", "no ground contact within t_max"
+        if status == "stable" and math.isnan(tr["rest"]):
+            reason = "t_max reached before rest"
+        q = self.b.plant.GetPositions(self.pc)
+        r_wp = RotationMatrix(_quat(q)).matrix()
+        measures = {"stability_distance": tr["dstab"], "ground_clearance": tr["dgc"], "primary_stroke": tr["sp"],
+                    "secondary_tension": tr["st"], "secondary_compression": tr["sc"], "peak_acceleration": tr["acc"],
+                    "final_tilt": math.acos(max(-1.0, min(1.0, r_wp[2, 2]))), "time_to_rest": tr["rest"],
+                    "max_tilt": tr["tilt"], "final_drift": float(np.linalg.norm(q[4:6] - self.start_xy))}
+        if status == "failed":
+            measures = _nan_measures()
+        result = TouchdownResult(status, reason, {k: float(measures[k]) for k in MEASURES}, self.root.get_time(),
+                                 self.steps, final_state=self.b.plant.GetPositionsAndVelocities(self.pc).copy())
+        if self.record and self.rows:
+            result.timeseries = _dataset(self.rows, n, self.name)
+        return result
+
+    def _monitor(self, root) -> EventStatus:
+        """Measures after each plant step (the compiled loop's ``_track``); stops the run when
+        unstable, at rest or diverged."""
+        t = root.get_time()
+        if t <= 0.0:
+            return EventStatus.DidNothing()
+        self.steps += 1
+        plant = self.b.plant
+        pc = self.pc
+        x = plant.GetPositionsAndVelocities(pc)
+        nq = plant.num_positions()
+        v = x[nq:]
+        if not np.all(np.isfinite(x)) or np.max(np.abs(v)) > _MAX_SPEED:
+            self.code = "diverged"
+            return EventStatus.ReachedTermination(self.b.diagram, "diverged")
+        tr = self.track
+        q = x[:nq]
+        r_wp = RotationMatrix(_quat(q)).matrix()
+        pads = np.array([plant.EvalBodyPoseInWorld(pc, b).translation() for b in self.b.pads])
+        com = plant.CalcCenterOfMassPositionInWorld(pc)
+        d_stab = stability_distance_kernel(com, pads)
+        belly_w = self.belly @ r_wp.T + q[4:7]
+        d_gc = ground_clearance_kernel(belly_w, pads, self.tp, self.traw, self.offsets)
+        acc = (v[3:6] - self.v_prev) / self.dt
+        self.acc += self.alpha * (acc - self.acc)
+        self.v_prev = v[3:6].copy()
+        diag = self.b.absorbers.diagnostics(self.ac)
+        f_ground, f_kerb = self._pad_forces()
+        in_contact = bool(np.any(f_ground > 0.0) or np.any(f_kerb > 0.0))
+        if in_contact and math.isnan(tr["contact"]):
+            tr["contact"] = t - self.dt
+        tilt = math.acos(max(-1.0, min(1.0, r_wp[2, 2])))
+        contact = not math.isnan(tr["contact"])
+        if contact:
+            tr["dstab"] = min(tr["dstab"], d_stab)
+            tr["dgc"] = min(tr["dgc"], d_gc)
+            tr["acc"] = max(tr["acc"], float(np.linalg.norm(self.acc)))
+        tr["sp"] = max(tr["sp"], float(diag[:, D_STROKE].max()))
+        ext = diag[:, [D_EXT_A, D_EXT_B]]
+        tr["st"] = max(tr["st"], float(ext.max()))
+        tr["sc"] = max(tr["sc"], float(-ext.min()))
+        tr["tilt"] = max(tr["tilt"], tilt)
+        if self.record and (self.steps - 1) % self.s.record_every == 0:
+            self.rows.append(self._row(t - self.dt, x, nq, d_stab, d_gc, tilt, diag, pads, f_ground, f_kerb))
+        if contact and d_stab < 0.0:
+            self.code = "unstable"
+            return EventStatus.ReachedTermination(self.b.diagram, "unstable")
+        pad_speed = max(np.linalg.norm(plant.EvalBodySpatialVelocityInWorld(pc, b).translational())
+                        for b in self.b.pads)
+        if contact and max(np.linalg.norm(v[3:6]), pad_speed) < self.s.rest_speed \
+                and np.linalg.norm(v[0:3]) < self.s.rest_rate:
+            tr["rest_count"] += 1
+            if tr["rest_count"] >= self.hold:
+                tr["rest"] = (t - self.dt) - (self.hold - 1) * self.dt - tr["contact"]
+                self.code = "rest"
+                return EventStatus.ReachedTermination(self.b.diagram, "at rest")
+        else:
+            tr["rest_count"] = 0
+        return EventStatus.DidNothing()
+
+    def _pad_forces(self):
+        """Per pad: normal force on the ground and force magnitude on the kerb [N] (last step)."""
+        results = self.b.plant.get_contact_results_output_port().Eval(self.pc)
+        f_ground = np.zeros(self.n)
+        f_kerb = np.zeros(self.n)
+        kind = self.b.geometry_kind
+        for k in range(results.num_hydroelastic_contacts()):
+            info = results.hydroelastic_contact_info(k)
+            surface = info.contact_surface()
+            self._add(kind, surface.id_M(), surface.id_N(), info.F_Ac_W().translational(), f_ground, f_kerb)
+        for k in range(results.num_point_pair_contacts()):
+            info = results.point_pair_contact_info(k)
+            pair = info.point_pair()
+            self._add(kind, pair.id_A, pair.id_B, info.contact_force(), f_ground, f_kerb)
+        return f_ground, f_kerb
+
+    def _add(self, kind, id_a, id_b, force, f_ground, f_kerb):
+        ka, kb = kind.get(id_a), kind.get(id_b)
+        if ka is None or kb is None:
+            return
+        if ka[0] == "pad":
+            pad, other = ka[1], kb[0]
+        elif kb[0] == "pad":
+            pad, other = kb[1], ka[0]
+        else:
+            return
+        force = np.asarray(force)
+        if other == "ground":  # the reported force acts on either body of the pair: take its magnitude
+            f_ground[pad] += abs(float(force @ self.n_ramp))
+        else:
+            f_kerb[pad] += float(np.linalg.norm(force))
+
+    def _row(self, t, x, nq, d_stab, d_gc, tilt, diag, pads, f_ground, f_kerb):
+        n = self.n
+        out = np.zeros(20 + 12 * n)
+        out[0], out[1], out[2], out[11] = d_stab, d_gc, float(np.linalg.norm(self.acc)), tilt
+        legs = out[20:].reshape(n, 12)
+        legs[:, 0] = diag[:, D_STROKE]
+        legs[:, 1] = diag[:, D_F_PS]
+        legs[:, 2] = diag[:, D_EXT_A]
+        legs[:, 3] = diag[:, D_EXT_B]
+        legs[:, 4] = diag[:, D_F_A]
+        legs[:, 5] = diag[:, D_F_B]
+        legs[:, 6] = f_ground
+        legs[:, 7] = f_kerb
+        legs[:, 8:11] = pads
+        legs[:, 11] = f_ground > 0.0
+        # the compiled layout's [q; v] head: quaternion, platform origin, then w, v of the platform
+        xc = np.concatenate([x[:7], x[nq:nq + 6]])
+        return _record_row(t, xc, 7, out, n)
+
+
+def _quat(q):
+    from pydrake.common.eigen_geometry import Quaternion
+    return Quaternion(q[0:4] / np.linalg.norm(q[0:4]))
