@@ -1,4 +1,4 @@
-"""Benchmarks that print figures: ``python -m landsafe.bench {touchdown,terrain,dispersion,validation} [options]``.
+"""Benchmarks that print figures: ``python -m landsafe.bench {touchdown,terrain,dispersion,validation,engines} [options]``.
 
 Each stage's benchmark lives in ``landsafe/bench/<stage>.py`` as ``main(argv)``.
 """
@@ -8,7 +8,7 @@ from __future__ import annotations
 import importlib
 import sys
 
-STAGES = ("touchdown", "terrain", "dispersion", "validation")
+STAGES = ("touchdown", "terrain", "dispersion", "validation", "engines")
 
 
 def main(argv: list[str] | None = None) -> int:

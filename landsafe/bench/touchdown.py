@@ -1,9 +1,11 @@
-"""Touchdown benchmark: ``python -m landsafe.bench touchdown [-n N] [--dt DT] [--convergence]``.
+"""Touchdown benchmark: ``python -m landsafe.bench touchdown [-n N] [--dt DT] [--drake N] [--convergence]``.
 
 Runs N touchdowns of LEM-4C in lunar gravity on flat rigid ground, on a 15 deg rigid slope and
 on flat lunar regolith (Table 6-1 ranges, fixed seed) and prints, per terrain, the median wall
 time per touchdown and per simulated second (one core; the plant is built once and reused), and
-the process CPU time (the wall figure includes waiting for the CPU on a shared machine).
+the process CPU time (the wall figure includes waiting for the CPU on a shared machine);
+``--drake N`` adds the same figures for the first N samples of the rigid cases on the Drake
+engine (``touchdown.engine: drake``, docs/touchdown.md "The Drake engine").
 ``--convergence`` prints the time-step study of docs/touchdown.md: the validation drop tests 1
 and 3 and a lunar sample at dt, dt/2, dt/4 with the relative change of peak primary stroke,
 minimum stability distance and minimum ground clearance; ``--ensemble N`` adds the same halving
@@ -48,6 +50,8 @@ def run_speed(n: int, settings: TouchdownConfig) -> list[dict]:
     simulate_touchdown(spec, plane_terrain(0.0), TouchdownConditions(v_vertical=2.0), "R", "L", settings)  # warm-up
     rows = []
     for name, slope, soil in CASES:
+        if settings.engine == "drake" and soil != "R":
+            continue  # the Drake engine models rigid ground only
         terrain = plane_terrain(slope)
         walls, per_sim_s, cpus, cpu_per_sim_s, sim_s, statuses = [], [], [], [], [], []
         for cond in sample_conditions(n):
@@ -60,7 +64,7 @@ def run_speed(n: int, settings: TouchdownConfig) -> list[dict]:
             per_sim_s.append(wall / max(res.simulated_time, 1e-9))
             cpu_per_sim_s.append(cpu / max(res.simulated_time, 1e-9))
             statuses.append(res.status)
-        rows.append({"case": name, "n": n, "median_wall_s": statistics.median(walls),
+        rows.append({"case": name, "engine": settings.engine, "n": n, "median_wall_s": statistics.median(walls),
                      "median_wall_per_sim_s": statistics.median(per_sim_s),
                      "median_cpu_s": statistics.median(cpus), "median_cpu_per_sim_s": statistics.median(cpu_per_sim_s),
                      "median_sim_s": statistics.median(sim_s),
@@ -121,6 +125,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--convergence", action="store_true", help="print the time-step study instead")
     parser.add_argument("--ensemble", type=int, default=0, metavar="N",
                         help="with --convergence: also halve dt over N Table 6-1 samples on 0 and 15 deg")
+    parser.add_argument("--drake", type=int, default=3, metavar="N",
+                        help="also time the first N touchdowns of each rigid case on the Drake engine "
+                             "(touchdown.engine: drake; ~10-30 s CPU each; 0 = off; default 3)")
     args = parser.parse_args(argv)
     if args.convergence:
         for row in run_convergence(args.dt):
@@ -135,8 +142,11 @@ def main(argv: list[str] | None = None) -> int:
                       f"5/50/95 % quantiles {quantiles} %")
         return 0
     settings = TouchdownConfig(dt=args.dt)
-    for row in run_speed(args.n, settings):
-        print(f"{row['case']:20s} n={row['n']}  median per touchdown: wall {row['median_wall_s']:.3f} s, "
+    rows = run_speed(args.n, settings)
+    if args.drake > 0:
+        rows += run_speed(args.drake, settings.model_copy(update={"engine": "drake"}))
+    for row in rows:
+        print(f"{row['case']:20s} {row['engine']:8s} n={row['n']}  median per touchdown: wall {row['median_wall_s']:.3f} s, "
               f"CPU {row['median_cpu_s']:.3f} s, simulated {row['median_sim_s']:.2f} s;  per simulated second: "
               f"wall {row['median_wall_per_sim_s']:.3f} s, CPU {row['median_cpu_per_sim_s']:.3f} s  "
               f"(stable {row['stable']}, unstable {row['unstable']}, failed {row['failed']})")

@@ -93,11 +93,15 @@ class AbsorberForces(LeafSystem):
 
     # -- the laws at (x_n, state_n) ----------------------------------------------------------
     def _evaluate(self, context):
-        """(generalised force (nv), spatial forces, new discrete state) at this context; the two
-        outputs and the update of one step read the same inputs, so the laws run once per step."""
+        """(generalised force (nv), spatial forces, new discrete state) at this context.
+
+        The simulator evaluates this system's update after the plant's step, on the new plant
+        state x_n+1, and the outputs for the next step on the same x_n+1 with the updated
+        memory; the laws' return maps are idempotent (a state they return maps to itself), so
+        both give the same forces and the laws run once per plant state."""
         x = self._x_port.Eval(context)
         d = context.get_discrete_state(self._state_index).get_value()
-        key = (context.get_time(), x.tobytes())
+        key = x.tobytes()
         if self._memo is not None and self._memo[0] == key:
             return self._memo[1]
         result = self._laws(context, x, d)
@@ -133,7 +137,7 @@ class AbsorberForces(LeafSystem):
             for j in range(2):
                 att = p_wo + r_wp @ leg["sec"][j]
                 delta = knee - att
-                length = float(np.linalg.norm(delta))
+                length = math.sqrt(delta @ delta)
                 e = delta / length
                 ext = length - leg["sec_length"][j]
                 k = self.i_br + 4 * i + 2 * j

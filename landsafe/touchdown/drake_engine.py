@@ -176,7 +176,7 @@ class _Drive:
             return EventStatus.ReachedTermination(self.b.diagram, "diverged")
         tr = self.track
         q = x[:nq]
-        r_wp = RotationMatrix(_quat(q)).matrix()
+        r_wp = plant.EvalBodyPoseInWorld(pc, self.b.platform).rotation().matrix()
         pads = np.array([plant.EvalBodyPoseInWorld(pc, b).translation() for b in self.b.pads])
         com = plant.CalcCenterOfMassPositionInWorld(pc)
         d_stab = stability_distance_kernel(com, pads)
@@ -206,10 +206,8 @@ class _Drive:
         if contact and d_stab < 0.0:
             self.code = "unstable"
             return EventStatus.ReachedTermination(self.b.diagram, "unstable")
-        pad_speed = max(np.linalg.norm(plant.EvalBodySpatialVelocityInWorld(pc, b).translational())
-                        for b in self.b.pads)
-        if contact and max(np.linalg.norm(v[3:6]), pad_speed) < self.s.rest_speed \
-                and np.linalg.norm(v[0:3]) < self.s.rest_rate:
+        if contact and math.sqrt(v[3:6] @ v[3:6]) < self.s.rest_speed and math.sqrt(v[0:3] @ v[0:3]) < self.s.rest_rate \
+                and self._pad_speed() < self.s.rest_speed:
             tr["rest_count"] += 1
             if tr["rest_count"] >= self.hold:
                 tr["rest"] = (t - self.dt) - (self.hold - 1) * self.dt - tr["contact"]
@@ -218,6 +216,12 @@ class _Drive:
         else:
             tr["rest_count"] = 0
         return EventStatus.DidNothing()
+
+    def _pad_speed(self) -> float:
+        """Fastest pad joint [m/s]."""
+        plant = self.b.plant
+        return max(float(np.linalg.norm(plant.EvalBodySpatialVelocityInWorld(self.pc, b).translational()))
+                   for b in self.b.pads)
 
     def _pad_forces(self):
         """Per pad: normal force on the ground and force magnitude on the kerb [N] (last step)."""
