@@ -1,4 +1,4 @@
-"""Engines cross-check: ``python -m landsafe.bench engines [--tests 1 2 3 4] [--slopes 0 15 25] [-n 30]``.
+"""Engines cross-check: ``python -m landsafe.bench engines [--tests 1 2 3 4] [--slopes 0 15 25] [-n 30] [--ladder]``.
 
 Runs the LEM-4C drop tests 1-4 (Table 4-2, ``landsafe.touchdown.validation``) and lunar ensembles
 of Table 6-1 touchdowns (flat rigid cases ``LEM-4C-S{slope}-F-R-L``, sampled as the campaigns do,
@@ -7,7 +7,7 @@ prints, per drop test, each engine's outcome and measures; per ensemble, the out
 each engine's unstable fraction and median measures, the median and 90th percentile of the
 per-sample relative difference |drake - compiled| / |compiled| of peak primary stroke, min d_stab
 and min d_gc, and per engine the median CPU time per touchdown (time.process_time; the host is
-shared). docs/touchdown.md "The Drake engine" quotes its output.
+shared). ``--ladder`` adds issue #17's set-down ladder on a 15 deg slope on both engines. docs/touchdown.md "The Drake engine" quotes its output.
 """
 
 from __future__ import annotations
@@ -70,6 +70,30 @@ def ensemble(slope: float, n: int, seed: int, settings: dict[str, TouchdownConfi
     return out
 
 
+LADDER = ((0.0, 0.0), (0.0, 1e-3), (0.05, 1e-3), (0.2, 1e-3), (0.5, 1e-3))
+"""Set-down ladder of issue #17: (sink speed [m/s], initial gap [m])."""
+
+
+def set_down_ladder(settings: dict[str, TouchdownConfig]) -> list[dict]:
+    """LEM-4C aligned with a 15 deg rigid slope (yaw 15 deg), mu 0.5, lunar g, 3 s with the rest
+    stop held off, for each start of ``LADDER``: drift and the horizontal speed at the end."""
+    from landsafe.touchdown.terrain import plane_terrain
+
+    spec = load_lander_spec(LEM4C)
+    rows = []
+    for v, gap in LADDER:
+        cond = TouchdownConditions(v_vertical=v, yaw=math.radians(15.0))
+        for engine in ENGINES:
+            st = settings[engine].model_copy(update={"t_max": 3.0, "rest_hold": 5.0, "initial_gap": gap})
+            res = simulate_touchdown(spec, plane_terrain(15.0), cond, "R", "L", st, record=True, mu=0.5)
+            ds = res.timeseries
+            late = ds.time.values > ds.time.values[-1] - 0.1
+            end_speed = float(np.hypot(ds.vx.values[late], ds.vy.values[late]).max())
+            rows.append({"v": v, "gap": gap, "engine": engine, "status": res.status,
+                         "drift": res.measures["final_drift"], "end_speed": end_speed})
+    return rows
+
+
 def _rel(a: float, b: float) -> float:
     return abs(a - b) / abs(b) if b != 0.0 and math.isfinite(a) and math.isfinite(b) else math.nan
 
@@ -109,6 +133,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=20260101, help="campaign seed of the samples")
     parser.add_argument("--t-max", type=float, default=None, help="override touchdown.t_max of the ensembles [s]")
     parser.add_argument("--drake-dt", type=float, default=None, help="override touchdown.drake_time_step [s]")
+    parser.add_argument("--ladder", action="store_true", help="also run the 15 deg set-down ladder (issue #17)")
     args = parser.parse_args(argv)
     base = TouchdownConfig()
     extra = {} if args.drake_dt is None else {"drake_time_step": args.drake_dt}
@@ -119,4 +144,9 @@ def main(argv: list[str] | None = None) -> int:
         settings = {k: v.model_copy(update={"t_max": args.t_max}) for k, v in settings.items()}
     for slope in args.slopes:
         print_ensemble(ensemble(slope, args.n, args.seed, settings))
+    if args.ladder:
+        print("\nset-down ladder, 15 deg, mu 0.5, lunar g, 3 s | engine | drift [mm] | end speed [mm/s]")
+        for r in set_down_ladder(settings):
+            print(f"v {r['v']} m/s, gap {1e3 * r['gap']:.0f} mm | {r['engine']} | {1e3 * r['drift']:.1f} | "
+                  f"{1e3 * r['end_speed']:.2f}")
     return 0

@@ -176,6 +176,10 @@ class AbsorberForces(LeafSystem):
     def _update(self, context, discrete_state):
         discrete_state.get_mutable_vector(self._state_index).SetFromVector(self._evaluate(context)[2])
 
+    def reset(self) -> None:
+        """Forget the memo of the last evaluation (a new run starts from a new context)."""
+        self._memo = None
+
     # -- reading the state ---------------------------------------------------------------------
     def diagnostics(self, context) -> np.ndarray:
         """(n, DIAG_PER_LEG) per-leg stroke, honeycomb force, rod extensions and forces of the

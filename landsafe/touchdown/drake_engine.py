@@ -95,6 +95,7 @@ class _Drive:
                                                           clearance_radius(spec.footprint_diameter / 2.0))
         self.offsets = footprint_offsets()
         self.n_ramp = terrain.plane_normal
+        built.absorbers.reset()
         self.simulator = Simulator(built.diagram)
         self.root = self.simulator.get_mutable_context()
         self.pc = built.plant.GetMyMutableContextFromRoot(self.root)

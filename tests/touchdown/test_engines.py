@@ -47,6 +47,9 @@ def test_free_fall_before_contact_is_exact(lem4c):
     np.testing.assert_allclose(np.diff(ds.vz.values), -g * dt, rtol=1e-9, atol=1e-12)
     assert float(ds.pad_normal_force.max()) == 0.0
     assert float(np.abs(ds.primary_stroke).max()) < 1e-9  # the legs hang on their end stops
+    again = simulate_touchdown(lem4c, plane_terrain(0.0), TouchdownConditions(v_vertical=1.0), "R", "L", settings,
+                               record=True)
+    np.testing.assert_array_equal(again.timeseries.z.values, ds.z.values)  # deterministic, cached diagram reused
 
 
 def test_static_rest_on_flat_ground_carries_the_weight(lem4c):
