@@ -5,7 +5,6 @@ The fast subset of the cross-check; the full one is ``python -m landsafe.bench e
 
 from __future__ import annotations
 
-
 import numpy as np
 import pytest
 
