@@ -154,8 +154,10 @@ def build_model(spec: LanderSpec) -> LanderModel:
     return model
 
 
-def _build(spec: LanderSpec) -> LanderModel:
-    plant = MultibodyPlant(0.0)
+def _build(spec: LanderSpec, plant: MultibodyPlant | None = None, before_finalize=None) -> LanderModel:
+    """``plant``: an empty plant to build into (default: a new one); ``before_finalize(plant, model_legs)``
+    may register geometry (``landsafe.touchdown.animation``) before the plant is finalised."""
+    plant = MultibodyPlant(0.0) if plant is None else plant
     # Unit gravity: generalised gravity forces scale linearly with g, so one plant serves every
     # gravity level (the simulator's kernel assembles them for GRAVITY[code]; tests compare).
     plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, -1.0])
@@ -215,6 +217,8 @@ def _build(spec: LanderSpec) -> LanderModel:
         legs[i, L_IU:L_IU + 9] = i_u.reshape(-1)
         legs[i, L_IL:L_IL + 9] = i_l.reshape(-1)
         foot_nominal[i] = _b2p(pts.footpad_joint)
+    if before_finalize is not None:
+        before_finalize(plant, legs)
     plant.Finalize()
     context = plant.CreateDefaultContext()
     for i, (uj, pj) in enumerate(joints):

@@ -21,6 +21,10 @@ local-cores: 1                 # `rule all` runs on the login node and does noth
 
 slurm-logdir: logs/slurm
 slurm-init-seconds-before-status-checks: 40
+# squeue, not sacct: without SLURM accounting sacct fails, and plugin 2.8 then logs that only at
+# debug level and treats finished jobs as running forever (measured on a one-node cluster,
+# docs/cluster.md). squeue works with and without accounting.
+slurm-status-command: squeue
 
 default-resources:
   mem_mb: 2000
@@ -71,7 +75,9 @@ set-resources:
 # Group short jobs: each SLURM job of group `shards` carries 10 simulate_shard jobs, each group
 # job of `post` up to 50 statistics jobs with the failure model they feed. A group job requests
 # the sum of cores/memory of the members that can run in parallel and the max runtime (the
-# Snakemake grouping rules); see docs/cluster.md to cap it.
+# Snakemake grouping rules). A group job larger than a node pends forever
+# (Reason=PartitionConfig), so run with `--cores <CPUs of one node>`: Snakemake then stacks the
+# members in series until the group fits (docs/cluster.md).
 groups:
   - simulate_shard=shards
   - case_statistics=post
