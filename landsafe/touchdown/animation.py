@@ -168,8 +168,11 @@ def animation_html(spec: LanderSpec, terrain: Terrain, trajectory: Trajectory, t
         vis_context = visualizer.GetMyContextFromRoot(context)
 
         start = trajectory.positions[0][4:7]
-        half = spec.footprint_diameter / 2.0 + _TERRAIN_MARGIN
-        _draw_terrain(meshcat, terrain, np.array([start[0], start[1]]), half)
+        # the terrain under the whole path: a lander on a steep slope slides metres (final_drift)
+        path_xy = trajectory.positions[:, 4:6]
+        lo, hi = path_xy.min(axis=0), path_xy.max(axis=0)
+        half = float(np.max(hi - lo)) / 2.0 + spec.footprint_diameter / 2.0 + _TERRAIN_MARGIN
+        _draw_terrain(meshcat, terrain, (lo + hi) / 2.0, half)
         meshcat.SetProperty("/Grid", "visible", False)  # Meshcat's own grid is level: misleading on a ramp
         meshcat.SetCameraPose(start + np.array([-0.5, -1.7, 0.9]) * spec.footprint_diameter, start)
         visualizer.StartRecording(set_transforms_while_recording=False)

@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import pytest
 import yaml
 
-from workflow_helpers import REPO, copy_workflow, run_snakemake
+from workflow_helpers import REPO, run_snakemake
 
 pytestmark = pytest.mark.workflow
 
@@ -40,14 +39,6 @@ def test_invalid_config_fails_before_any_job(workflow_copy, edit, key):
     assert proc.returncode != 0
     assert key in proc.stdout + proc.stderr
     assert not (workflow_copy / "results").exists() or not any((workflow_copy / "results").rglob("*.*"))
-
-
-@pytest.fixture(scope="module")
-def ci_run(tmp_path_factory) -> Path:
-    """One real end-to-end run of config/ci.yaml (every stage, tiny sizes)."""
-    workdir = copy_workflow(tmp_path_factory.mktemp("e2e") / "wf")
-    run_snakemake(workdir, "--cores", "2", "--configfile", "config/ci.yaml")
-    return workdir
 
 
 def test_end_to_end_outputs_carry_provenance(ci_run):

@@ -1,6 +1,7 @@
 # Rules of the touchdown stage: the LEM-4C drop-test validation (thesis ch. 4-5; docs/touchdown.md).
 #
 #   lander spec -> results/validation/lem4c/{drop_tests.csv, consistency.csv, test{n}.nc, test{n}.png}
+#   lander spec -> results/validation/lem4c/test{n}.html (Meshcat animations, rule animate_drop_tests)
 
 from functools import partial
 from pathlib import Path
@@ -36,3 +37,24 @@ rule validate_lem4c:
         "../../envs/landsafe.yaml"
     script:
         "../../scripts/validate_lem4c.py"
+
+
+rule animate_drop_tests:
+    input:
+        lander=partial(touchdown_files.validation_lander, config),
+    output:
+        animations=VALIDATION_FILES["animations"],
+    params:
+        validation=config["validation"],
+        touchdown=config["touchdown"],
+    log:
+        "logs/animate_drop_tests/animate_drop_tests.log",
+    benchmark:
+        "benchmarks/animate_drop_tests/animate_drop_tests.tsv"
+    resources:
+        mem_mb=1500,
+        runtime=15,
+    conda:
+        "../../envs/landsafe.yaml"
+    script:
+        "../../scripts/animate_drop_tests.py"

@@ -7,8 +7,10 @@ from pathlib import Path
 import numpy as np
 
 
-def plot_drop_test(ds, number: int, path: str | Path) -> None:
-    """Four panels: attitude, body rates, primary strut force/stroke of legs 1 and 4 (or 3), secondary strokes."""
+def plot_drop_test(ds, number: int, path: str | Path, title: str | None = None) -> None:
+    """Four panels: attitude, body rates, primary strut force/stroke of legs 1 and 4 (or 3), secondary strokes.
+
+    ``title`` replaces the drop-test title (``landsafe.touchdown.replay`` plots campaign samples)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -35,7 +37,7 @@ def plot_drop_test(ds, number: int, path: str | Path) -> None:
         a.legend(fontsize=8)
     for a in ax[1]:
         a.set_xlabel("time [s]")
-    fig.suptitle(f"LEM-4C drop test {number}: {ds.attrs.get('status', '')}")
+    fig.suptitle(title or f"LEM-4C drop test {number}: {ds.attrs.get('status', '')}")
     fig.tight_layout()
     fig.savefig(path, dpi=90)
     plt.close(fig)

@@ -1,0 +1,105 @@
+"""Headless chromium for tests that look at pages as a person would (report, animations)."""
+
+from __future__ import annotations
+
+import html
+import os
+import re
+import shutil
+import subprocess
+import tempfile
+from pathlib import Path
+
+import pytest
+
+_FLAGS = ["--headless=new", "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader", "--use-angle=swiftshader",
+          "--hide-scrollbars", "--mute-audio", "--no-first-run", "--disable-extensions"]
+
+# Clicks through a Snakemake report: every category, and in it every result's information button
+# (which opens its caption), one subcategory at a time; appends what the page shows to <pre id="landsafe-probe">.
+REPORT_PROBE = r"""<script>
+window.addEventListener('load', () => {
+  const out = document.createElement('pre'); out.id = 'landsafe-probe';
+  const wait = (ms) => new Promise(r => setTimeout(r, ms));
+  const click = async (txt, sel) => {
+    const els = [...document.querySelectorAll(sel || 'a')].filter(e => e.textContent.trim() === txt && !e.closest('tbody'));
+    if (!els.length) return false;
+    const el = els[els.length - 1];
+    (el.control || el).click(); await wait(200); return true;
+  };
+  // open a subcategory and select the label values of one result (a label that varies inside a
+  // subcategory, e.g. figure = ECDF | QQ, is a toggle above the table)
+  const open = async (cat, sub, labels) => {
+    await click('Results');
+    if (!(await click(cat))) return false;
+    if (sub !== 'Other' && !(await click(sub))) return false;
+    for (const v of Object.values(labels)) await click(String(v), 'a, button, label');
+    return true;
+  };
+  const labelsOf = (path) => results[path].labels || {};
+  (async () => {
+    await wait(1500);
+    for (const cat of Object.keys(categories)) {
+      for (const sub of Object.keys(categories[cat])) {
+        for (const path of categories[cat][sub]) {
+          const labels = labelsOf(path);
+          if (!(await open(cat, sub, labels))) { out.textContent += '\nMISSING ' + cat + ' / ' + sub + '\n'; continue; }
+          const rows = document.querySelectorAll('tbody tr').length;
+          out.textContent += '\n=== ' + cat + ' / ' + sub + ' ' + path + ' (' + rows + ' rows)\n' + document.body.innerText;
+          for (let i = 0; i < rows; i++) {
+            await open(cat, sub, labels);
+            const info = document.querySelectorAll('tbody tr')[i].querySelector('a[iconname^="information"]');
+            if (!info) continue;
+            info.click(); await wait(200);
+            out.textContent += '\n--- row ' + i + '\n' + document.body.innerText;
+          }
+        }
+      }
+    }
+    out.textContent += '\nPROBE DONE\n';
+    document.body.appendChild(out);
+  })();
+});
+</script>"""
+
+
+def chromium() -> str | None:
+    """Path of Debian's chromium (or google-chrome), None if absent."""
+    return shutil.which("chromium") or shutil.which("chromium-browser") or shutil.which("google-chrome")
+
+
+def require_chromium() -> str:
+    """chromium's path; skips without it, fails instead when LANDSAFE_REQUIRE_BROWSER=1 (.ci/run)."""
+    exe = chromium()
+    if exe is None:
+        if os.environ.get("LANDSAFE_REQUIRE_BROWSER") == "1":
+            pytest.fail("chromium is absent but LANDSAFE_REQUIRE_BROWSER=1 (.ci/run installs it)")
+        pytest.skip("chromium is absent (apt-get install -y chromium)")
+    return exe
+
+
+def _run(exe: str, args: list[str], timeout: float = 180) -> subprocess.CompletedProcess:
+    with tempfile.TemporaryDirectory() as profile:
+        return subprocess.run([exe, *_FLAGS, f"--user-data-dir={profile}", *args], capture_output=True, text=True,
+                              timeout=timeout)
+
+
+def probe_text(exe: str, page: Path, script: str, budget_ms: int = 300000) -> str:
+    """What ``script`` (injected before </body> of a copy of ``page``) put in #landsafe-probe."""
+    text = page.read_text()
+    cut = text.rfind("</body>")
+    with tempfile.TemporaryDirectory() as tmp:
+        probe = Path(tmp) / page.name
+        probe.write_text(text[:cut] + script + text[cut:])
+        proc = _run(exe, [f"--virtual-time-budget={budget_ms}", "--dump-dom", probe.as_uri()])
+    match = re.search(r'<pre id="landsafe-probe">(.*?)</pre>', proc.stdout, re.S)
+    assert match, f"the probe did not run in chromium: {proc.stderr[-2000:]}"
+    return html.unescape(match.group(1))
+
+
+def screenshot(exe: str, page: Path, png: Path, size=(1000, 700), budget_ms: int = 8000) -> Path:
+    """A screenshot of ``page`` after ``budget_ms`` of (virtual) time."""
+    proc = _run(exe, [f"--window-size={size[0]},{size[1]}", f"--virtual-time-budget={budget_ms}",
+                      f"--screenshot={png}", page.as_uri()])
+    assert png.is_file(), f"chromium wrote no screenshot: {proc.stderr[-2000:]}"
+    return png
