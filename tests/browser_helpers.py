@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import base64
 import html
 import os
 import re
@@ -103,3 +104,9 @@ def screenshot(exe: str, page: Path, png: Path, size=(1000, 700), budget_ms: int
                       f"--screenshot={png}", page.as_uri()])
     assert png.is_file(), f"chromium wrote no screenshot: {proc.stderr[-2000:]}"
     return png
+
+
+def scene_bytes(page: str) -> bytes:
+    """The Meshcat commands embedded in a StaticHtml page (base64 msgpack blobs), concatenated."""
+    blobs = re.findall(r"data:application/octet-binary;base64,([A-Za-z0-9+/=]+)", page)
+    return b"".join(base64.b64decode(b) for b in blobs)

@@ -31,6 +31,8 @@ import math
 
 import numpy as np
 
+from landsafe.numerics import left_sum
+
 FULL_ILLUMINATION = 255.0  # 8-bit grey scale of the navigation camera (8.3)
 NORMALISATIONS = ("joint", "per_term")
 
@@ -53,11 +55,11 @@ def score_divisors(slope_deg, roughness_m, illumination_dn, weights: tuple[float
             raise ValueError("score: a hazard map holds no valid cell on the landing zone")
         maxima.append(max(float(finite.max()), 0.0))
     if normalisation == "joint":
-        d = sum(w * m for w, m in zip(weights, maxima))
+        d = left_sum(w * m for w, m in zip(weights, maxima))
         if d <= 0.0:
             raise ValueError("score normaliser of eq. 8.10 is 0: the zone is hazard-free under the given weights")
         return (d, d, d)
-    total = sum(weights)
+    total = left_sum(weights)
     return tuple(max(m, e) * total if max(m, e) > 0 else math.inf for m, e in zip(maxima, errors))
 
 
@@ -73,4 +75,4 @@ def score_error(weights: tuple[float, float, float], errors: tuple[float, float,
 
     ``errors`` = (slope deg, roughness m, illumination DN) error bounds (Table 8-7 items 6, 7, 9).
     """
-    return math.sqrt(sum((w * e / d) ** 2 for w, e, d in zip(weights, errors, divisors)))
+    return math.sqrt(left_sum((w * e / d) ** 2 for w, e, d in zip(weights, errors, divisors)))

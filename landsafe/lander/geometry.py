@@ -11,6 +11,7 @@ import math
 from typing import NamedTuple
 
 from landsafe.lander.spec import LanderSpec
+from landsafe.numerics import left_sum
 
 Vec = tuple[float, float, float]
 
@@ -63,7 +64,7 @@ def leg_points(spec: LanderSpec) -> list[LegPoints]:
 
 def distance(u: Vec, v: Vec) -> float:
     """Euclidean distance [m]."""
-    return math.sqrt(sum((u[k] - v[k]) ** 2 for k in range(3)))
+    return math.sqrt(left_sum((u[k] - v[k]) ** 2 for k in range(3)))
 
 
 def secondary_strut_length(spec: LanderSpec) -> float:

@@ -16,6 +16,7 @@ import numpy as np
 
 from landsafe.lander.geometry import leg_points
 from landsafe.lander.spec import LanderSpec
+from landsafe.numerics import left_sum
 
 
 class MassProperties(NamedTuple):
@@ -90,8 +91,8 @@ def body_list(spec: LanderSpec) -> list[tuple[str, float, np.ndarray, np.ndarray
 def mass_properties(spec: LanderSpec) -> MassProperties:
     """Mass, COM, inertia about the COM, h_COM, ground clearance and footprint of ``spec``."""
     bodies = body_list(spec)
-    mass = sum(m for _, m, _, _ in bodies)
-    com = sum(m * c for _, m, c, _ in bodies) / mass
+    mass = left_sum(m for _, m, _, _ in bodies)
+    com = left_sum(m * c for _, m, c, _ in bodies) / mass
     inertia = np.zeros((3, 3))
     for _, m, c, i_c in bodies:
         d = c - com

@@ -28,6 +28,7 @@ from typing import Literal
 import yaml
 from pydantic import ValidationError, model_validator
 
+from landsafe.numerics import left_sum
 from landsafe.schema import StrictModel, field
 
 
@@ -236,7 +237,7 @@ class LanderSpec(StrictModel):
         leg = self.leg
         per_leg = (leg.upper_tube.mass + leg.lower_tube.mass + 2 * leg.secondary_tube.mass
                    + leg.footpad.mass)
-        return sum(b.mass * len(b.positions) for b in self.platform) + self.n_legs * per_leg
+        return left_sum(b.mass * len(b.positions) for b in self.platform) + self.n_legs * per_leg
 
 
 def load_lander_spec(path: str | Path) -> LanderSpec:

@@ -25,6 +25,8 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
+from landsafe.numerics import left_sum
+
 
 class HoneycombParams(NamedTuple):
     """Parameters of the staged honeycomb law, SI units."""
@@ -39,7 +41,7 @@ class HoneycombParams(NamedTuple):
     @property
     def total_stroke(self) -> float:
         """Crush budget of all stages [m]."""
-        return sum(self.stroke)
+        return left_sum(self.stroke)
 
     def stage_energy(self, j: int) -> float:
         """Quasi-static plastic energy of stage j, F_lim,j * stroke_j [J] (Table 3-2)."""

@@ -43,6 +43,7 @@ from pydrake.multibody.tree import (FixedOffsetFrame, PrismaticJoint, Rotational
 from landsafe.lander.geometry import leg_points
 from landsafe.lander.mass_properties import body_list
 from landsafe.lander.spec import LanderSpec
+from landsafe.numerics import left_sum
 
 # Body frame B (x up, y to leg 1) -> plant frame P (z up, x to leg 1): P = C_PB @ B.
 C_PB = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
@@ -65,8 +66,8 @@ def _b2p(vec) -> np.ndarray:
 
 def _composite(parts):
     """(mass, com, inertia about com) of parts given as (mass, com, inertia about own com)."""
-    mass = sum(m for m, _, _ in parts)
-    com = sum(m * c for m, c, _ in parts) / mass
+    mass = left_sum(m for m, _, _ in parts)
+    com = left_sum(m * c for m, c, _ in parts) / mass
     inertia = np.zeros((3, 3))
     for m, c, i_c in parts:
         d = c - com

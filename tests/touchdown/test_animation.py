@@ -3,24 +3,15 @@ the scene and the recorded motion, and it renders in headless chromium."""
 
 from __future__ import annotations
 
-import base64
-import re
-
 import numpy as np
 import pytest
 
-from browser_helpers import require_chromium, screenshot
+from browser_helpers import require_chromium, scene_bytes, screenshot
 from landsafe.touchdown.animation import record_trajectory, write_animation
 from landsafe.touchdown.config import TouchdownConfig, ValidationConfig
 from landsafe.touchdown.plant import build_model
 from landsafe.touchdown.simulate import simulate_touchdown
 from landsafe.touchdown.validation.drop_tests import DROP_TESTS, drop_test_setup
-
-
-def scene_bytes(html: str) -> bytes:
-    """The Meshcat commands embedded in a StaticHtml page (base64 msgpack blobs), concatenated."""
-    blobs = re.findall(r"data:application/octet-binary;base64,([A-Za-z0-9+/=]+)", html)
-    return b"".join(base64.b64decode(b) for b in blobs)
 
 
 @pytest.fixture(scope="module")
