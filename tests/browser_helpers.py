@@ -22,6 +22,8 @@ REPORT_PROBE = r"""<script>
 window.addEventListener('load', () => {
   const out = document.createElement('pre'); out.id = 'landsafe-probe';
   const wait = (ms) => new Promise(r => setTimeout(r, ms));
+  // a large report renders slowly on a loaded machine: poll for what a click should show
+  const until = async (cond) => { for (let k = 0; k < 50 && !cond(); k++) await wait(100); return cond(); };
   const click = async (txt, sel) => {
     const els = [...document.querySelectorAll(sel || 'a')].filter(e => e.textContent.trim() === txt && !e.closest('tbody'));
     if (!els.length) return false;
@@ -45,13 +47,17 @@ window.addEventListener('load', () => {
         for (const path of categories[cat][sub]) {
           const labels = labelsOf(path);
           if (!(await open(cat, sub, labels))) { out.textContent += '\nMISSING ' + cat + ' / ' + sub + '\n'; continue; }
+          await until(() => document.querySelectorAll('tbody tr').length > 0);
           const rows = document.querySelectorAll('tbody tr').length;
           out.textContent += '\n=== ' + cat + ' / ' + sub + ' ' + path + ' (' + rows + ' rows)\n' + document.body.innerText;
           for (let i = 0; i < rows; i++) {
             await open(cat, sub, labels);
-            const info = document.querySelectorAll('tbody tr')[i].querySelector('a[iconname^="information"]');
+            await until(() => document.querySelectorAll('tbody tr').length > i);
+            const row = document.querySelectorAll('tbody tr')[i];
+            const info = row && row.querySelector('a[iconname^="information"]');
             if (!info) continue;
-            info.click(); await wait(200);
+            info.click();
+            await until(() => document.body.innerText.includes('DESCRIPTION'));
             out.textContent += '\n--- row ' + i + '\n' + document.body.innerText;
           }
         }

@@ -186,9 +186,7 @@ def animation_html(spec: LanderSpec, terrain: Terrain, trajectory: Trajectory, t
     finally:
         meshcat.Delete()
         del meshcat  # closes the server
-    if title:
-        html = html.replace("<title>", f"<title>{title} - ", 1) if "<title>" in html else html
-    return html
+    return html.replace("<title>", f"<title>{title} - ", 1) if title else html
 
 
 def write_animation(path: str | Path, spec: LanderSpec, terrain: Terrain, trajectory: Trajectory,

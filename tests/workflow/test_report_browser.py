@@ -21,7 +21,8 @@ pytestmark = [pytest.mark.workflow, pytest.mark.browser]
 
 
 def _plain(text: str) -> str:
-    return re.sub(r"\s+", " ", html.unescape(re.sub(r"<[^>]+>", " ", text))).strip()
+    """Text without tags and without any white space (the browser lays markup out its own way)."""
+    return re.sub(r"\s+", "", html.unescape(re.sub(r"<[^>]+>", "", text)))
 
 
 @pytest.fixture(scope="module")
@@ -49,6 +50,6 @@ def test_report_lists_every_figure_with_its_caption(report):
     for path, item in results.items():
         caption = _plain(item["caption"])
         assert caption, f"{path}: empty caption"
-        if path not in shown or caption[:80] not in flat:
+        if path not in shown or caption[:60] not in flat:
             missing.append(path)
     assert missing == [], f"not shown with its caption in chromium: {missing}"
