@@ -43,6 +43,7 @@ from pydrake.multibody.tree import (FixedOffsetFrame, PrismaticJoint, Rotational
 from landsafe.lander.geometry import leg_points
 from landsafe.lander.mass_properties import body_list
 from landsafe.lander.spec import LanderSpec
+from landsafe.numerics import left_sum
 
 # Body frame B (x up, y to leg 1, z = x cross y; the spec's geometry, leg 2 on +z) -> plant frame P
 # (z up, x to leg 1): P = C_PB @ B.
@@ -72,8 +73,8 @@ def _b2p(vec) -> np.ndarray:
 
 def _composite(parts):
     """(mass, com, inertia about com) of parts given as (mass, com, inertia about own com)."""
-    mass = sum(m for m, _, _ in parts)
-    com = sum(m * c for m, c, _ in parts) / mass
+    mass = left_sum(m for m, _, _ in parts)
+    com = left_sum(m * c for m, c, _ in parts) / mass
     inertia = np.zeros((3, 3))
     for m, c, i_c in parts:
         d = c - com
@@ -161,8 +162,10 @@ def build_model(spec: LanderSpec) -> LanderModel:
     return model
 
 
-def _build(spec: LanderSpec) -> LanderModel:
-    plant = MultibodyPlant(0.0)
+def _build(spec: LanderSpec, plant: MultibodyPlant | None = None, before_finalize=None) -> LanderModel:
+    """``plant``: an empty plant to build into (default: a new one); ``before_finalize(plant, model_legs)``
+    may register geometry (``landsafe.touchdown.animation``) before the plant is finalised."""
+    plant = MultibodyPlant(0.0) if plant is None else plant
     # Unit gravity: generalised gravity forces scale linearly with g, so one plant serves every
     # gravity level (the simulator's kernel assembles them for GRAVITY[code]; tests compare).
     plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, -1.0])
@@ -222,6 +225,8 @@ def _build(spec: LanderSpec) -> LanderModel:
         legs[i, L_IU:L_IU + 9] = i_u.reshape(-1)
         legs[i, L_IL:L_IL + 9] = i_l.reshape(-1)
         foot_nominal[i] = _b2p(pts.footpad_joint)
+    if before_finalize is not None:
+        before_finalize(plant, legs)
     plant.Finalize()
     context = plant.CreateDefaultContext()
     for i, (uj, pj) in enumerate(joints):
