@@ -205,7 +205,8 @@ def set_down_account(slope_deg: float = 15.0, t_max: float = 3.0, settings: Touc
     """Per start of ``SET_DOWN_STARTS``: drift [m], and per pad its downhill displacement [m] while
     sticking (anchor unchanged), slipping (anchor dragged) and airborne (no normal force), the number
     of releases, the kinetic energy at the start and the potential energy lost [J]."""
-    from landsafe.touchdown.simulate import _OUT_LEG, _OUT_PER_LEG, TouchdownConditions, _Run
+    from landsafe.touchdown.simulate import TouchdownConditions, _Run
+    from landsafe.touchdown.slots import LO_PAD, OUT_LEG, OUT_PER_LEG
     from landsafe.touchdown.soils import GRAVITY
 
     spec = load_lander_spec(LEM4C)
@@ -231,7 +232,7 @@ def set_down_account(slope_deg: float = 15.0, t_max: float = 3.0, settings: Touc
             on = run.st_anchor[:, 3].copy()
             anchor = run.st_anchor[:, :3].copy()
             run.advance(1)
-            pads = run.out[_OUT_LEG:].reshape(n, _OUT_PER_LEG)[:, 8:11].copy()
+            pads = run.out[OUT_LEG:].reshape(n, OUT_PER_LEG)[:, LO_PAD:LO_PAD + 3].copy()
             if prev is not None:
                 d = (pads - prev) @ down
                 for i in range(n):
@@ -269,7 +270,8 @@ face gap [m], pad mass [kg]) of ``--leading-impact``."""
 def leading_impact(number: int = 2) -> list[dict]:
     """Per case of ``LEADING_IMPACT_CASES``: outcome, min d_stab, leading-contact time, L_e and
     E_rot / E_b at it, the body spin 40 ms later and the largest E_rot / E_b after it."""
-    from landsafe.touchdown.simulate import _OUT_LEG, _OUT_PER_LEG, STEP_AT_REST, STEP_OK, STEP_UNSTABLE, T_DSTAB, _Run
+    from landsafe.touchdown.simulate import STEP_AT_REST, STEP_OK, STEP_UNSTABLE, _Run
+    from landsafe.touchdown.slots import LO_F_N, LO_PAD, OUT_LEG, OUT_PER_LEG, T_DSTAB
     from landsafe.touchdown.validation.pivot_energy import line_energy
 
     base = load_lander_spec(LEM4C)
@@ -294,14 +296,14 @@ def leading_impact(number: int = 2) -> list[dict]:
         for k in range(int(round(cfg.t_max / settings.dt))):
             before = run.x.copy()
             code, _ = run.advance(1)
-            legs = run.out[_OUT_LEG:].reshape(n, _OUT_PER_LEG)
+            legs = run.out[OUT_LEG:].reshape(n, OUT_PER_LEG)
             if code != STEP_OK:
                 row["status"] = "unstable" if code == STEP_UNSTABLE else "stable" if code == STEP_AT_REST else "failed"
                 break
-            if lead is None and (legs[0, 6] > 0.0 or legs[1, 6] > 0.0):
+            if lead is None and (legs[0, LO_F_N] > 0.0 or legs[1, LO_F_N] > 0.0):
                 lead = k
             if lead is not None and (k - lead) % 10 == 0:
-                pads = legs[:, 8:11]
+                pads = legs[:, LO_PAD:LO_PAD + 3]
                 plant.SetPositionsAndVelocities(ctx, before)
                 l_e, spin, _, e_rot, barrier = line_energy(plant, ctx, pads[0], pads[1], g, pads.mean(axis=0))
                 ratio = math.copysign(e_rot / barrier, l_e)

@@ -39,6 +39,8 @@ from landsafe.touchdown.ground_clearance import clearance_radius, footprint_offs
 from landsafe.touchdown.plant import _spec_key, build_model
 from landsafe.touchdown.simulate import (_MAX_SPEED, MEASURES, TouchdownConditions, TouchdownResult, _dataset,
                                          _nan_measures, _record_row, _resolve_gravity, _resolve_soil, _Run)
+from landsafe.touchdown.slots import (LO_CONTACT, LO_EXT, LO_F_N, LO_F_PS, LO_F_SEC, LO_F_WALL, LO_PAD, LO_STROKE,
+                                      O_ACC, O_DGC, O_DSTAB, O_TILT, OUT_LEG, OUT_PER_LEG)
 from landsafe.touchdown.stability_distance import stability_distance_kernel
 from landsafe.touchdown.terrain import Terrain
 
@@ -257,19 +259,19 @@ class _Drive:
 
     def _row(self, t, x, nq, d_stab, d_gc, tilt, diag, pads, f_ground, f_kerb):
         n = self.n
-        out = np.zeros(20 + 12 * n)
-        out[0], out[1], out[2], out[11] = d_stab, d_gc, float(np.linalg.norm(self.acc)), tilt
-        legs = out[20:].reshape(n, 12)
-        legs[:, 0] = diag[:, D_STROKE]
-        legs[:, 1] = diag[:, D_F_PS]
-        legs[:, 2] = diag[:, D_EXT_A]
-        legs[:, 3] = diag[:, D_EXT_B]
-        legs[:, 4] = diag[:, D_F_A]
-        legs[:, 5] = diag[:, D_F_B]
-        legs[:, 6] = f_ground
-        legs[:, 7] = f_kerb
-        legs[:, 8:11] = pads
-        legs[:, 11] = f_ground > 0.0
+        out = np.zeros(OUT_LEG + OUT_PER_LEG * n)
+        out[O_DSTAB], out[O_DGC], out[O_ACC], out[O_TILT] = d_stab, d_gc, float(np.linalg.norm(self.acc)), tilt
+        legs = out[OUT_LEG:].reshape(n, OUT_PER_LEG)
+        legs[:, LO_STROKE] = diag[:, D_STROKE]
+        legs[:, LO_F_PS] = diag[:, D_F_PS]
+        legs[:, LO_EXT] = diag[:, D_EXT_A]
+        legs[:, LO_EXT + 1] = diag[:, D_EXT_B]
+        legs[:, LO_F_SEC] = diag[:, D_F_A]
+        legs[:, LO_F_SEC + 1] = diag[:, D_F_B]
+        legs[:, LO_F_N] = f_ground
+        legs[:, LO_F_WALL] = f_kerb
+        legs[:, LO_PAD:LO_PAD + 3] = pads
+        legs[:, LO_CONTACT] = f_ground > 0.0
         # the compiled layout's [q; v] head: quaternion, platform origin, then w, v of the platform
         xc = np.concatenate([x[:7], x[nq:nq + 6]])
         return _record_row(t, xc, 7, out, n)

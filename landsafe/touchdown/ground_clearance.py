@@ -18,6 +18,8 @@ import math
 import numba
 import numpy as np
 
+from landsafe.touchdown.slots import TP_GX, TP_GY, TP_HAS_GRID, TP_NX, TP_NY, TP_PIXEL, TP_RAMP_NORMAL, TP_X0, TP_Y0
+
 FOOTPRINT_SAMPLES_RADIAL = 8
 FOOTPRINT_SAMPLES_ANGULAR = 48
 
@@ -41,12 +43,12 @@ def footprint_offsets() -> np.ndarray:
 @numba.njit(cache=True)
 def residual_height(tp, raw, x, y) -> float:
     """Feature/DTM height above the plane [m] at (x, y), bilinear on the raw terrain grid."""
-    if tp[7] == 0.0:
+    if tp[TP_HAS_GRID] == 0.0:
         return 0.0
-    fx = (x - tp[2]) / tp[4]
-    fy = (y - tp[3]) / tp[4]
-    nx = int(tp[5])
-    ny = int(tp[6])
+    fx = (x - tp[TP_X0]) / tp[TP_PIXEL]
+    fy = (y - tp[TP_Y0]) / tp[TP_PIXEL]
+    nx = int(tp[TP_NX])
+    ny = int(tp[TP_NY])
     if fx < 0.0 or fy < 0.0 or fx > nx - 1 or fy > ny - 1:
         return 0.0
     i = min(int(fx), nx - 2)
@@ -60,8 +62,8 @@ def residual_height(tp, raw, x, y) -> float:
 @numba.njit(cache=True)
 def ground_clearance_kernel(belly_w, pads, tp, raw, offsets) -> float:
     """Eq. 3.11 [m]: lowest belly point minus highest terrain point in the footprint, along the
-    mean-plane normal tp[20:23]. belly_w (m, 3) and pads (n, 3) in the world frame."""
-    nx, ny, nz = tp[20], tp[21], tp[22]
+    mean-plane normal ``tp[TP_RAMP_NORMAL:]``. belly_w (m, 3) and pads (n, 3) in the world frame."""
+    nx, ny, nz = tp[TP_RAMP_NORMAL], tp[TP_RAMP_NORMAL + 1], tp[TP_RAMP_NORMAL + 2]
     low = np.inf
     for k in range(belly_w.shape[0]):
         d = belly_w[k, 0] * nx + belly_w[k, 1] * ny + belly_w[k, 2] * nz
@@ -79,7 +81,7 @@ def ground_clearance_kernel(belly_w, pads, tp, raw, offsets) -> float:
     for i in range(n):
         r += math.sqrt((pads[i, 0] - cx) ** 2 + (pads[i, 1] - cy) ** 2)
     r /= n
-    gx, gy = tp[0], tp[1]
+    gx, gy = tp[TP_GX], tp[TP_GY]
     high = -np.inf
     for k in range(offsets.shape[0]):
         x = cx + r * offsets[k, 0]

@@ -62,6 +62,17 @@ from landsafe.touchdown.kinematics import (dot, jacobian_row, jacobian_row_into,
 from landsafe.touchdown.mass_matrix import mass_matrix_and_bias
 from landsafe.touchdown.plant import (C_PT, I_QS, I_VS, L_CL, L_CU, L_JLOW, L_JUNC, L_LEN, L_ML, L_MU, L_SECA, L_SECB,
                                       L_SECL, LanderModel, build_model)
+from landsafe.touchdown.slots import (G_ALPHA_ACC, G_C_N, G_C_PS, G_C_T, G_COM_PLATFORM, G_DT, G_GRAVITY,
+                                      G_I_PLATFORM, G_K_N, G_K_STOP, G_K_T, G_M_PLATFORM, G_M_TOTAL, G_MU, G_MU_PS,
+                                      G_ON_SOIL, G_PAD_RADIUS, G_PAD_SOLE, G_REST_HOLD, G_REST_RATE, G_REST_SPEED,
+                                      G_SIZE, G_THETA, G_THRUST, G_V_REG, G_V_REG_WALL, LO_CONTACT, LO_EXT, LO_F_N,
+                                      LO_F_PS, LO_F_SEC, LO_F_WALL, LO_PAD, LO_STROKE, O_ACC, O_ACC_VEC, O_COM, O_DGC,
+                                      O_DSTAB, O_EXT_MAX, O_N_ACTIVE, O_N_SOLVES, O_PAD_SPEED, O_RATE, O_SHORT_MAX,
+                                      O_SPEED, O_STROKE_MAX, O_TILT, OUT_LEG, OUT_PER_LEG, T_ACC, T_CONTACT, T_DGC,
+                                      T_DSTAB, T_REST, T_REST_COUNT, T_SC, T_SP, T_ST, T_STEP, T_TILT, TP_BLOCK_RISE,
+                                      TP_GX, TP_GY, TP_HAS_GRID, TP_HAS_WALL, TP_NX, TP_NY, TP_PAD_RADIUS, TP_PIXEL,
+                                      TP_RAMP_NORMAL, TP_WALL_HEIGHT, TP_WALL_NORMAL, TP_WALL_POINT, TP_X0, TP_Y0,
+                                      TRACK_SIZE)
 from landsafe.touchdown.soils import GRAVITY, LUNAR_REGOLITH, SOILS, Soil
 from landsafe.touchdown.stability_distance import stability_distance_kernel
 from landsafe.touchdown.strut_friction import normal_force_on_axis, strut_friction_force
@@ -86,11 +97,7 @@ _FD = 1.0e-7          # m (or m/s): step of the finite-difference tangents of th
 _MAX_SPEED = 100.0    # m/s: any generalised speed above this is a diverged run
 _STOP_TOL = 1.0e-7    # m: the end stop engages beyond round-off of the deployed stroke (s = 0), so
                       # that identical legs take identical branches (symmetric drops stay symmetric)
-_OUT_LEG = 20         # out[]: first per-leg slot (0-19: step scalars, see _step)
-_OUT_PER_LEG = 12
 STEP_OK, STEP_DIVERGED, STEP_UNSTABLE, STEP_AT_REST = range(4)
-# track[] (``_track``): step index, time of first contact, running extremes, rest detection
-(T_STEP, T_CONTACT, T_DSTAB, T_DGC, T_ACC, T_SP, T_ST, T_SC, T_TILT, T_REST_COUNT, T_REST) = range(11)
 
 def _jit_with_helpers(func, helpers: tuple[str, ...]):
     """numba-compile one of the pure force laws together with the module-level helpers it calls.
@@ -164,14 +171,14 @@ class TouchdownResult:
 @numba.njit(cache=True)
 def _terrain_at(tp, th, tgx, tgy, x, y, z):
     """(height, dh/dx, dh/dy) of the pad-dilated terrain at (x, y) under a pad sole at height z."""
-    h = tp[0] * x + tp[1] * y
-    hx = tp[0]
-    hy = tp[1]
-    if tp[7] != 0.0:
-        fx = (x - tp[2]) / tp[4]
-        fy = (y - tp[3]) / tp[4]
-        nx = int(tp[5])
-        ny = int(tp[6])
+    h = tp[TP_GX] * x + tp[TP_GY] * y
+    hx = tp[TP_GX]
+    hy = tp[TP_GY]
+    if tp[TP_HAS_GRID] != 0.0:
+        fx = (x - tp[TP_X0]) / tp[TP_PIXEL]
+        fy = (y - tp[TP_Y0]) / tp[TP_PIXEL]
+        nx = int(tp[TP_NX])
+        ny = int(tp[TP_NY])
         if fx >= 0.0 and fy >= 0.0 and fx <= nx - 1 and fy <= ny - 1:
             i = min(int(fx), nx - 2)
             j = min(int(fy), ny - 2)
@@ -184,12 +191,13 @@ def _terrain_at(tp, th, tgx, tgy, x, y, z):
             h += w00 * th[j, i] + w10 * th[j, i + 1] + w01 * th[j + 1, i] + w11 * th[j + 1, i + 1]
             hx += w00 * tgx[j, i] + w10 * tgx[j, i + 1] + w01 * tgx[j + 1, i] + w11 * tgx[j + 1, i + 1]
             hy += w00 * tgy[j, i] + w10 * tgy[j, i + 1] + w01 * tgy[j + 1, i] + w11 * tgy[j + 1, i + 1]
-    if tp[8] != 0.0:
+    if tp[TP_HAS_WALL] != 0.0:
         # on top of the block (its top is parallel to the ramp): a pad whose rim overlaps the top
         # and whose sole is above half the face height; lower, the face stops it (``_step``)
-        past = -((x - tp[12]) * tp[9] + (y - tp[13]) * tp[10] + (h - tp[14]) * tp[11])
-        if past > -tp[17] and z - h > 0.5 * tp[16]:
-            h += tp[16]
+        past = -((x - tp[TP_WALL_POINT]) * tp[TP_WALL_NORMAL] + (y - tp[TP_WALL_POINT + 1]) * tp[TP_WALL_NORMAL + 1]
+                 + (h - tp[TP_WALL_POINT + 2]) * tp[TP_WALL_NORMAL + 2])
+        if past > -tp[TP_PAD_RADIUS] and z - h > 0.5 * tp[TP_BLOCK_RISE]:
+            h += tp[TP_BLOCK_RISE]
     return h, hx, hy
 
 
@@ -214,32 +222,32 @@ def _step(x, m_mat, cv, frames, legs, index, g_par, hc_a, br_a, soil_a, tp, th, 
     nq = x.shape[0] - nv
     q = x[:nq]
     v = x[nq:]
-    dt = g_par[0]
-    grav = g_par[1]
-    r_pad = g_par[6]
-    d_sole = g_par[7]
-    k_n = g_par[8]
-    c_n = g_par[9]
-    k_t = g_par[10]
-    c_t = g_par[11]
-    mu = g_par[12]
-    on_soil = g_par[13] != 0.0
-    mu_ps = g_par[14]
-    v_reg = g_par[15]
-    k_stop = g_par[16]
-    v_reg_wall = g_par[19]
-    c_ps = g_par[20]
+    dt = g_par[G_DT]
+    grav = g_par[G_GRAVITY]
+    r_pad = g_par[G_PAD_RADIUS]
+    d_sole = g_par[G_PAD_SOLE]
+    k_n = g_par[G_K_N]
+    c_n = g_par[G_C_N]
+    k_t = g_par[G_K_T]
+    c_t = g_par[G_C_T]
+    mu = g_par[G_MU]
+    on_soil = g_par[G_ON_SOIL] != 0.0
+    mu_ps = g_par[G_MU_PS]
+    v_reg = g_par[G_V_REG]
+    k_stop = g_par[G_K_STOP]
+    v_reg_wall = g_par[G_V_REG_WALL]
+    c_ps = g_par[G_C_PS]
     r_wp, hips, r_wus, a0s, a1s, ezs = frames
     p_p = q[4:7].copy()
 
     # generalised gravity forces sum_b m_b J_b^T g (equal to Drake's CalcGravityGeneralizedForces,
     # tests/touchdown/test_plant.py), assembled with the bodies' COM rows below
     z_up = np.array([0.0, 0.0, 1.0])
-    com_p = p_p + rotate_slice(r_wp, g_par, 3)
-    com = g_par[2] * com_p
+    com_p = p_p + rotate_slice(r_wp, g_par, G_COM_PLATFORM)
+    com = g_par[G_M_PLATFORM] * com_p
     # a platform row reads no leg axes: the hip and axis arguments are placeholders
-    tau = -cv - grav * g_par[2] * jacobian_row(nv, com_p, z_up, 0, p_p, p_p, z_up, z_up, z_up, index[0, 3:6])
-    thrust = g_par[22]
+    tau = -cv - grav * g_par[G_M_PLATFORM] * jacobian_row(nv, com_p, z_up, 0, p_p, p_p, z_up, z_up, z_up, index[0, 3:6])
+    thrust = g_par[G_THRUST]
     if thrust != 0.0:  # main engine (eq. 3.9) along the thrust axis through the platform origin
         for kk in range(3):
             tau[3 + kk] += thrust * r_wp[kk, 2]
@@ -278,7 +286,7 @@ def _step(x, m_mat, cv, frames, legs, index, g_par, hc_a, br_a, soil_a, tp, th, 
             tau[a] -= grav * legs[i, L_MU] * row_a[a]
             tau[a] -= grav * legs[i, L_ML] * row_b[a]
         sdot = v[index[i, I_VS]]
-        base = _OUT_LEG + _OUT_PER_LEG * i
+        base = OUT_LEG + OUT_PER_LEG * i
         # --- primary strut: staged honeycomb (Table 3-2), compression only --------------------
         plastic0 = st_hc[i]
         f_ps, plastic = _hc(s, plastic0, hcp)
@@ -292,8 +300,8 @@ def _step(x, m_mat, cv, frames, legs, index, g_par, hc_a, br_a, soil_a, tp, th, 
         if s < -_STOP_TOL:  # mechanical end stop of the deployed strut
             tau[iv[2]] -= k_stop * s
             kmat[iv[2], iv[2]] += k_stop
-        out[base + 0] = s
-        out[base + 1] = f_ps
+        out[base + LO_STROKE] = s
+        out[base + LO_F_PS] = f_ps
         # --- secondary struts: bending rods (Table 3-3), massless two-force members -------------
         if legs[i, L_JLOW] != 0.0:
             knee = hip + (s - legs[i, L_JUNC]) * ez
@@ -327,8 +335,8 @@ def _step(x, m_mat, cv, frames, legs, index, g_par, hc_a, br_a, soil_a, tp, th, 
                         kmat[a, b] += kt * row[a] * row[b]
             for kk in range(3):
                 f_sec[kk] -= f_b * e[kk]  # force of this strut on the primary strut
-            out[base + 2 + j] = ext
-            out[base + 4 + j] = f_b
+            out[base + LO_EXT + j] = ext
+            out[base + LO_F_SEC + j] = f_b
         # --- strut friction in the telescoping primary strut (eq. 3.8) ------------------------
         if mu_ps > 0.0:
             f_n_axis = _normal_on_axis(f_sec[0], f_sec[1], f_sec[2], ez[0], ez[1], ez[2])
@@ -380,11 +388,11 @@ def _step(x, m_mat, cv, frames, legs, index, g_par, hc_a, br_a, soil_a, tp, th, 
             fr_u[i, 1] = dot(rel, t2)
         # obstacle face (LEM drop tests): rigid wall against the pad rim while the sole is below half
         # the face height (higher, the block's top carries the pad: _terrain_at)
-        if tp[8] != 0.0:
-            nw = tp[9:12].copy()
-            dist = dot(foot - tp[12:15], nw)
-            above_ramp = dot(foot, tp[20:23]) - d_sole
-            if dist > -r_pad and above_ramp < 0.5 * tp[15]:
+        if tp[TP_HAS_WALL] != 0.0:
+            nw = tp[TP_WALL_NORMAL:TP_WALL_NORMAL + 3].copy()
+            dist = dot(foot - tp[TP_WALL_POINT:TP_WALL_POINT + 3], nw)
+            above_ramp = dot(foot, tp[TP_RAMP_NORMAL:TP_RAMP_NORMAL + 3]) - d_sole
+            if dist > -r_pad and above_ramp < 0.5 * tp[TP_WALL_HEIGHT]:
                 cw = 2 * i + 1
                 jw = c_rows[cw]
                 jacobian_row_into(jw, foot, nw, 2, p_p, hip, a0, a1, ez, iv)
@@ -418,23 +426,23 @@ def _step(x, m_mat, cv, frames, legs, index, g_par, hc_a, br_a, soil_a, tp, th, 
         vf2 = (v[5] + v[0] * r1 - v[1] * r0 + u0 * (a0[0] * d1 - a0[1] * d0) + u1 * (a1[0] * d1 - a1[1] * d0)
                + sd * ez[2])
         max_pad_speed = max(max_pad_speed, math.sqrt(vf0 * vf0 + vf1 * vf1 + vf2 * vf2))
-        out[base + 8] = foot[0]
-        out[base + 9] = foot[1]
-        out[base + 10] = foot[2]
+        out[base + LO_PAD] = foot[0]
+        out[base + LO_PAD + 1] = foot[1]
+        out[base + LO_PAD + 2] = foot[2]
 
     # --- measures at the start of the step ---------------------------------------------------
-    com /= g_par[17]
-    out[0] = stability_distance_kernel(com, pads)
+    com /= g_par[G_M_TOTAL]
+    out[O_DSTAB] = stability_distance_kernel(com, pads)
     belly_w = belly @ r_wp.T
     for k in range(belly.shape[0]):
         for kk in range(3):
             belly_w[k, kk] += p_p[kk]
-    out[1] = ground_clearance_kernel(belly_w, pads, tp, traw, offsets)
-    out[6] = max_pad_speed
-    out[8:11] = com
+    out[O_DGC] = ground_clearance_kernel(belly_w, pads, tp, traw, offsets)
+    out[O_PAD_SPEED] = max_pad_speed
+    out[O_COM:O_COM + 3] = com
 
     # --- linearly implicit step with active-set unilateral contacts ----------------------------
-    theta = g_par[21]
+    theta = g_par[G_THETA]
     a_base = np.empty((nv, nv))
     rhs_base = np.empty(nv)
     for a in range(nv):
@@ -480,35 +488,35 @@ def _step(x, m_mat, cv, frames, legs, index, g_par, hc_a, br_a, soil_a, tp, th, 
     for i in range(n):
         st_fn[i] = f_new[2 * i]
         st_wall[i] = f_new[2 * i + 1]
-        base = _OUT_LEG + _OUT_PER_LEG * i
-        out[base + 6] = f_new[2 * i]
-        out[base + 7] = f_new[2 * i + 1]
-        out[base + 11] = 1.0 if f_new[2 * i] > 0.0 else 0.0
+        base = OUT_LEG + OUT_PER_LEG * i
+        out[base + LO_F_N] = f_new[2 * i]
+        out[base + LO_F_WALL] = f_new[2 * i + 1]
+        out[base + LO_CONTACT] = 1.0 if f_new[2 * i] > 0.0 else 0.0
         if f_new[2 * i] > 0.0:
             n_active += 1
-    out[7] = n_active
-    out[12] = n_solves[0]  # linear solves this step (cost diagnostics)
+    out[O_N_ACTIVE] = n_active
+    out[O_N_SOLVES] = n_solves[0]  # linear solves this step (cost diagnostics)
     s_max = ext_max = short_max = 0.0
     for i in range(n):
-        base = _OUT_LEG + _OUT_PER_LEG * i
-        s_max = max(s_max, out[base])
+        base = OUT_LEG + OUT_PER_LEG * i
+        s_max = max(s_max, out[base + LO_STROKE])
         for j in range(2):
-            ext_max = max(ext_max, out[base + 2 + j])
-            short_max = max(short_max, -out[base + 2 + j])
-    out[11] = math.acos(max(-1.0, min(1.0, r_wp[2, 2])))  # tilt of the thrust axis
-    out[13] = s_max
-    out[14] = ext_max
-    out[15] = short_max
+            ext_max = max(ext_max, out[base + LO_EXT + j])
+            short_max = max(short_max, -out[base + LO_EXT + j])
+    out[O_TILT] = math.acos(max(-1.0, min(1.0, r_wp[2, 2])))  # tilt of the thrust axis
+    out[O_STROKE_MAX] = s_max
+    out[O_EXT_MAX] = ext_max
+    out[O_SHORT_MAX] = short_max
 
     for a in range(nv):
         if not math.isfinite(v_new[a]) or abs(v_new[a]) > _MAX_SPEED:
             return STEP_DIVERGED
     # platform acceleration, first-order low-pass (gravity not included)
-    alpha = g_par[18]
+    alpha = g_par[G_ALPHA_ACC]
     for kk in range(3):
         acc = (v_new[3 + kk] - v[3 + kk]) / dt
-        out[3 + kk] += alpha * (acc - out[3 + kk])
-    out[2] = math.sqrt(out[3] ** 2 + out[4] ** 2 + out[5] ** 2)
+        out[O_ACC_VEC + kk] += alpha * (acc - out[O_ACC_VEC + kk])
+    out[O_ACC] = math.sqrt(out[O_ACC_VEC] ** 2 + out[O_ACC_VEC + 1] ** 2 + out[O_ACC_VEC + 2] ** 2)
 
     # --- integrate positions -----------------------------------------------------------------
     wx, wy, wz = w_pos[0], w_pos[1], w_pos[2]
@@ -535,8 +543,8 @@ def _step(x, m_mat, cv, frames, legs, index, g_par, hc_a, br_a, soil_a, tp, th, 
     for a in range(nq):
         if not math.isfinite(q[a]):
             return STEP_DIVERGED
-    out[16] = math.sqrt(v[3] ** 2 + v[4] ** 2 + v[5] ** 2)  # platform speed after the step
-    out[17] = math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2)  # platform rate after the step
+    out[O_SPEED] = math.sqrt(v[3] ** 2 + v[4] ** 2 + v[5] ** 2)  # platform speed after the step
+    out[O_RATE] = math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2)  # platform rate after the step
     return _track(track, out, g_par)
 
 
@@ -552,9 +560,9 @@ def _advance(n_steps, x, legs, index, g_par, hc_a, br_a, soil_a, engine_a, tp, t
     for k in range(n_steps):
         if engine.enabled:
             t0 = track[T_CONTACT]
-            g_par[22] = _thrust(track[T_STEP] * g_par[0], math.inf if math.isnan(t0) else t0, engine)
+            g_par[G_THRUST] = _thrust(track[T_STEP] * g_par[G_DT], math.inf if math.isnan(t0) else t0, engine)
         frames = leg_frames(x[:nq], legs, index)
-        m_mat, cv = mass_matrix_and_bias(x[:nq], x[nq:], legs, index, frames, g_par[2], g_par[3:6], g_par[26:35])
+        m_mat, cv = mass_matrix_and_bias(x[:nq], x[nq:], legs, index, frames, g_par[G_M_PLATFORM], g_par[G_COM_PLATFORM:G_COM_PLATFORM + 3], g_par[G_I_PLATFORM:G_I_PLATFORM + 9])
         code = _step(x, m_mat, cv, frames, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tgx, tgy, traw,
                      belly, offsets, st_hc, st_br, st_anchor, st_fn, st_soil, st_wall, out, track)
         if code != STEP_OK:
@@ -568,22 +576,22 @@ def _track(track, out, g_par):
     eq. 6.12-6.16 from first contact on, the instability stop and the rest detection."""
     k = track[T_STEP]
     track[T_STEP] = k + 1.0
-    dt = g_par[0]
-    if out[7] > 0 and math.isnan(track[T_CONTACT]):
+    dt = g_par[G_DT]
+    if out[O_N_ACTIVE] > 0 and math.isnan(track[T_CONTACT]):
         track[T_CONTACT] = k * dt
     contact = not math.isnan(track[T_CONTACT])
     if contact:
-        track[T_DSTAB] = min(track[T_DSTAB], out[0])
-        track[T_DGC] = min(track[T_DGC], out[1])
-        track[T_ACC] = max(track[T_ACC], out[2])
-    track[T_SP] = max(track[T_SP], out[13])
-    track[T_ST] = max(track[T_ST], out[14])
-    track[T_SC] = max(track[T_SC], out[15])
-    track[T_TILT] = max(track[T_TILT], out[11])
-    if contact and out[0] < 0.0:
+        track[T_DSTAB] = min(track[T_DSTAB], out[O_DSTAB])
+        track[T_DGC] = min(track[T_DGC], out[O_DGC])
+        track[T_ACC] = max(track[T_ACC], out[O_ACC])
+    track[T_SP] = max(track[T_SP], out[O_STROKE_MAX])
+    track[T_ST] = max(track[T_ST], out[O_EXT_MAX])
+    track[T_SC] = max(track[T_SC], out[O_SHORT_MAX])
+    track[T_TILT] = max(track[T_TILT], out[O_TILT])
+    if contact and out[O_DSTAB] < 0.0:
         return STEP_UNSTABLE
-    hold = g_par[25]
-    if contact and max(out[16], out[6]) < g_par[23] and out[17] < g_par[24]:
+    hold = g_par[G_REST_HOLD]
+    if contact and max(out[O_SPEED], out[O_PAD_SPEED]) < g_par[G_REST_SPEED] and out[O_RATE] < g_par[G_REST_RATE]:
         track[T_REST_COUNT] += 1.0
         if track[T_REST_COUNT] >= hold:
             track[T_REST] = k * dt - (hold - 1.0) * dt - track[T_CONTACT]
@@ -604,9 +612,9 @@ def _foot_gaps(x, legs, index, g_par, tp, th, tgx, tgy):
     for i in range(n):
         hip, r_wu, a0, a1, ez = leg_kinematics(q, legs, index, r_wp, p_p, i)
         foot = hip - (legs[i, L_LEN] - q[index[i, I_QS]]) * ez
-        h, hx, hy = _terrain_at(tp, th, tgx, tgy, foot[0], foot[1], foot[2] - g_par[7])
+        h, hx, hy = _terrain_at(tp, th, tgx, tgy, foot[0], foot[1], foot[2] - g_par[G_PAD_SOLE])
         nz = 1.0 / math.sqrt(hx * hx + hy * hy + 1.0)
-        gaps[i] = (foot[2] - h) * nz - g_par[7]
+        gaps[i] = (foot[2] - h) * nz - g_par[G_PAD_SOLE]
     return gaps
 
 
@@ -686,33 +694,33 @@ class _Run:
                                dtype=float)
         on_soil = soil is not None
         mu = mu_override if mu_override is not None else (pad.friction_soil if on_soil else pad.friction_rigid)
-        g_par = np.zeros(35)
-        g_par[0] = settings.dt
-        g_par[1] = g
-        g_par[2] = model.platform_mass
-        g_par[3:6] = model.platform_com
-        g_par[6] = pad.radius
-        g_par[7] = pad.thickness
-        g_par[8] = settings.contact_stiffness
-        g_par[9] = critical_damping(settings.contact_stiffness, model.lower_mass, settings.contact_damping_ratio)
-        g_par[10] = settings.friction_stiffness
-        g_par[11] = critical_damping(settings.friction_stiffness, model.lower_mass, settings.contact_damping_ratio)
-        g_par[12] = mu
-        g_par[13] = 1.0 if on_soil else 0.0
-        g_par[14] = spec.primary_absorber.friction if settings.strut_friction else 0.0
-        g_par[15] = settings.v_reg
-        g_par[16] = 10.0 * spec.primary_absorber.stiffness
-        g_par[17] = model.total_mass
-        g_par[18] = min(1.0, settings.dt / settings.acceleration_filter)
-        g_par[19] = 0.01
-        g_par[21] = settings.theta
-        g_par[23] = settings.rest_speed
-        g_par[24] = settings.rest_rate
-        g_par[25] = max(1, int(round(settings.rest_hold / settings.dt)))  # steps
-        g_par[26:35] = model.platform_inertia.reshape(-1)
+        g_par = np.zeros(G_SIZE)
+        g_par[G_DT] = settings.dt
+        g_par[G_GRAVITY] = g
+        g_par[G_M_PLATFORM] = model.platform_mass
+        g_par[G_COM_PLATFORM:G_COM_PLATFORM + 3] = model.platform_com
+        g_par[G_PAD_RADIUS] = pad.radius
+        g_par[G_PAD_SOLE] = pad.thickness
+        g_par[G_K_N] = settings.contact_stiffness
+        g_par[G_C_N] = critical_damping(settings.contact_stiffness, model.lower_mass, settings.contact_damping_ratio)
+        g_par[G_K_T] = settings.friction_stiffness
+        g_par[G_C_T] = critical_damping(settings.friction_stiffness, model.lower_mass, settings.contact_damping_ratio)
+        g_par[G_MU] = mu
+        g_par[G_ON_SOIL] = 1.0 if on_soil else 0.0
+        g_par[G_MU_PS] = spec.primary_absorber.friction if settings.strut_friction else 0.0
+        g_par[G_V_REG] = settings.v_reg
+        g_par[G_K_STOP] = 10.0 * spec.primary_absorber.stiffness
+        g_par[G_M_TOTAL] = model.total_mass
+        g_par[G_ALPHA_ACC] = min(1.0, settings.dt / settings.acceleration_filter)
+        g_par[G_V_REG_WALL] = 0.01
+        g_par[G_THETA] = settings.theta
+        g_par[G_REST_SPEED] = settings.rest_speed
+        g_par[G_REST_RATE] = settings.rest_rate
+        g_par[G_REST_HOLD] = max(1, int(round(settings.rest_hold / settings.dt)))  # steps
+        g_par[G_I_PLATFORM:G_I_PLATFORM + 9] = model.platform_inertia.reshape(-1)
         engine = EngineParams.from_spec(spec.engine, model.total_mass, g)
         self.engine_a = np.array([1.0 if engine.enabled else 0.0, engine.thrust, engine.delay, engine.decay_time])
-        g_par[20] = critical_damping(spec.primary_absorber.stiffness, model.lower_mass, settings.strut_damping_ratio)
+        g_par[G_C_PS] = critical_damping(spec.primary_absorber.stiffness, model.lower_mass, settings.strut_damping_ratio)
         self.g_par = g_par
         self.tp, self.th, self.tgx, self.tgy, self.traw = terrain.kernel_data(
             pad.radius, clearance_radius(spec.footprint_diameter / 2.0))
@@ -723,8 +731,8 @@ class _Run:
         self.st_fn = np.zeros(n)
         self.st_soil = np.tile(np.array(SOIL_VIRGIN, dtype=float), (n, 1))
         self.st_wall = np.zeros(n)
-        self.out = np.zeros(_OUT_LEG + _OUT_PER_LEG * n)
-        self.track = np.zeros(T_REST + 1)
+        self.out = np.zeros(OUT_LEG + OUT_PER_LEG * n)
+        self.track = np.zeros(TRACK_SIZE)
         self.track[[T_CONTACT, T_REST]] = math.nan  # no contact, not at rest yet
         self.track[[T_DSTAB, T_DGC]] = math.inf     # minima start above any value
         self.x = self._initial_state(initial)
@@ -837,9 +845,9 @@ def _record_row(t, x, nq, out, n):
     r_wp = quat_rotation(x[0], x[1], x[2], x[3])
     phi, theta, psi = attitude_angles(r_wp)
     omega_t = C_PT.T @ (r_wp.T @ x[nq:nq + 3])
-    legs_out = out[_OUT_LEG:].reshape(n, _OUT_PER_LEG)
-    return (t, phi, theta, psi, omega_t[0], omega_t[1], omega_t[2], out[11], *x[4:7], *x[nq + 3:nq + 6],
-            out[0], out[1], out[2], legs_out.copy())
+    legs_out = out[OUT_LEG:].reshape(n, OUT_PER_LEG)
+    return (t, phi, theta, psi, omega_t[0], omega_t[1], omega_t[2], out[O_TILT], *x[4:7], *x[nq + 3:nq + 6],
+            out[O_DSTAB], out[O_DGC], out[O_ACC], legs_out.copy())
 
 
 def _dataset(rows, n, name):

@@ -33,6 +33,9 @@ import numpy as np
 from scipy import ndimage
 
 from landsafe.terrain.features import HalfSphereBoulder, PikeCrater
+from landsafe.touchdown.slots import (TP_BLOCK_RISE, TP_GX, TP_GY, TP_HAS_GRID, TP_HAS_WALL, TP_NX, TP_NY, TP_PAD_RADIUS,
+                                      TP_PIXEL, TP_RAMP_NORMAL, TP_SIZE, TP_WALL_HEIGHT, TP_WALL_NORMAL, TP_WALL_POINT,
+                                      TP_X0, TP_Y0)
 
 __all__ = ["Terrain", "Obstacle", "plane_terrain", "feature_terrain", "dtm_terrain", "terrain_for",
            "FEATURE_KINDS"]
@@ -154,9 +157,8 @@ class Terrain:
         """(params, heights, dh/dx, dh/dy, clearance heights) for the numba kernels, cached per
         (pad radius, clearance sampling radius) [m].
 
-        params = [gx, gy, x0, y0, pixel, nx, ny, has_grid, has_wall, n_w (3), w0 (3), wall_height,
-        block_rise, pad radius (the block's top carries a pad whose rim
-        overlaps it), unused (2), n_ramp (3)]; the first three grids hold the pad-dilated feature
+        params: the ``TP_*`` slots of ``landsafe.touchdown.slots`` (plane gradient, grid geometry,
+        obstacle face and block, ramp normal); the first three grids hold the pad-dilated feature
         heights (or the DTM) relative to the plane and their gradients, the last the feature
         heights dilated by ``clearance_radius`` only: sampled at points no farther apart than
         that radius, they give the highest protuberance inside the footprint without missing a
@@ -194,19 +196,20 @@ class Terrain:
             x0, y0 = float(origin[0]), float(origin[1])
             has_grid = 1.0
         g_y, g_x = np.gradient(heights, pixel)
-        n_ramp = self.plane_normal
-        params = np.zeros(23)
-        params[0:9] = [gx, gy, x0, y0, pixel, heights.shape[1], heights.shape[0], has_grid, 0.0]
-        params[20:23] = n_ramp
+        params = np.zeros(TP_SIZE)
+        params[[TP_GX, TP_GY, TP_X0, TP_Y0, TP_PIXEL]] = [gx, gy, x0, y0, pixel]
+        params[TP_NX], params[TP_NY] = heights.shape[1], heights.shape[0]
+        params[TP_HAS_GRID] = has_grid
+        params[TP_RAMP_NORMAL:TP_RAMP_NORMAL + 3] = self.plane_normal
         if self.obstacle is not None:
             c, s = math.cos(self.downhill_azimuth), math.sin(self.downhill_azimuth)
             d = self.obstacle.distance
-            params[8] = 1.0
-            params[9:12] = -self.downhill  # face normal, pointing uphill towards the lander
-            params[12:15] = [d * c, d * s, -d * math.tan(self.slope)]
-            params[15] = self.obstacle.height
-            params[16] = self.obstacle.height / math.cos(self.slope)
-            params[17] = pad_radius
+            params[TP_HAS_WALL] = 1.0
+            params[TP_WALL_NORMAL:TP_WALL_NORMAL + 3] = -self.downhill  # pointing uphill towards the lander
+            params[TP_WALL_POINT:TP_WALL_POINT + 3] = [d * c, d * s, -d * math.tan(self.slope)]
+            params[TP_WALL_HEIGHT] = self.obstacle.height
+            params[TP_BLOCK_RISE] = self.obstacle.height / math.cos(self.slope)
+            params[TP_PAD_RADIUS] = pad_radius
         return (params, np.ascontiguousarray(heights), np.ascontiguousarray(g_x), np.ascontiguousarray(g_y),
                 np.ascontiguousarray(raw))
 

@@ -10,6 +10,7 @@ from landsafe.touchdown.plant import C_PB, L_LEN, build_model
 from landsafe.touchdown.config import TouchdownConfig
 from landsafe.touchdown.kinematics import jacobian_row, leg_kinematics, quat_rotation
 from landsafe.touchdown.simulate import TouchdownConditions, _Run
+from landsafe.touchdown.slots import O_COM
 from landsafe.touchdown.terrain import plane_terrain
 
 
@@ -68,7 +69,7 @@ def test_kernel_kinematics_and_jacobians_equal_drake(any_lander):
     run.x[:] = x
     com_drake = plant.CalcCenterOfMassPositionInWorld(ctx)
     run.advance(1)
-    assert np.allclose(run.out[8:11], com_drake, atol=1e-12)
+    assert np.allclose(run.out[O_COM:O_COM + 3], com_drake, atol=1e-12)
 
 
 def test_kernel_gravity_forces_equal_drake(any_lander):

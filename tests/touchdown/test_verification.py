@@ -10,7 +10,8 @@ import pytest
 from landsafe.touchdown import GRAVITY, MEASURES, TouchdownConditions, simulate_touchdown
 from landsafe.touchdown.config import TouchdownConfig
 from landsafe.touchdown.plant import build_model
-from landsafe.touchdown.simulate import _OUT_LEG, _OUT_PER_LEG, _Run
+from landsafe.touchdown.simulate import _Run
+from landsafe.touchdown.slots import LO_EXT, LO_STROKE, O_N_ACTIVE, OUT_LEG, OUT_PER_LEG
 from landsafe.touchdown.stability_distance import stability_distance
 from landsafe.touchdown.terrain import plane_terrain
 
@@ -48,9 +49,9 @@ def _elastic(spec):
 def _energy(run, model, spec, g):
     plant, ctx = model.plant, model.context
     plant.SetPositionsAndVelocities(ctx, run.x)
-    legs = run.out[_OUT_LEG:].reshape(model.n_legs, _OUT_PER_LEG)
-    springs = (0.5 * spec.primary_absorber.stiffness * np.sum(np.clip(legs[:, 0], 0.0, None) ** 2)
-               + 0.5 * spec.secondary_absorber.stiffness * np.sum(legs[:, 2:4] ** 2))
+    legs = run.out[OUT_LEG:].reshape(model.n_legs, OUT_PER_LEG)
+    springs = (0.5 * spec.primary_absorber.stiffness * np.sum(np.clip(legs[:, LO_STROKE], 0.0, None) ** 2)
+               + 0.5 * spec.secondary_absorber.stiffness * np.sum(legs[:, LO_EXT:LO_EXT + 2] ** 2))
     return (plant.CalcKineticEnergy(ctx) + g * model.total_mass * plant.CalcCenterOfMassPositionInWorld(ctx)[2]
             + springs)
 
@@ -67,7 +68,7 @@ def test_frictionless_elastic_drop_conserves_energy(lem4c):
     touched = False
     for _ in range(int(0.5 / settings.dt)):
         assert run.advance(1) == (0, 1)
-        in_contact = run.out[7] > 0
+        in_contact = run.out[O_N_ACTIVE] > 0
         if e0 is None:
             e0 = _energy(run, model, spec, g)
         touched |= in_contact

@@ -27,7 +27,8 @@ from pydrake.multibody.tree import BodyIndex
 from landsafe.lander.spec import LanderSpec
 from landsafe.touchdown.config import TouchdownConfig
 from landsafe.touchdown.plant import build_model
-from landsafe.touchdown.simulate import _OUT_LEG, _OUT_PER_LEG, STEP_OK, TouchdownConditions, _resolve_gravity, \
+from landsafe.touchdown.slots import LO_F_N, LO_PAD, OUT_LEG, OUT_PER_LEG
+from landsafe.touchdown.simulate import STEP_OK, TouchdownConditions, _resolve_gravity, \
     _resolve_soil, _Run
 from landsafe.touchdown.terrain import Terrain
 
@@ -96,14 +97,14 @@ def pivot_energy(spec: LanderSpec, terrain: Terrain, conditions: TouchdownCondit
     for k in range(steps):
         before = run.x.copy()  # the pads in ``out`` are those of the step's start
         code, _ = run.advance(1)
-        legs = run.out[_OUT_LEG:].reshape(n, _OUT_PER_LEG)
-        pads = legs[:, 8:11]
+        legs = run.out[OUT_LEG:].reshape(n, OUT_PER_LEG)
+        pads = legs[:, LO_PAD:LO_PAD + 3]
         if leading is None:
             along = pads @ down
             leading = np.flatnonzero(along > along.max() - LEADING_TOLERANCE)
         if code != STEP_OK:
             return None
-        touched = leading[legs[leading, 6] > 0.0]
+        touched = leading[legs[leading, LO_F_N] > 0.0]
         if touched.size:
             # the state just before the leading impact: L_e is what that impact cannot change
             plant.SetPositionsAndVelocities(context, before)
