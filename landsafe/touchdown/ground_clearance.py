@@ -18,6 +18,7 @@ import math
 import numba
 import numpy as np
 
+from landsafe.touchdown.terrain import bilinear, grid_cell
 from landsafe.touchdown.slots import TP_GX, TP_GY, TP_HAS_GRID, TP_NX, TP_NY, TP_PIXEL, TP_RAMP_NORMAL, TP_X0, TP_Y0
 
 FOOTPRINT_SAMPLES_RADIAL = 8
@@ -45,18 +46,10 @@ def residual_height(tp, raw, x, y) -> float:
     """Feature/DTM height above the plane [m] at (x, y), bilinear on the raw terrain grid."""
     if tp[TP_HAS_GRID] == 0.0:
         return 0.0
-    fx = (x - tp[TP_X0]) / tp[TP_PIXEL]
-    fy = (y - tp[TP_Y0]) / tp[TP_PIXEL]
-    nx = int(tp[TP_NX])
-    ny = int(tp[TP_NY])
-    if fx < 0.0 or fy < 0.0 or fx > nx - 1 or fy > ny - 1:
+    i, j, tx, ty = grid_cell(tp[TP_X0], tp[TP_Y0], tp[TP_PIXEL], int(tp[TP_NX]), int(tp[TP_NY]), x, y)
+    if i < 0:
         return 0.0
-    i = min(int(fx), nx - 2)
-    j = min(int(fy), ny - 2)
-    tx = fx - i
-    ty = fy - j
-    return ((1 - tx) * (1 - ty) * raw[j, i] + tx * (1 - ty) * raw[j, i + 1]
-            + (1 - tx) * ty * raw[j + 1, i] + tx * ty * raw[j + 1, i + 1])
+    return bilinear(raw, i, j, tx, ty)
 
 
 @numba.njit(cache=True)

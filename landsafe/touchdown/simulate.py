@@ -76,7 +76,7 @@ from landsafe.touchdown.slots import (G_ALPHA_ACC, G_C_N, G_C_PS, G_C_T, G_COM_P
 from landsafe.touchdown.soils import GRAVITY, LUNAR_REGOLITH, SOILS, Soil
 from landsafe.touchdown.stability_distance import stability_distance_kernel
 from landsafe.touchdown.strut_friction import normal_force_on_axis, strut_friction_force
-from landsafe.touchdown.terrain import Terrain
+from landsafe.touchdown.terrain import Terrain, pad_terrain
 from landsafe.touchdown.unilateral_contact import add_outer, solve_unilateral
 
 MEASURES: dict[str, tuple[str, str]] = {
@@ -168,39 +168,6 @@ class TouchdownResult:
 # ---------------------------------------------------------------------------------------------
 # numba kernel
 # ---------------------------------------------------------------------------------------------
-@numba.njit(cache=True)
-def _terrain_at(tp, th, tgx, tgy, x, y, z):
-    """(height, dh/dx, dh/dy) of the pad-dilated terrain at (x, y) under a pad sole at height z."""
-    h = tp[TP_GX] * x + tp[TP_GY] * y
-    hx = tp[TP_GX]
-    hy = tp[TP_GY]
-    if tp[TP_HAS_GRID] != 0.0:
-        fx = (x - tp[TP_X0]) / tp[TP_PIXEL]
-        fy = (y - tp[TP_Y0]) / tp[TP_PIXEL]
-        nx = int(tp[TP_NX])
-        ny = int(tp[TP_NY])
-        if fx >= 0.0 and fy >= 0.0 and fx <= nx - 1 and fy <= ny - 1:
-            i = min(int(fx), nx - 2)
-            j = min(int(fy), ny - 2)
-            tx = fx - i
-            ty = fy - j
-            w00 = (1 - tx) * (1 - ty)
-            w10 = tx * (1 - ty)
-            w01 = (1 - tx) * ty
-            w11 = tx * ty
-            h += w00 * th[j, i] + w10 * th[j, i + 1] + w01 * th[j + 1, i] + w11 * th[j + 1, i + 1]
-            hx += w00 * tgx[j, i] + w10 * tgx[j, i + 1] + w01 * tgx[j + 1, i] + w11 * tgx[j + 1, i + 1]
-            hy += w00 * tgy[j, i] + w10 * tgy[j, i + 1] + w01 * tgy[j + 1, i] + w11 * tgy[j + 1, i + 1]
-    if tp[TP_HAS_WALL] != 0.0:
-        # on top of the block (its top is parallel to the ramp): a pad whose rim overlaps the top
-        # and whose sole is above half the face height; lower, the face stops it (``_step``)
-        past = -((x - tp[TP_WALL_POINT]) * tp[TP_WALL_NORMAL] + (y - tp[TP_WALL_POINT + 1]) * tp[TP_WALL_NORMAL + 1]
-                 + (h - tp[TP_WALL_POINT + 2]) * tp[TP_WALL_NORMAL + 2])
-        if past > -tp[TP_PAD_RADIUS] and z - h > 0.5 * tp[TP_BLOCK_RISE]:
-            h += tp[TP_BLOCK_RISE]
-    return h, hx, hy
-
-
 @numba.njit(cache=True)
 def _step(x, m_mat, cv, frames, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tgx, tgy, traw,
           belly, offsets, st_hc, st_br, st_anchor, st_fn, st_soil, st_wall, out, track):
@@ -346,7 +313,7 @@ def _step(x, m_mat, cv, frames, legs, index, g_par, hc_a, br_a, soil_a, tp, th, 
         # --- footpad contact with the terrain --------------------------------------------------
         foot = hip - (legs[i, L_LEN] - s) * ez
         pads[i] = foot
-        h, hx, hy = _terrain_at(tp, th, tgx, tgy, foot[0], foot[1], foot[2] - d_sole)
+        h, hx, hy = pad_terrain(tp, th, tgx, tgy, foot[0], foot[1], foot[2] - d_sole)
         nrm = np.array([-hx, -hy, 1.0])
         nrm /= math.sqrt(dot(nrm, nrm))
         gap = (foot[2] - h) * nrm[2] - d_sole
@@ -612,7 +579,7 @@ def _foot_gaps(x, legs, index, g_par, tp, th, tgx, tgy):
     for i in range(n):
         hip, r_wu, a0, a1, ez = leg_kinematics(q, legs, index, r_wp, p_p, i)
         foot = hip - (legs[i, L_LEN] - q[index[i, I_QS]]) * ez
-        h, hx, hy = _terrain_at(tp, th, tgx, tgy, foot[0], foot[1], foot[2] - g_par[G_PAD_SOLE])
+        h, hx, hy = pad_terrain(tp, th, tgx, tgy, foot[0], foot[1], foot[2] - g_par[G_PAD_SOLE])
         nz = 1.0 / math.sqrt(hx * hx + hy * hy + 1.0)
         gaps[i] = (foot[2] - h) * nz - g_par[G_PAD_SOLE]
     return gaps

@@ -29,6 +29,7 @@ import math
 from dataclasses import dataclass, field
 from functools import lru_cache
 
+import numba
 import numpy as np
 from scipy import ndimage
 
@@ -38,7 +39,7 @@ from landsafe.touchdown.slots import (TP_BLOCK_RISE, TP_GX, TP_GY, TP_HAS_GRID, 
                                       TP_X0, TP_Y0)
 
 __all__ = ["Terrain", "Obstacle", "plane_terrain", "feature_terrain", "dtm_terrain", "terrain_for",
-           "FEATURE_KINDS"]
+           "FEATURE_KINDS", "pad_terrain", "grid_cell", "bilinear"]
 
 FEATURE_KINDS = {"F": None, "flat": None, "B": HalfSphereBoulder, "boulder": HalfSphereBoulder,
                  "C": PikeCrater, "crater": PikeCrater}
@@ -224,20 +225,67 @@ def _dilate(heights: np.ndarray, radius_px: float) -> np.ndarray:
     return ndimage.maximum_filter(heights, footprint=disc, mode="constant", cval=0.0)
 
 
+@numba.njit(cache=True)
+def grid_cell(x0, y0, pixel, nx, ny, x, y):
+    """Cell (i, j) and fractions (tx, ty) of (x, y) [m] on a grid of nx x ny nodes with node
+    [0, 0] at (x0, y0) and spacing ``pixel``; i = -1 outside the grid."""
+    fx = (x - x0) / pixel
+    fy = (y - y0) / pixel
+    if fx >= 0.0 and fy >= 0.0 and fx <= nx - 1 and fy <= ny - 1:
+        i = min(int(fx), nx - 2)
+        j = min(int(fy), ny - 2)
+        return i, j, fx - i, fy - j
+    return -1, -1, 0.0, 0.0
+
+
+@numba.njit(cache=True)
+def bilinear(grid, i, j, tx, ty):
+    """Bilinear value of ``grid`` (rows along y) in cell (i, j) at fractions (tx, ty)
+    (``grid_cell``): the one interpolation of every terrain grid (heights, gradients, clearance)."""
+    return ((1 - tx) * (1 - ty) * grid[j, i] + tx * (1 - ty) * grid[j, i + 1]
+            + (1 - tx) * ty * grid[j + 1, i] + tx * ty * grid[j + 1, i + 1])
+
+
+@numba.njit(cache=True)
+def _bilinear_points(grid, x0, y0, pixel, xs, ys):
+    out = np.zeros(xs.shape[0])
+    for k in range(xs.shape[0]):
+        i, j, tx, ty = grid_cell(x0, y0, pixel, grid.shape[1], grid.shape[0], xs[k], ys[k])
+        if i >= 0:
+            out[k] = bilinear(grid, i, j, tx, ty)
+    return out
+
+
 def _bilinear_numpy(grid, x, y):
-    heights, pixel, origin = grid
-    heights = np.asarray(heights, dtype=float)
-    ny, nx = heights.shape
-    fx = (np.asarray(x, dtype=float) - origin[0]) / pixel
-    fy = (np.asarray(y, dtype=float) - origin[1]) / pixel
-    inside = (fx >= 0) & (fx <= nx - 1) & (fy >= 0) & (fy <= ny - 1)
-    i = np.clip(np.floor(fx).astype(int), 0, nx - 2)
-    j = np.clip(np.floor(fy).astype(int), 0, ny - 2)
-    tx = np.clip(fx - i, 0.0, 1.0)
-    ty = np.clip(fy - j, 0.0, 1.0)
-    z = ((1 - tx) * (1 - ty) * heights[j, i] + tx * (1 - ty) * heights[j, i + 1]
-         + (1 - tx) * ty * heights[j + 1, i] + tx * ty * heights[j + 1, i + 1])
-    return np.where(inside, z, 0.0)
+    """``bilinear`` at the points (x, y) [m] (broadcast) of a (values, pixel, origin) grid; 0 outside."""
+    values, pixel, origin = grid
+    x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+    z = _bilinear_points(np.ascontiguousarray(values, dtype=float), float(origin[0]), float(origin[1]),
+                         float(pixel), x.ravel(), y.ravel())
+    return z.reshape(x.shape)
+
+
+@numba.njit(cache=True)
+def pad_terrain(tp, th, tgx, tgy, x, y, z):
+    """(height [m], dh/dx, dh/dy) of the pad-dilated terrain (``kernel_data``) at (x, y) under a
+    pad sole at height z: plane plus the bilinear grid, plus the obstacle block's top."""
+    h = tp[TP_GX] * x + tp[TP_GY] * y
+    hx = tp[TP_GX]
+    hy = tp[TP_GY]
+    if tp[TP_HAS_GRID] != 0.0:
+        i, j, tx, ty = grid_cell(tp[TP_X0], tp[TP_Y0], tp[TP_PIXEL], int(tp[TP_NX]), int(tp[TP_NY]), x, y)
+        if i >= 0:
+            h += bilinear(th, i, j, tx, ty)
+            hx += bilinear(tgx, i, j, tx, ty)
+            hy += bilinear(tgy, i, j, tx, ty)
+    if tp[TP_HAS_WALL] != 0.0:
+        # on top of the block (its top is parallel to the ramp): a pad whose rim overlaps the top
+        # and whose sole is above half the face height; lower, the face stops it (``simulate``)
+        past = -((x - tp[TP_WALL_POINT]) * tp[TP_WALL_NORMAL] + (y - tp[TP_WALL_POINT + 1]) * tp[TP_WALL_NORMAL + 1]
+                 + (h - tp[TP_WALL_POINT + 2]) * tp[TP_WALL_NORMAL + 2])
+        if past > -tp[TP_PAD_RADIUS] and z - h > 0.5 * tp[TP_BLOCK_RISE]:
+            h += tp[TP_BLOCK_RISE]
+    return h, hx, hy
 
 
 def plane_terrain(slope_deg: float = 0.0, downhill_azimuth: float = 0.0) -> Terrain:

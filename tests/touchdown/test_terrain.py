@@ -8,8 +8,7 @@ import numpy as np
 import pytest
 
 from landsafe.terrain.features import HalfSphereBoulder, PikeCrater
-from landsafe.touchdown.simulate import _terrain_at
-from landsafe.touchdown.terrain import Obstacle, Terrain, dtm_terrain, feature_terrain, plane_terrain, terrain_for
+from landsafe.touchdown.terrain import Obstacle, Terrain, dtm_terrain, feature_terrain, pad_terrain, plane_terrain, terrain_for
 
 
 def test_plane_slope_and_azimuth():
@@ -19,7 +18,7 @@ def test_plane_slope_and_azimuth():
     n = t.normal(0.3, 0.2)
     assert np.allclose(n, [0.0, math.sin(math.radians(15.0)), math.cos(math.radians(15.0))])
     tp, th, tgx, tgy, _ = t.kernel_data(0.15)
-    h, hx, hy = _terrain_at(tp, th, tgx, tgy, 0.4, -1.3, math.inf)
+    h, hx, hy = pad_terrain(tp, th, tgx, tgy, 0.4, -1.3, math.inf)
     assert h == pytest.approx(float(t.height(0.4, -1.3)))
 
 
@@ -28,11 +27,11 @@ def test_boulder_is_dilated_by_the_pad():
     t = feature_terrain(boulder)
     tp, th, tgx, tgy, raw = t.kernel_data(0.15)
     # at the boulder's foot a level pad centred 0.1 m outside already rests on it
-    h_out, _, _ = _terrain_at(tp, th, tgx, tgy, 0.6, 0.0, math.inf)
+    h_out, _, _ = pad_terrain(tp, th, tgx, tgy, 0.6, 0.0, math.inf)
     assert h_out > 0.1
     assert float(boulder.height(0.6, 0.0)) == 0.0
     # top: dilation changes nothing at the crest; raw grid is the feature itself
-    h_top, _, _ = _terrain_at(tp, th, tgx, tgy, 0.0, 0.0, math.inf)
+    h_top, _, _ = pad_terrain(tp, th, tgx, tgy, 0.0, 0.0, math.inf)
     assert h_top == pytest.approx(0.5, abs=2e-3)
     assert raw.max() == pytest.approx(0.5, abs=2e-3)
 
@@ -41,7 +40,7 @@ def test_crater_floor_depth():
     crater = PikeCrater(2.5)
     t = feature_terrain(crater, slope_deg=0.0)
     tp, th, tgx, tgy, _ = t.kernel_data(0.15)
-    h, hx, hy = _terrain_at(tp, th, tgx, tgy, 0.0, 0.0, math.inf)
+    h, hx, hy = pad_terrain(tp, th, tgx, tgy, 0.0, 0.0, math.inf)
     assert h == pytest.approx(crater.rim_height - crater.depth, abs=1e-6)
     assert abs(hx) < 1e-9 and abs(hy) < 1e-9
 
@@ -51,7 +50,7 @@ def test_dtm_patch_bilinear():
     t = dtm_terrain(heights, 1.0, (0.0, 0.0))
     assert float(t.height(0.25, 0.5)) == pytest.approx(0.25)
     tp, th, tgx, tgy, _ = t.kernel_data(0.1)
-    h, hx, _ = _terrain_at(tp, th, tgx, tgy, 0.25, 0.5, math.inf)
+    h, hx, _ = pad_terrain(tp, th, tgx, tgy, 0.25, 0.5, math.inf)
     assert h == pytest.approx(0.25) and hx == pytest.approx(1.0)
 
 
@@ -60,8 +59,8 @@ def test_obstacle_block_top():
     t = Terrain(slope=slope, obstacle=Obstacle(distance=2.0, height=0.2))
     tp, th, tgx, tgy, _ = t.kernel_data(0.15)
     rise = 0.2 / math.cos(slope)
-    before, _, _ = _terrain_at(tp, th, tgx, tgy, 1.7, 0.0, math.inf)
-    after, _, _ = _terrain_at(tp, th, tgx, tgy, 2.1, 0.0, math.inf)
+    before, _, _ = pad_terrain(tp, th, tgx, tgy, 1.7, 0.0, math.inf)
+    after, _, _ = pad_terrain(tp, th, tgx, tgy, 2.1, 0.0, math.inf)
     assert after - before == pytest.approx(rise - 0.4 * math.tan(slope), rel=1e-9)
 
 
@@ -74,9 +73,9 @@ def test_obstacle_edge_carries_a_pad_landing_on_it():
     tp, th, tgx, tgy, _ = t.kernel_data(0.15)
     ramp = -1.9 * math.tan(slope)
     rise = 0.2 / math.cos(slope)
-    high, _, _ = _terrain_at(tp, th, tgx, tgy, 1.9, 0.0, ramp + rise + 0.01)
-    low, _, _ = _terrain_at(tp, th, tgx, tgy, 1.9, 0.0, ramp + 0.01)
-    clear, _, _ = _terrain_at(tp, th, tgx, tgy, 1.8, 0.0, ramp + rise + 0.01)
+    high, _, _ = pad_terrain(tp, th, tgx, tgy, 1.9, 0.0, ramp + rise + 0.01)
+    low, _, _ = pad_terrain(tp, th, tgx, tgy, 1.9, 0.0, ramp + 0.01)
+    clear, _, _ = pad_terrain(tp, th, tgx, tgy, 1.8, 0.0, ramp + rise + 0.01)
     assert high == pytest.approx(ramp + rise, rel=1e-9)
     assert low == pytest.approx(ramp, rel=1e-9)
     assert clear == pytest.approx(-1.8 * math.tan(slope), rel=1e-9)
