@@ -34,9 +34,9 @@ import numpy as np
 from scipy import ndimage
 
 from landsafe.terrain.features import HalfSphereBoulder, PikeCrater
-from landsafe.touchdown.slots import (TP_BLOCK_RISE, TP_GX, TP_GY, TP_HAS_GRID, TP_HAS_WALL, TP_NX, TP_NY, TP_PAD_RADIUS,
-                                      TP_PIXEL, TP_RAMP_NORMAL, TP_SIZE, TP_WALL_HEIGHT, TP_WALL_NORMAL, TP_WALL_POINT,
-                                      TP_X0, TP_Y0)
+from landsafe.touchdown.slots import (TP_BLOCK_RISE, TP_GX, TP_GY, TP_HAS_GRID, TP_HAS_WALL, TP_NX, TP_NY,
+                                      TP_PAD_RADIUS, TP_PIXEL, TP_RAMP_NORMAL, TP_SIZE, TP_WALL_HEIGHT, TP_WALL_NORMAL,
+                                      TP_WALL_POINT, TP_X0, TP_Y0)
 
 __all__ = ["Terrain", "Obstacle", "plane_terrain", "feature_terrain", "dtm_terrain", "terrain_for",
            "FEATURE_KINDS", "pad_terrain", "grid_cell", "bilinear"]

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from landsafe.terrain.features import HalfSphereBoulder, PikeCrater
-from landsafe.touchdown.terrain import Obstacle, Terrain, dtm_terrain, feature_terrain, pad_terrain, plane_terrain, terrain_for
+from landsafe.touchdown.terrain import (Obstacle, Terrain, dtm_terrain, feature_terrain, pad_terrain, plane_terrain,
+                                       terrain_for)
 
 
 def test_plane_slope_and_azimuth():
