@@ -11,8 +11,9 @@ What is shared with the compiled loop, so that a fix there applies here:
   start deployed, moving with the platform; the pads are set level with the terrain under them;
 * the measures: ``stability_distance_kernel`` (eq. 3.10) on the system COM and the pad joints,
   ``ground_clearance_kernel`` (eq. 3.11) on the spec's belly points, the same running extremes,
-  instability stop, rest rule, acceleration filter and record rows (``simulate._track`` logic,
-  ``_record_row``, ``_dataset``);
+  instability stop and rest rule (the compiled loop's ``out`` slots folded by ``simulate._track``),
+  status, reason and measures (``simulate.run_outcome``), acceleration filter and record rows
+  (``_record_row``, ``_dataset``);
 * the force laws, through ``AbsorberForces``.
 
 What differs (docs/touchdown.md, "The Drake engine"): the pad is a body on a ball joint with a
@@ -37,10 +38,13 @@ from landsafe.touchdown.config import TouchdownConfig
 from landsafe.touchdown.drake_diagram import KERB_DEPTH, LanderDiagram, build_diagram, check_supported
 from landsafe.touchdown.ground_clearance import clearance_radius, footprint_offsets, ground_clearance_kernel
 from landsafe.touchdown.plant import _spec_key, build_model
-from landsafe.touchdown.simulate import (_MAX_SPEED, MEASURES, TouchdownConditions, TouchdownResult, _dataset,
-                                         _nan_measures, _record_row, _resolve_gravity, _resolve_soil, _Run)
-from landsafe.touchdown.slots import (LO_CONTACT, LO_EXT, LO_F_N, LO_F_PS, LO_F_SEC, LO_F_WALL, LO_PAD, LO_STROKE,
-                                      O_ACC, O_DGC, O_DSTAB, O_TILT, OUT_LEG, OUT_PER_LEG)
+from landsafe.touchdown.simulate import (_MAX_SPEED, STEP_AT_REST, STEP_DIVERGED, STEP_OK, STEP_UNSTABLE,
+                                         TouchdownConditions, TouchdownResult, _dataset, _nan_measures, _record_row,
+                                         _resolve_gravity, _resolve_soil, _Run, _track, new_track, run_outcome)
+from landsafe.touchdown.slots import (G_DT, G_REST_HOLD, G_REST_RATE, G_REST_SPEED, G_SIZE, LO_CONTACT, LO_EXT, LO_F_N,
+                                      LO_F_PS, LO_F_SEC, LO_F_WALL, LO_PAD, LO_STROKE, O_ACC, O_ACC_VEC, O_COM, O_DGC,
+                                      O_DSTAB, O_EXT_MAX, O_N_ACTIVE, O_PAD_SPEED, O_RATE, O_SHORT_MAX, O_SPEED,
+                                      O_STROKE_MAX, O_TILT, OUT_LEG, OUT_PER_LEG)
 from landsafe.touchdown.stability_distance import stability_distance_kernel
 from landsafe.touchdown.terrain import Terrain
 
@@ -106,7 +110,7 @@ class _Drive:
         self.alpha = min(1.0, self.dt / settings.acceleration_filter)
         self.hold = max(1, int(round(settings.rest_hold / self.dt)))
         self.rows = []
-        self.code = "ok"
+        self.code = STEP_OK
 
     def _set_initial(self, x0: np.ndarray, terrain: Terrain) -> None:
         plant = self.b.plant
@@ -127,9 +131,11 @@ class _Drive:
 
     def run(self) -> TouchdownResult:
         s = self.s
-        n = self.n
-        self.track = {"contact": math.nan, "dstab": math.inf, "dgc": math.inf, "acc": 0.0, "sp": 0.0, "st": 0.0,
-                      "sc": 0.0, "tilt": 0.0, "rest_count": 0, "rest": math.nan}
+        self.out = np.zeros(OUT_LEG + OUT_PER_LEG * self.n)
+        self.track = new_track()
+        # the compiled loop's run parameters that its _track reads, at this engine's time step
+        self.g_par = np.zeros(G_SIZE)
+        self.g_par[[G_DT, G_REST_SPEED, G_REST_RATE, G_REST_HOLD]] = [self.dt, s.rest_speed, s.rest_rate, self.hold]
         self.acc = np.zeros(3)
         self.v_prev = self.b.plant.GetVelocities(self.pc)[3:6].copy()
         self.start_xy = self.b.plant.GetPositions(self.pc)[4:6].copy()
@@ -137,33 +143,19 @@ class _Drive:
         self.simulator.set_monitor(self._monitor)
         self.simulator.Initialize()
         self.simulator.AdvanceTo(s.t_max)
-        status, reason = "stable", ""
-        if self.code == "diverged":
-            status, reason = "failed", "diverged: non-finite or runaway state"
-        elif self.code == "unstable":
-            status, reason = "unstable", f"stability distance < 0 at t = {self.root.get_time():.3f} s"
-        tr = self.track
-        if status == "stable" and math.isnan(tr["contact"]):
-            status, reason = "failed", "no ground contact within t_max"
-        if status == "stable" and math.isnan(tr["rest"]):
-            reason = "t_max reached before rest"
         q = self.b.plant.GetPositions(self.pc)
-        r_wp = RotationMatrix(_quat(q)).matrix()
-        measures = {"stability_distance": tr["dstab"], "ground_clearance": tr["dgc"], "primary_stroke": tr["sp"],
-                    "secondary_tension": tr["st"], "secondary_compression": tr["sc"], "peak_acceleration": tr["acc"],
-                    "final_tilt": math.acos(max(-1.0, min(1.0, r_wp[2, 2]))), "time_to_rest": tr["rest"],
-                    "max_tilt": tr["tilt"], "final_drift": float(np.linalg.norm(q[4:6] - self.start_xy))}
-        if status == "failed":
-            measures = _nan_measures()
-        result = TouchdownResult(status, reason, {k: float(measures[k]) for k in MEASURES}, self.root.get_time(),
-                                 self.steps, final_state=self.b.plant.GetPositionsAndVelocities(self.pc).copy())
+        status, reason, measures = run_outcome(self.code, self.track, self.root.get_time(),
+                                               RotationMatrix(_quat(q)).matrix(),
+                                               float(np.linalg.norm(q[4:6] - self.start_xy)))
+        result = TouchdownResult(status, reason, measures, self.root.get_time(), self.steps,
+                                 final_state=self.b.plant.GetPositionsAndVelocities(self.pc).copy())
         if self.record and self.rows:
-            result.timeseries = _dataset(self.rows, n, self.name)
+            result.timeseries = _dataset(self.rows, self.n, self.name)
         return result
 
     def _monitor(self, root) -> EventStatus:
-        """Measures after each plant step (the compiled loop's ``_track``); stops the run when
-        unstable, at rest or diverged."""
+        """Measures after each plant step into the compiled loop's ``out`` slots, folded by its
+        ``_track``; stops the run when unstable, at rest or diverged."""
         t = root.get_time()
         if t <= 0.0:
             return EventStatus.DidNothing()
@@ -174,49 +166,51 @@ class _Drive:
         nq = plant.num_positions()
         v = x[nq:]
         if not np.all(np.isfinite(x)) or np.max(np.abs(v)) > _MAX_SPEED:
-            self.code = "diverged"
+            self.code = STEP_DIVERGED
             return EventStatus.ReachedTermination(self.b.diagram, "diverged")
-        tr = self.track
         q = x[:nq]
         r_wp = plant.EvalBodyPoseInWorld(pc, self.b.platform).rotation().matrix()
         pads = np.array([plant.EvalBodyPoseInWorld(pc, b).translation() for b in self.b.pads])
         com = plant.CalcCenterOfMassPositionInWorld(pc)
-        d_stab = stability_distance_kernel(com, pads)
-        belly_w = self.belly @ r_wp.T + q[4:7]
-        d_gc = ground_clearance_kernel(belly_w, pads, self.tp, self.traw, self.offsets)
         acc = (v[3:6] - self.v_prev) / self.dt
         self.acc += self.alpha * (acc - self.acc)
         self.v_prev = v[3:6].copy()
         diag = self.b.absorbers.diagnostics(self.ac)
         f_ground, f_kerb = self._pad_forces()
-        in_contact = bool(np.any(f_ground > 0.0) or np.any(f_kerb > 0.0))
-        if in_contact and math.isnan(tr["contact"]):
-            tr["contact"] = t - self.dt
-        tilt = math.acos(max(-1.0, min(1.0, r_wp[2, 2])))
-        contact = not math.isnan(tr["contact"])
-        if contact:
-            tr["dstab"] = min(tr["dstab"], d_stab)
-            tr["dgc"] = min(tr["dgc"], d_gc)
-            tr["acc"] = max(tr["acc"], float(np.linalg.norm(self.acc)))
-        tr["sp"] = max(tr["sp"], float(diag[:, D_STROKE].max()))
+        out = self.out
+        out[O_DSTAB] = stability_distance_kernel(com, pads)
+        out[O_DGC] = ground_clearance_kernel(self.belly @ r_wp.T + q[4:7], pads, self.tp, self.traw, self.offsets)
+        out[O_ACC_VEC:O_ACC_VEC + 3] = self.acc
+        out[O_ACC] = float(np.linalg.norm(self.acc))
+        out[O_PAD_SPEED] = self._pad_speed()
+        out[O_N_ACTIVE] = np.count_nonzero((f_ground > 0.0) | (f_kerb > 0.0))
+        out[O_COM:O_COM + 3] = com
+        out[O_TILT] = math.acos(max(-1.0, min(1.0, r_wp[2, 2])))
         ext = diag[:, [D_EXT_A, D_EXT_B]]
-        tr["st"] = max(tr["st"], float(ext.max()))
-        tr["sc"] = max(tr["sc"], float(-ext.min()))
-        tr["tilt"] = max(tr["tilt"], tilt)
+        out[O_STROKE_MAX] = max(0.0, float(diag[:, D_STROKE].max()))
+        out[O_EXT_MAX] = max(0.0, float(ext.max()))
+        out[O_SHORT_MAX] = max(0.0, float(-ext.min()))
+        out[O_SPEED] = math.sqrt(v[3:6] @ v[3:6])
+        out[O_RATE] = math.sqrt(v[0:3] @ v[0:3])
+        legs = out[OUT_LEG:].reshape(self.n, OUT_PER_LEG)
+        legs[:, LO_STROKE] = diag[:, D_STROKE]
+        legs[:, LO_F_PS] = diag[:, D_F_PS]
+        legs[:, LO_EXT] = diag[:, D_EXT_A]
+        legs[:, LO_EXT + 1] = diag[:, D_EXT_B]
+        legs[:, LO_F_SEC] = diag[:, D_F_A]
+        legs[:, LO_F_SEC + 1] = diag[:, D_F_B]
+        legs[:, LO_F_N] = f_ground
+        legs[:, LO_F_WALL] = f_kerb
+        legs[:, LO_PAD:LO_PAD + 3] = pads
+        legs[:, LO_CONTACT] = f_ground > 0.0
+        self.code = _track(self.track, out, self.g_par)
         if self.record and (self.steps - 1) % self.s.record_every == 0:
-            self.rows.append(self._row(t - self.dt, x, nq, d_stab, d_gc, tilt, diag, pads, f_ground, f_kerb))
-        if contact and d_stab < 0.0:
-            self.code = "unstable"
+            # the compiled layout's [q; v] head: quaternion, platform origin, then w, v of the platform
+            self.rows.append(_record_row(t - self.dt, np.concatenate([x[:7], x[nq:nq + 6]]), 7, out, self.n))
+        if self.code == STEP_UNSTABLE:
             return EventStatus.ReachedTermination(self.b.diagram, "unstable")
-        if contact and math.sqrt(v[3:6] @ v[3:6]) < self.s.rest_speed and math.sqrt(v[0:3] @ v[0:3]) < self.s.rest_rate \
-                and self._pad_speed() < self.s.rest_speed:
-            tr["rest_count"] += 1
-            if tr["rest_count"] >= self.hold:
-                tr["rest"] = (t - self.dt) - (self.hold - 1) * self.dt - tr["contact"]
-                self.code = "rest"
-                return EventStatus.ReachedTermination(self.b.diagram, "at rest")
-        else:
-            tr["rest_count"] = 0
+        if self.code == STEP_AT_REST:
+            return EventStatus.ReachedTermination(self.b.diagram, "at rest")
         return EventStatus.DidNothing()
 
     def _pad_speed(self) -> float:
@@ -256,25 +250,6 @@ class _Drive:
             f_ground[pad] += abs(float(force @ self.n_ramp))
         else:
             f_kerb[pad] += float(np.linalg.norm(force))
-
-    def _row(self, t, x, nq, d_stab, d_gc, tilt, diag, pads, f_ground, f_kerb):
-        n = self.n
-        out = np.zeros(OUT_LEG + OUT_PER_LEG * n)
-        out[O_DSTAB], out[O_DGC], out[O_ACC], out[O_TILT] = d_stab, d_gc, float(np.linalg.norm(self.acc)), tilt
-        legs = out[OUT_LEG:].reshape(n, OUT_PER_LEG)
-        legs[:, LO_STROKE] = diag[:, D_STROKE]
-        legs[:, LO_F_PS] = diag[:, D_F_PS]
-        legs[:, LO_EXT] = diag[:, D_EXT_A]
-        legs[:, LO_EXT + 1] = diag[:, D_EXT_B]
-        legs[:, LO_F_SEC] = diag[:, D_F_A]
-        legs[:, LO_F_SEC + 1] = diag[:, D_F_B]
-        legs[:, LO_F_N] = f_ground
-        legs[:, LO_F_WALL] = f_kerb
-        legs[:, LO_PAD:LO_PAD + 3] = pads
-        legs[:, LO_CONTACT] = f_ground > 0.0
-        # the compiled layout's [q; v] head: quaternion, platform origin, then w, v of the platform
-        xc = np.concatenate([x[:7], x[nq:nq + 6]])
-        return _record_row(t, xc, 7, out, n)
 
 
 def _quat(q):

@@ -41,7 +41,7 @@ def footprint_offsets() -> np.ndarray:
     return np.array(pts)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def residual_height(tp, raw, x, y) -> float:
     """Feature/DTM height above the plane [m] at (x, y), bilinear on the raw terrain grid."""
     if tp[TP_HAS_GRID] == 0.0:

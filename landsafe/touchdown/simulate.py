@@ -217,7 +217,7 @@ def _step(x, m_mat, cv, frames, legs, index, g_par, hc_a, br_a, soil_a, tp, th, 
     return _track(track, out, g_par)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _assemble_forces(q, v, cv, frames, legs, index, g_par, hcp, brp, soilp, tp, th, tgx, tgy, st_hc, st_br,
                      st_anchor, st_soil, st_wall, out):
     """Generalised forces tau_n, tangent stiffness K and damping D (J^T k J per element) of every
@@ -294,7 +294,7 @@ def _assemble_forces(q, v, cv, frames, legs, index, g_par, hcp, brp, soilp, tp, 
     return tau, kmat, dmat, contacts, friction, pads, com, max_pad_speed
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _primary_strut(i, s, sdot, k, hcp, st_hc, g_par, tau, kmat, dmat, out, base):
     """Staged honeycomb (Table 3-2, compression only) on the stroke coordinate k of leg i, with the
     structural damping of the loaded stack and the end stop of the deployed strut."""
@@ -316,7 +316,7 @@ def _primary_strut(i, s, sdot, k, hcp, st_hc, g_par, tau, kmat, dmat, out, base)
     out[base + LO_F_PS] = f_ps
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _secondary_struts(i, s, legs, r_wp, p_p, hip, a0, a1, ez, iv, brp, st_br, tau, kmat, row_a, row_b, out, base):
     """The two bending-rod secondary struts of leg i (Table 3-3), massless two-force members
     between their platform attachment and the junction on the upper (cantilever) or lower
@@ -359,7 +359,7 @@ def _secondary_struts(i, s, legs, r_wp, p_p, hip, a0, a1, ez, iv, brp, st_br, ta
     return f_sec
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _pad_on_ground(i, foot, v, p_p, hip, a0, a1, ez, iv, g_par, soilp, tp, th, tgx, tgy, st_soil, st_anchor,
                    contacts, friction):
     """Unilateral contact 2 i of pad i with the terrain along its normal (``terrain.pad_terrain``):
@@ -409,7 +409,7 @@ def _pad_on_ground(i, foot, v, p_p, hip, a0, a1, ez, iv, g_par, soilp, tp, th, t
         fr_u[i, 1] = dot(rel, t2)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _pad_on_face(i, foot, v, p_p, hip, a0, a1, ez, iv, g_par, tp, st_wall, tau, dmat, row_a, contacts):
     """Unilateral contact 2 i + 1 of pad i's rim with the obstacle face (LEM drop tests), a rigid
     wall while the sole is below half the face height (higher, the block's top carries the pad:
@@ -450,7 +450,7 @@ def _pad_on_face(i, foot, v, p_p, hip, a0, a1, ez, iv, g_par, tp, st_wall, tau, 
                                 dmat[a, b] += mu * fw / v_reg_wall * jt[a] * jt[b]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _pad_speed(v, foot, p_p, hip, a0, a1, ez, iv):
     """Speed [m/s] of a pad joint: v_o + w x r + u0 a0 x d + u1 a1 x d + sdot e_z (r from the
     platform origin, d from the hip)."""
@@ -466,7 +466,7 @@ def _pad_speed(v, foot, p_p, hip, a0, a1, ez, iv):
     return math.sqrt(vf0 * vf0 + vf1 * vf1 + vf2 * vf2)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _start_measures(out, com, pads, max_pad_speed, r_wp, p_p, belly, tp, traw, offsets, g_par):
     """Measures at the step's start: stability distance (eq. 3.10) of the system COM over the pad
     joints, ground clearance (eq. 3.11) of the belly points, fastest pad, COM (``com`` arrives
@@ -482,7 +482,7 @@ def _start_measures(out, com, pads, max_pad_speed, r_wp, p_p, belly, tp, traw, o
     out[O_COM:O_COM + 3] = com
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _contact_solve(m_mat, tau, kmat, dmat, v, contacts, friction, pads, st_anchor, g_par):
     """The linearly implicit step (M / theta + dt D + theta dt^2 K) w = M v_n / theta + dt (D v_n
     + tau_n) with its unilateral contacts by active set (``unilateral_contact``), solved twice:
@@ -537,7 +537,7 @@ def _contact_solve(m_mat, tau, kmat, dmat, v, contacts, friction, pads, st_ancho
     return w_pos, f_new, n_solves[0]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _solve_measures(out, f_new, n_solves, r_wp, st_fn, st_wall, n):
     """Per pad the solved ground and face forces (kept for the next step's face friction), the
     pads in contact, and the step's extremes of eq. 6.14-6.16 and the tilt."""
@@ -566,7 +566,7 @@ def _solve_measures(out, f_new, n_solves, r_wp, st_fn, st_wall, n):
     out[O_SHORT_MAX] = short_max
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _filter_acceleration(out, v_new, v, g_par):
     """Platform acceleration (v_n+1 - v_n) / dt through the first-order low-pass of
     ``acceleration_filter`` (gravity not included) and its magnitude."""
@@ -578,7 +578,7 @@ def _filter_acceleration(out, v_new, v, g_par):
     out[O_ACC] = math.sqrt(out[O_ACC_VEC] ** 2 + out[O_ACC_VEC + 1] ** 2 + out[O_ACC_VEC + 2] ** 2)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _update_positions(q, w_pos, index, dt):
     """q_n+1 = q_n + dt w: the attitude quaternion turned by the rotation vector dt w_ang (exact
     for a constant rate, renormalised), the platform origin and the joint coordinates added."""
@@ -788,9 +788,7 @@ class _Run:
         self.st_soil = np.tile(np.array(SOIL_VIRGIN, dtype=float), (n, 1))
         self.st_wall = np.zeros(n)
         self.out = np.zeros(OUT_LEG + OUT_PER_LEG * n)
-        self.track = np.zeros(TRACK_SIZE)
-        self.track[[T_CONTACT, T_REST]] = math.nan  # no contact, not at rest yet
-        self.track[[T_DSTAB, T_DGC]] = math.inf     # minima start above any value
+        self.track = new_track()
         self.x = self._initial_state(initial)
 
     def _initial_state(self, c: TouchdownConditions) -> np.ndarray:
@@ -823,6 +821,38 @@ class _Run:
                         self.engine_a, self.tp, self.th, self.tgx, self.tgy, self.traw, m.belly_points, self.offsets,
                         self.st_hc, self.st_br, self.st_anchor, self.st_fn, self.st_soil, self.st_wall, self.out,
                         self.track)
+
+
+def new_track() -> np.ndarray:
+    """The running extremes of a run before its first step (layout ``slots.T_*``, ``_track``)."""
+    track = np.zeros(TRACK_SIZE)
+    track[[T_CONTACT, T_REST]] = math.nan  # no contact, not at rest yet
+    track[[T_DSTAB, T_DGC]] = math.inf     # minima start above any value
+    return track
+
+
+def run_outcome(code: int, track: np.ndarray, t_stop: float, r_wp: np.ndarray,
+                drift: float) -> tuple[str, str, dict[str, float]]:
+    """(status, reason, measures) of a run that ended with step code ``code`` at time ``t_stop``
+    [s], from its ``track``, final attitude R_WP and horizontal drift [m] (both engines)."""
+    status, reason = "stable", ""
+    if code == STEP_DIVERGED:
+        status, reason = "failed", "diverged: non-finite or runaway state"
+    elif code == STEP_UNSTABLE:
+        status, reason = "unstable", f"stability distance < 0 at t = {t_stop:.3f} s"
+    if status == "stable" and math.isnan(track[T_CONTACT]):
+        status, reason = "failed", "no ground contact within t_max"
+    if status == "stable" and math.isnan(track[T_REST]):
+        reason = "t_max reached before rest"
+    if status == "failed":
+        return status, reason, _nan_measures()
+    measures = {
+        "stability_distance": track[T_DSTAB], "ground_clearance": track[T_DGC], "primary_stroke": track[T_SP],
+        "secondary_tension": track[T_ST], "secondary_compression": track[T_SC], "peak_acceleration": track[T_ACC],
+        "final_tilt": math.acos(max(-1.0, min(1.0, r_wp[2, 2]))), "time_to_rest": track[T_REST],
+        "max_tilt": track[T_TILT], "final_drift": drift,
+    }
+    return status, reason, {k: float(measures[k]) for k in MEASURES}
 
 
 def _nan_measures() -> dict[str, float]:
@@ -862,7 +892,6 @@ def _integrate(run: _Run, record: bool) -> TouchdownResult:
     n_steps = int(math.ceil(s.t_max / dt))
     out, x, track = run.out, run.x, run.track
     start_xy = x[4:6].copy()
-    status, reason = "stable", ""
     rows = []
     steps = 0
     code = STEP_OK
@@ -873,25 +902,9 @@ def _integrate(run: _Run, record: bool) -> TouchdownResult:
         steps += taken
         if record and code != STEP_DIVERGED and (steps - 1) % s.record_every == 0:
             rows.append(_record_row((steps - 1) * dt, x, nq, out, n))
-    if code == STEP_DIVERGED:
-        status, reason = "failed", "diverged: non-finite or runaway state"
-    elif code == STEP_UNSTABLE:
-        status, reason = "unstable", f"stability distance < 0 at t = {(steps - 1) * dt:.3f} s"
-    if status == "stable" and math.isnan(track[T_CONTACT]):
-        status, reason = "failed", "no ground contact within t_max"
-    if status == "stable" and math.isnan(track[T_REST]):
-        reason = "t_max reached before rest"
-    r_wp = quat_rotation(x[0], x[1], x[2], x[3])
-    measures = {
-        "stability_distance": track[T_DSTAB], "ground_clearance": track[T_DGC], "primary_stroke": track[T_SP],
-        "secondary_tension": track[T_ST], "secondary_compression": track[T_SC], "peak_acceleration": track[T_ACC],
-        "final_tilt": math.acos(max(-1.0, min(1.0, r_wp[2, 2]))), "time_to_rest": track[T_REST],
-        "max_tilt": track[T_TILT], "final_drift": float(np.linalg.norm(x[4:6] - start_xy)),
-    }
-    if status == "failed":
-        measures = _nan_measures()
-    result = TouchdownResult(status, reason, {k: float(v) for k, v in measures.items()}, steps * dt, steps,
-                             final_state=x.copy())
+    status, reason, measures = run_outcome(code, track, (steps - 1) * dt, quat_rotation(x[0], x[1], x[2], x[3]),
+                                           float(np.linalg.norm(x[4:6] - start_xy)))
+    result = TouchdownResult(status, reason, measures, steps * dt, steps, final_state=x.copy())
     if record and rows:
         result.timeseries = _dataset(rows, n, run.model.spec.name)
     return result

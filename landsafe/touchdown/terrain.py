@@ -225,7 +225,7 @@ def _dilate(heights: np.ndarray, radius_px: float) -> np.ndarray:
     return ndimage.maximum_filter(heights, footprint=disc, mode="constant", cval=0.0)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def grid_cell(x0, y0, pixel, nx, ny, x, y):
     """Cell (i, j) and fractions (tx, ty) of (x, y) [m] on a grid of nx x ny nodes with node
     [0, 0] at (x0, y0) and spacing ``pixel``; i = -1 outside the grid."""
@@ -238,7 +238,7 @@ def grid_cell(x0, y0, pixel, nx, ny, x, y):
     return -1, -1, 0.0, 0.0
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def bilinear(grid, i, j, tx, ty):
     """Bilinear value of ``grid`` (rows along y) in cell (i, j) at fractions (tx, ty)
     (``grid_cell``): the one interpolation of every terrain grid (heights, gradients, clearance)."""
@@ -265,7 +265,7 @@ def _bilinear_numpy(grid, x, y):
     return z.reshape(x.shape)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def pad_terrain(tp, th, tgx, tgy, x, y, z):
     """(height [m], dh/dx, dh/dy) of the pad-dilated terrain (``kernel_data``) at (x, y) under a
     pad sole at height z: plane plus the bilinear grid, plus the obstacle block's top."""
