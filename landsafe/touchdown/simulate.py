@@ -174,12 +174,6 @@ def _step(x, m_mat, cv, frames, legs, index, g_par, hc_a, br_a, soil_a, tp, th, 
     ``track`` (``_track``). Returns STEP_OK, STEP_DIVERGED (non-finite or runaway
     state), STEP_UNSTABLE (d_stab < 0 after first contact) or STEP_AT_REST.
 
-    The step in four parts: the force assembly at (q_n, v_n) (``_assemble_forces``), the
-    measures of the step's start (``_start_measures``, eq. 3.10, 3.11), the implicit solve with
-    its unilateral contacts and pad friction (``_contact_solve``), then the measures of the solve
-    (``_solve_measures``, ``_filter_acceleration``) and the position and attitude update
-    (``_update_positions``).
-
     The force-law parameters arrive packed in float arrays (``_Run``) and are rebuilt
     into their NamedTuples here: numba unboxes a NamedTuple argument field by field on every
     call (about 4 us of a 30 us step), an array in a fraction of that."""
@@ -188,56 +182,31 @@ def _step(x, m_mat, cv, frames, legs, index, g_par, hc_a, br_a, soil_a, tp, th, 
     brp = BendingRodParams(br_a[0], br_a[1], br_a[2], br_a[3], br_a[4], br_a[5])
     soilp = SoilContactParams(soil_a[0], soil_a[1], soil_a[2], soil_a[3], soil_a[4], soil_a[5], soil_a[6],
                               soil_a[7], soil_a[8], soil_a[9], soil_a[10], soil_a[11], soil_a[12])
+    n = legs.shape[0]
     nv = m_mat.shape[0]
     nq = x.shape[0] - nv
     q = x[:nq]
     v = x[nq:]
     dt = g_par[G_DT]
-    theta = g_par[G_THETA]
-    r_wp = frames[0]
-    tau, kmat, dmat, contacts, friction, pads, com, max_pad_speed = _assemble_forces(
-        q, v, cv, frames, legs, index, g_par, hcp, brp, soilp, tp, th, tgx, tgy, st_hc, st_br, st_anchor, st_soil,
-        st_wall, out)
-    _start_measures(out, com, pads, max_pad_speed, r_wp, q[4:7].copy(), belly, tp, traw, offsets, g_par)
-    w_pos, f_new, n_solves = _contact_solve(m_mat, tau, kmat, dmat, v, contacts, friction, pads, st_anchor, g_par)
-    v_new = (w_pos - (1.0 - theta) * v) / theta  # theta-point velocity w: v+ = (w - (1 - theta) v) / theta
-    _solve_measures(out, f_new, n_solves, r_wp, st_fn, st_wall, legs.shape[0])
-    for a in range(nv):
-        if not math.isfinite(v_new[a]) or abs(v_new[a]) > _MAX_SPEED:
-            return STEP_DIVERGED
-    _filter_acceleration(out, v_new, v, g_par)
-    _update_positions(q, w_pos, index, dt)
-    for a in range(nv):
-        v[a] = v_new[a]
-    for a in range(nq):
-        if not math.isfinite(q[a]):
-            return STEP_DIVERGED
-    out[O_SPEED] = math.sqrt(v[3] ** 2 + v[4] ** 2 + v[5] ** 2)  # platform speed after the step
-    out[O_RATE] = math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2)  # platform rate after the step
-    return _track(track, out, g_par)
-
-
-@numba.njit(cache=True, inline="always")
-def _assemble_forces(q, v, cv, frames, legs, index, g_par, hcp, brp, soilp, tp, th, tgx, tgy, st_hc, st_br,
-                     st_anchor, st_soil, st_wall, out):
-    """Generalised forces tau_n, tangent stiffness K and damping D (J^T k J per element) of every
-    force law of chapter 3 at (q_n, v_n), and the unilateral contacts and pad-friction rows the
-    solve needs (``_contact_solve``).
-
-    tau_n = -C(q, v) v + sum_b m_b J_b^T g (the gravity forces, equal to Drake's
-    ``CalcGravityGeneralizedForces``, tests/touchdown/test_plant.py) + thrust (eq. 3.9) + per leg
-    the honeycomb (Table 3-2) with its structural damping and end stop, the bending rods
-    (Table 3-3), the strut friction (eq. 3.8), the soil (``bendix_soil``) or rigid pad contact and
-    the obstacle face. Updates the laws' states (``st_*``) and the per-leg slots of ``out``.
-    Returns (tau, K, D, contacts, friction, pads, system COM * total mass, fastest pad speed);
-    ``contacts`` = (rows, gap, stiffness, damping, kind (0 rigid, 1 soil), soil force, on, used)
-    of the 2 n unilateral contacts (pad i on the ground: 2 i, on the obstacle face: 2 i + 1),
-    ``friction`` = (J_t1, J_t2, t1, t2, anchor offsets u) per pad."""
-    n = legs.shape[0]
-    nv = cv.shape[0]
     grav = g_par[G_GRAVITY]
+    r_pad = g_par[G_PAD_RADIUS]
+    d_sole = g_par[G_PAD_SOLE]
+    k_n = g_par[G_K_N]
+    c_n = g_par[G_C_N]
+    k_t = g_par[G_K_T]
+    c_t = g_par[G_C_T]
+    mu = g_par[G_MU]
+    on_soil = g_par[G_ON_SOIL] != 0.0
+    mu_ps = g_par[G_MU_PS]
+    v_reg = g_par[G_V_REG]
+    k_stop = g_par[G_K_STOP]
+    v_reg_wall = g_par[G_V_REG_WALL]
+    c_ps = g_par[G_C_PS]
     r_wp, hips, r_wus, a0s, a1s, ezs = frames
     p_p = q[4:7].copy()
+
+    # generalised gravity forces sum_b m_b J_b^T g (equal to Drake's CalcGravityGeneralizedForces,
+    # tests/touchdown/test_plant.py), assembled with the bodies' COM rows below
     z_up = np.array([0.0, 0.0, 1.0])
     com_p = p_p + rotate_slice(r_wp, g_par, G_COM_PLATFORM)
     com = g_par[G_M_PLATFORM] * com_p
@@ -249,14 +218,26 @@ def _assemble_forces(q, v, cv, frames, legs, index, g_par, hcp, brp, soilp, tp, 
             tau[3 + kk] += thrust * r_wp[kk, 2]
     kmat = np.zeros((nv, nv))
     dmat = np.zeros((nv, nv))
+    # unilateral contacts: rows, gap, stiffness, damping, kind (0 rigid, 1 soil), soil force
     n_c = 2 * n
-    contacts = (np.zeros((n_c, nv)), np.zeros(n_c), np.zeros(n_c), np.zeros(n_c), np.zeros(n_c, dtype=np.int64),
-                np.zeros(n_c), np.zeros(n_c, dtype=np.bool_), np.zeros(n_c, dtype=np.bool_))
-    friction = (np.zeros((n, nv)), np.zeros((n, nv)), np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 2)))
+    c_rows = np.zeros((n_c, nv))
+    c_gap = np.zeros(n_c)
+    c_k = np.zeros(n_c)
+    c_c = np.zeros(n_c)
+    c_kind = np.zeros(n_c, dtype=np.int64)
+    c_f0 = np.zeros(n_c)
+    c_on = np.zeros(n_c, dtype=np.bool_)
+    c_used = np.zeros(n_c, dtype=np.bool_)
+    fr_j1 = np.zeros((n, nv))
+    fr_j2 = np.zeros((n, nv))
+    fr_t1 = np.zeros((n, 3))
+    fr_t2 = np.zeros((n, 3))
+    fr_u = np.zeros((n, 2))
     pads = np.zeros((n, 3))
     row_a = np.zeros(nv)  # scratch Jacobian rows
     row_b = np.zeros(nv)
     max_pad_speed = 0.0
+
     for i in range(n):
         iv = index[i, 3:6]
         hip, r_wu, a0, a1, ez = hips[i], r_wus[i], a0s[i], a1s[i], ezs[i]
@@ -271,206 +252,150 @@ def _assemble_forces(q, v, cv, frames, legs, index, g_par, hcp, brp, soilp, tp, 
             tau[a] -= grav * legs[i, L_ML] * row_b[a]
         sdot = v[index[i, I_VS]]
         base = OUT_LEG + OUT_PER_LEG * i
-        _primary_strut(i, s, sdot, iv[2], hcp, st_hc, g_par, tau, kmat, dmat, out, base)
-        f_sec = _secondary_struts(i, s, legs, r_wp, p_p, hip, a0, a1, ez, iv, brp, st_br, tau, kmat, row_a, row_b,
-                                  out, base)
-        mu_ps = g_par[G_MU_PS]
-        if mu_ps > 0.0:  # friction in the telescoping primary strut (eq. 3.8)
-            v_reg = g_par[G_V_REG]
+        # --- primary strut: staged honeycomb (Table 3-2), compression only --------------------
+        plastic0 = st_hc[i]
+        f_ps, plastic = _hc(s, plastic0, hcp)
+        f_ps2, _ = _hc(s + _FD, plastic0, hcp)
+        st_hc[i] = plastic
+        tau[iv[2]] -= f_ps
+        kmat[iv[2], iv[2]] += max(f_ps2 - f_ps, 0.0) / _FD
+        if f_ps > 0.0 and c_ps > 0.0:  # structural damping of the loaded honeycomb stack
+            tau[iv[2]] -= c_ps * sdot
+            dmat[iv[2], iv[2]] += c_ps
+        if s < -_STOP_TOL:  # mechanical end stop of the deployed strut
+            tau[iv[2]] -= k_stop * s
+            kmat[iv[2], iv[2]] += k_stop
+        out[base + LO_STROKE] = s
+        out[base + LO_F_PS] = f_ps
+        # --- secondary struts: bending rods (Table 3-3), massless two-force members -------------
+        if legs[i, L_JLOW] != 0.0:
+            knee = hip + (s - legs[i, L_JUNC]) * ez
+            knee_body = 2
+        else:
+            knee = hip - legs[i, L_JUNC] * ez
+            knee_body = 1
+        f_sec = np.zeros(3)
+        for j in range(2):
+            col = L_SECA if j == 0 else L_SECB
+            att = p_p + rotate_slice(r_wp, legs[i], col)
+            d = knee - att
+            length = math.sqrt(dot(d, d))
+            e = d / length
+            ext = length - legs[i, L_SECL + j]
+            st0 = BendingRodState(st_br[i, j, 0], st_br[i, j, 1])
+            f_b, st1 = _br(ext, st0, brp)
+            f_b2, _ = _br(ext + _FD, st0, brp)
+            st_br[i, j, 0] = st1[0]
+            st_br[i, j, 1] = st1[1]
+            jacobian_row_into(row_a, knee, e, knee_body, p_p, hip, a0, a1, ez, iv)
+            jacobian_row_into(row_b, att, e, 0, p_p, hip, a0, a1, ez, iv)
+            row = row_a
+            for a in range(nv):
+                row[a] -= row_b[a]
+                tau[a] -= f_b * row[a]
+            kt = max(f_b2 - f_b, 0.0) / _FD
+            for a in range(nv):
+                if row[a] != 0.0:
+                    for b in range(nv):
+                        kmat[a, b] += kt * row[a] * row[b]
+            for kk in range(3):
+                f_sec[kk] -= f_b * e[kk]  # force of this strut on the primary strut
+            out[base + LO_EXT + j] = ext
+            out[base + LO_F_SEC + j] = f_b
+        # --- strut friction in the telescoping primary strut (eq. 3.8) ------------------------
+        if mu_ps > 0.0:
             f_n_axis = _normal_on_axis(f_sec[0], f_sec[1], f_sec[2], ez[0], ez[1], ez[2])
             tau[iv[2]] += _strut_fric(sdot, f_n_axis, mu_ps, v_reg)
             if abs(sdot) < v_reg:
                 dmat[iv[2], iv[2]] += mu_ps * f_n_axis / v_reg
+        # --- footpad contact with the terrain --------------------------------------------------
         foot = hip - (legs[i, L_LEN] - s) * ez
         pads[i] = foot
-        _pad_on_ground(i, foot, v, p_p, hip, a0, a1, ez, iv, g_par, soilp, tp, th, tgx, tgy, st_soil, st_anchor,
-                       contacts, friction)
+        h, hx, hy = pad_terrain(tp, th, tgx, tgy, foot[0], foot[1], foot[2] - d_sole)
+        nrm = np.array([-hx, -hy, 1.0])
+        nrm /= math.sqrt(dot(nrm, nrm))
+        gap = (foot[2] - h) * nrm[2] - d_sole
+        ci = 2 * i
+        jn = c_rows[ci]
+        jacobian_row_into(jn, foot, nrm, 2, p_p, hip, a0, a1, ez, iv)
+        gap_rate = dot(jn, v)
+        c_gap[ci] = gap
+        c_used[ci] = True
+        if on_soil:
+            st0 = SoilState(st_soil[i, 0], st_soil[i, 1], st_soil[i, 2], int(st_soil[i, 3]))
+            depth = -gap
+            f_s, st1 = _soil(depth, -gap_rate, st0, soilp)
+            f_k, _ = _soil(depth + _FD, -gap_rate, st0, soilp)
+            f_c, _ = _soil(depth, -gap_rate + _FD, st0, soilp)
+            st_soil[i, 0] = st1[0]
+            st_soil[i, 1] = st1[1]
+            st_soil[i, 2] = st1[2]
+            st_soil[i, 3] = st1[3]
+            c_kind[ci] = 1
+            c_f0[ci] = f_s
+            c_k[ci] = max(f_k - f_s, 0.0) / _FD
+            c_c[ci] = max(f_c - f_s, 0.0) / _FD
+            c_on[ci] = f_s > 0.0
+        else:
+            c_k[ci] = k_n
+            c_c[ci] = c_n
+            c_on[ci] = gap + dt * gap_rate < 0.0
+        # friction on the ground: elastic-plastic stick-slip (eq. 3.3 with true stiction), applied
+        # between the two unilateral solves below with this step's normal force (no lag)
+        t1, t2 = tangent_basis(nrm)
+        jacobian_row_into(fr_j1[i], foot, t1, 2, p_p, hip, a0, a1, ez, iv)
+        jacobian_row_into(fr_j2[i], foot, t2, 2, p_p, hip, a0, a1, ez, iv)
+        fr_t1[i] = t1
+        fr_t2[i] = t2
+        if st_anchor[i, 3] != 0.0:
+            rel = foot - st_anchor[i, 0:3]
+            fr_u[i, 0] = dot(rel, t1)
+            fr_u[i, 1] = dot(rel, t2)
+        # obstacle face (LEM drop tests): rigid wall against the pad rim while the sole is below half
+        # the face height (higher, the block's top carries the pad: _terrain_at)
         if tp[TP_HAS_WALL] != 0.0:
-            _pad_on_face(i, foot, v, p_p, hip, a0, a1, ez, iv, g_par, tp, st_wall, tau, dmat, row_a, contacts)
-        max_pad_speed = max(max_pad_speed, _pad_speed(v, foot, p_p, hip, a0, a1, ez, iv))
+            nw = tp[TP_WALL_NORMAL:TP_WALL_NORMAL + 3].copy()
+            dist = dot(foot - tp[TP_WALL_POINT:TP_WALL_POINT + 3], nw)
+            above_ramp = dot(foot, tp[TP_RAMP_NORMAL:TP_RAMP_NORMAL + 3]) - d_sole
+            if dist > -r_pad and above_ramp < 0.5 * tp[TP_WALL_HEIGHT]:
+                cw = 2 * i + 1
+                jw = c_rows[cw]
+                jacobian_row_into(jw, foot, nw, 2, p_p, hip, a0, a1, ez, iv)
+                c_gap[cw] = dist - r_pad
+                c_k[cw] = k_n
+                c_c[cw] = c_n
+                c_used[cw] = True
+                c_on[cw] = c_gap[cw] + dt * dot(jw, v) < 0.0
+                fw = st_wall[i]
+                if fw > 0.0:  # Coulomb friction on the face, regularised (implicit when slow)
+                    t1, t2 = tangent_basis(nw)
+                    for tvec in (t1, t2):
+                        jt = row_a
+                        jacobian_row_into(jt, foot, tvec, 2, p_p, hip, a0, a1, ez, iv)
+                        vt = dot(jt, v)
+                        scale = max(abs(vt), v_reg_wall)
+                        tau -= (mu * fw * vt / scale) * jt
+                        if abs(vt) < v_reg_wall:
+                            for a in range(nv):
+                                if jt[a] != 0.0:
+                                    for b in range(nv):
+                                        dmat[a, b] += mu * fw / v_reg_wall * jt[a] * jt[b]
+        # pad speed v_o + w x r + u0 a0 x d + u1 a1 x d + sdot e_z (r from the platform origin, d from the hip)
+        r0, r1, r2 = foot[0] - p_p[0], foot[1] - p_p[1], foot[2] - p_p[2]
+        d0, d1, d2 = foot[0] - hip[0], foot[1] - hip[1], foot[2] - hip[2]
+        u0, u1, sd = v[iv[0]], v[iv[1]], v[iv[2]]
+        vf0 = (v[3] + v[1] * r2 - v[2] * r1 + u0 * (a0[1] * d2 - a0[2] * d1) + u1 * (a1[1] * d2 - a1[2] * d1)
+               + sd * ez[0])
+        vf1 = (v[4] + v[2] * r0 - v[0] * r2 + u0 * (a0[2] * d0 - a0[0] * d2) + u1 * (a1[2] * d0 - a1[0] * d2)
+               + sd * ez[1])
+        vf2 = (v[5] + v[0] * r1 - v[1] * r0 + u0 * (a0[0] * d1 - a0[1] * d0) + u1 * (a1[0] * d1 - a1[1] * d0)
+               + sd * ez[2])
+        max_pad_speed = max(max_pad_speed, math.sqrt(vf0 * vf0 + vf1 * vf1 + vf2 * vf2))
         out[base + LO_PAD] = foot[0]
         out[base + LO_PAD + 1] = foot[1]
         out[base + LO_PAD + 2] = foot[2]
-    return tau, kmat, dmat, contacts, friction, pads, com, max_pad_speed
 
-
-@numba.njit(cache=True, inline="always")
-def _primary_strut(i, s, sdot, k, hcp, st_hc, g_par, tau, kmat, dmat, out, base):
-    """Staged honeycomb (Table 3-2, compression only) on the stroke coordinate k of leg i, with the
-    structural damping of the loaded stack and the end stop of the deployed strut."""
-    plastic0 = st_hc[i]
-    f_ps, plastic = _hc(s, plastic0, hcp)
-    f_ps2, _ = _hc(s + _FD, plastic0, hcp)
-    st_hc[i] = plastic
-    tau[k] -= f_ps
-    kmat[k, k] += max(f_ps2 - f_ps, 0.0) / _FD
-    c_ps = g_par[G_C_PS]
-    if f_ps > 0.0 and c_ps > 0.0:
-        tau[k] -= c_ps * sdot
-        dmat[k, k] += c_ps
-    if s < -_STOP_TOL:
-        k_stop = g_par[G_K_STOP]
-        tau[k] -= k_stop * s
-        kmat[k, k] += k_stop
-    out[base + LO_STROKE] = s
-    out[base + LO_F_PS] = f_ps
-
-
-@numba.njit(cache=True, inline="always")
-def _secondary_struts(i, s, legs, r_wp, p_p, hip, a0, a1, ez, iv, brp, st_br, tau, kmat, row_a, row_b, out, base):
-    """The two bending-rod secondary struts of leg i (Table 3-3), massless two-force members
-    between their platform attachment and the junction on the upper (cantilever) or lower
-    (inverted tripod) tube; returns their force on the primary strut (world) for eq. 3.8."""
-    nv = tau.shape[0]
-    if legs[i, L_JLOW] != 0.0:
-        knee = hip + (s - legs[i, L_JUNC]) * ez
-        knee_body = 2
-    else:
-        knee = hip - legs[i, L_JUNC] * ez
-        knee_body = 1
-    f_sec = np.zeros(3)
-    for j in range(2):
-        col = L_SECA if j == 0 else L_SECB
-        att = p_p + rotate_slice(r_wp, legs[i], col)
-        d = knee - att
-        length = math.sqrt(dot(d, d))
-        e = d / length
-        ext = length - legs[i, L_SECL + j]
-        st0 = BendingRodState(st_br[i, j, 0], st_br[i, j, 1])
-        f_b, st1 = _br(ext, st0, brp)
-        f_b2, _ = _br(ext + _FD, st0, brp)
-        st_br[i, j, 0] = st1[0]
-        st_br[i, j, 1] = st1[1]
-        jacobian_row_into(row_a, knee, e, knee_body, p_p, hip, a0, a1, ez, iv)
-        jacobian_row_into(row_b, att, e, 0, p_p, hip, a0, a1, ez, iv)
-        row = row_a
-        for a in range(nv):
-            row[a] -= row_b[a]
-            tau[a] -= f_b * row[a]
-        kt = max(f_b2 - f_b, 0.0) / _FD
-        for a in range(nv):
-            if row[a] != 0.0:
-                for b in range(nv):
-                    kmat[a, b] += kt * row[a] * row[b]
-        for kk in range(3):
-            f_sec[kk] -= f_b * e[kk]  # force of this strut on the primary strut
-        out[base + LO_EXT + j] = ext
-        out[base + LO_F_SEC + j] = f_b
-    return f_sec
-
-
-@numba.njit(cache=True, inline="always")
-def _pad_on_ground(i, foot, v, p_p, hip, a0, a1, ez, iv, g_par, soilp, tp, th, tgx, tgy, st_soil, st_anchor,
-                   contacts, friction):
-    """Unilateral contact 2 i of pad i with the terrain along its normal (``terrain.pad_terrain``):
-    the soil law (``bendix_soil``) with its tangents, or the rigid spring-damper; and the pad's
-    tangent rows for the stick-slip friction (eq. 3.3 with true stiction), which the solve applies
-    with this step's normal force (``_contact_solve``)."""
-    c_rows, c_gap, c_k, c_c, c_kind, c_f0, c_on, c_used = contacts
-    fr_j1, fr_j2, fr_t1, fr_t2, fr_u = friction
-    d_sole = g_par[G_PAD_SOLE]
-    h, hx, hy = pad_terrain(tp, th, tgx, tgy, foot[0], foot[1], foot[2] - d_sole)
-    nrm = np.array([-hx, -hy, 1.0])
-    nrm /= math.sqrt(dot(nrm, nrm))
-    gap = (foot[2] - h) * nrm[2] - d_sole
-    ci = 2 * i
-    jn = c_rows[ci]
-    jacobian_row_into(jn, foot, nrm, 2, p_p, hip, a0, a1, ez, iv)
-    gap_rate = dot(jn, v)
-    c_gap[ci] = gap
-    c_used[ci] = True
-    if g_par[G_ON_SOIL] != 0.0:
-        st0 = SoilState(st_soil[i, 0], st_soil[i, 1], st_soil[i, 2], int(st_soil[i, 3]))
-        depth = -gap
-        f_s, st1 = _soil(depth, -gap_rate, st0, soilp)
-        f_k, _ = _soil(depth + _FD, -gap_rate, st0, soilp)
-        f_c, _ = _soil(depth, -gap_rate + _FD, st0, soilp)
-        st_soil[i, 0] = st1[0]
-        st_soil[i, 1] = st1[1]
-        st_soil[i, 2] = st1[2]
-        st_soil[i, 3] = st1[3]
-        c_kind[ci] = 1
-        c_f0[ci] = f_s
-        c_k[ci] = max(f_k - f_s, 0.0) / _FD
-        c_c[ci] = max(f_c - f_s, 0.0) / _FD
-        c_on[ci] = f_s > 0.0
-    else:
-        c_k[ci] = g_par[G_K_N]
-        c_c[ci] = g_par[G_C_N]
-        c_on[ci] = gap + g_par[G_DT] * gap_rate < 0.0
-    t1, t2 = tangent_basis(nrm)
-    jacobian_row_into(fr_j1[i], foot, t1, 2, p_p, hip, a0, a1, ez, iv)
-    jacobian_row_into(fr_j2[i], foot, t2, 2, p_p, hip, a0, a1, ez, iv)
-    fr_t1[i] = t1
-    fr_t2[i] = t2
-    if st_anchor[i, 3] != 0.0:
-        rel = foot - st_anchor[i, 0:3]
-        fr_u[i, 0] = dot(rel, t1)
-        fr_u[i, 1] = dot(rel, t2)
-
-
-@numba.njit(cache=True, inline="always")
-def _pad_on_face(i, foot, v, p_p, hip, a0, a1, ez, iv, g_par, tp, st_wall, tau, dmat, row_a, contacts):
-    """Unilateral contact 2 i + 1 of pad i's rim with the obstacle face (LEM drop tests), a rigid
-    wall while the sole is below half the face height (higher, the block's top carries the pad:
-    ``terrain.pad_terrain``), with regularised Coulomb friction on the face from the last step's
-    face force (implicit when slow)."""
-    c_rows, c_gap, c_k, c_c, c_kind, c_f0, c_on, c_used = contacts
-    nv = tau.shape[0]
-    r_pad = g_par[G_PAD_RADIUS]
-    nw = tp[TP_WALL_NORMAL:TP_WALL_NORMAL + 3].copy()
-    dist = dot(foot - tp[TP_WALL_POINT:TP_WALL_POINT + 3], nw)
-    above_ramp = dot(foot, tp[TP_RAMP_NORMAL:TP_RAMP_NORMAL + 3]) - g_par[G_PAD_SOLE]
-    if dist > -r_pad and above_ramp < 0.5 * tp[TP_WALL_HEIGHT]:
-        cw = 2 * i + 1
-        jw = c_rows[cw]
-        jacobian_row_into(jw, foot, nw, 2, p_p, hip, a0, a1, ez, iv)
-        c_gap[cw] = dist - r_pad
-        c_k[cw] = g_par[G_K_N]
-        c_c[cw] = g_par[G_C_N]
-        c_used[cw] = True
-        c_on[cw] = c_gap[cw] + g_par[G_DT] * dot(jw, v) < 0.0
-        fw = st_wall[i]
-        if fw > 0.0:
-            mu = g_par[G_MU]
-            v_reg_wall = g_par[G_V_REG_WALL]
-            t1, t2 = tangent_basis(nw)
-            for tvec in (t1, t2):
-                jt = row_a
-                jacobian_row_into(jt, foot, tvec, 2, p_p, hip, a0, a1, ez, iv)
-                vt = dot(jt, v)
-                scale = max(abs(vt), v_reg_wall)
-                f_t = mu * fw * vt / scale
-                for a in range(nv):
-                    tau[a] -= f_t * jt[a]
-                if abs(vt) < v_reg_wall:
-                    for a in range(nv):
-                        if jt[a] != 0.0:
-                            for b in range(nv):
-                                dmat[a, b] += mu * fw / v_reg_wall * jt[a] * jt[b]
-
-
-@numba.njit(cache=True, inline="always")
-def _pad_speed(v, foot, p_p, hip, a0, a1, ez, iv):
-    """Speed [m/s] of a pad joint: v_o + w x r + u0 a0 x d + u1 a1 x d + sdot e_z (r from the
-    platform origin, d from the hip)."""
-    r0, r1, r2 = foot[0] - p_p[0], foot[1] - p_p[1], foot[2] - p_p[2]
-    d0, d1, d2 = foot[0] - hip[0], foot[1] - hip[1], foot[2] - hip[2]
-    u0, u1, sd = v[iv[0]], v[iv[1]], v[iv[2]]
-    vf0 = (v[3] + v[1] * r2 - v[2] * r1 + u0 * (a0[1] * d2 - a0[2] * d1) + u1 * (a1[1] * d2 - a1[2] * d1)
-           + sd * ez[0])
-    vf1 = (v[4] + v[2] * r0 - v[0] * r2 + u0 * (a0[2] * d0 - a0[0] * d2) + u1 * (a1[2] * d0 - a1[0] * d2)
-           + sd * ez[1])
-    vf2 = (v[5] + v[0] * r1 - v[1] * r0 + u0 * (a0[0] * d1 - a0[1] * d0) + u1 * (a1[0] * d1 - a1[1] * d0)
-           + sd * ez[2])
-    return math.sqrt(vf0 * vf0 + vf1 * vf1 + vf2 * vf2)
-
-
-@numba.njit(cache=True, inline="always")
-def _start_measures(out, com, pads, max_pad_speed, r_wp, p_p, belly, tp, traw, offsets, g_par):
-    """Measures at the step's start: stability distance (eq. 3.10) of the system COM over the pad
-    joints, ground clearance (eq. 3.11) of the belly points, fastest pad, COM (``com`` arrives
-    mass-weighted from ``_assemble_forces`` and is divided here)."""
+    # --- measures at the start of the step ---------------------------------------------------
     com /= g_par[G_M_TOTAL]
     out[O_DSTAB] = stability_distance_kernel(com, pads)
     belly_w = belly @ r_wp.T
@@ -481,24 +406,8 @@ def _start_measures(out, com, pads, max_pad_speed, r_wp, p_p, belly, tp, traw, o
     out[O_PAD_SPEED] = max_pad_speed
     out[O_COM:O_COM + 3] = com
 
-
-@numba.njit(cache=True, inline="always")
-def _contact_solve(m_mat, tau, kmat, dmat, v, contacts, friction, pads, st_anchor, g_par):
-    """The linearly implicit step (M / theta + dt D + theta dt^2 K) w = M v_n / theta + dt (D v_n
-    + tau_n) with its unilateral contacts by active set (``unilateral_contact``), solved twice:
-    pass 1 the normal contacts alone gives this step's normal forces; pass 2 adds the pad friction
-    (the stick-slip law of ``footpad_contact``, eq. 3.3 with true stiction) with those forces -- an
-    impact carries its friction in the step it happens (no lag) -- its sticking spring implicit.
-    Updates the friction anchors; returns (theta-point velocity w, contact forces (2 n), solves)."""
-    c_rows, c_gap, c_k, c_c, c_kind, c_f0, c_on, c_used = contacts
-    fr_j1, fr_j2, fr_t1, fr_t2, fr_u = friction
-    nv = m_mat.shape[0]
-    n = pads.shape[0]
-    dt = g_par[G_DT]
+    # --- linearly implicit step with active-set unilateral contacts ----------------------------
     theta = g_par[G_THETA]
-    mu = g_par[G_MU]
-    k_t = g_par[G_K_T]
-    c_t = g_par[G_C_T]
     a_base = np.empty((nv, nv))
     rhs_base = np.empty(nv)
     for a in range(nv):
@@ -508,8 +417,12 @@ def _contact_solve(m_mat, tau, kmat, dmat, v, contacts, friction, pads, st_ancho
             acc += (m_mat[a, b] / theta + dt * dmat[a, b]) * v[b]
         rhs_base[a] = acc + dt * tau[a]
     n_solves = np.zeros(1, dtype=np.int64)
-    w_pos, f_new = solve_unilateral(a_base, rhs_base, v, dt, theta, c_used, c_on, c_rows, c_gap, c_k, c_c, c_kind, c_f0,
-                                    n_solves)
+    # pass 1: unilateral normal contacts alone -> this step's normal forces
+    v_new, f_new = solve_unilateral(a_base, rhs_base, v, dt, theta, c_used, c_on, c_rows, c_gap, c_k, c_c, c_kind, c_f0,
+                                     n_solves)
+    # pass 2: pad friction (the stick-slip law of footpad_contact, eq. 3.3 with true stiction) with those normal
+    # forces -- an impact carries its friction in the step it happens (no lag) -- the sticking
+    # spring implicit, then the unilateral solve again
     for i in range(n):
         fn = f_new[2 * i]
         if fn <= 0.0 or mu <= 0.0:
@@ -532,15 +445,10 @@ def _contact_solve(m_mat, tau, kmat, dmat, v, contacts, friction, pads, st_ancho
             add_outer(a_base, j2, j2, wt)
             # f1, f2 hold -k_t u - c_t v_n; the implicit part adds -(theta dt k_t + c_t)(w - v_n)
             rhs_base += dt * c_t * (dot(j1, v) * j1 + dot(j2, v) * j2)
-    w_pos, f_new = solve_unilateral(a_base, rhs_base, v, dt, theta, c_used, c_on, c_rows, c_gap, c_k, c_c, c_kind, c_f0,
-                                    n_solves)
-    return w_pos, f_new, n_solves[0]
-
-
-@numba.njit(cache=True, inline="always")
-def _solve_measures(out, f_new, n_solves, r_wp, st_fn, st_wall, n):
-    """Per pad the solved ground and face forces (kept for the next step's face friction), the
-    pads in contact, and the step's extremes of eq. 6.14-6.16 and the tilt."""
+    v_new, f_new = solve_unilateral(a_base, rhs_base, v, dt, theta, c_used, c_on, c_rows, c_gap, c_k, c_c, c_kind, c_f0,
+                                     n_solves)
+    w_pos = v_new  # theta-point velocity: q+ = q + dt w, v+ = (w - (1 - theta) v) / theta
+    v_new = (w_pos - (1.0 - theta) * v) / theta
     n_active = 0
     for i in range(n):
         st_fn[i] = f_new[2 * i]
@@ -552,7 +460,7 @@ def _solve_measures(out, f_new, n_solves, r_wp, st_fn, st_wall, n):
         if f_new[2 * i] > 0.0:
             n_active += 1
     out[O_N_ACTIVE] = n_active
-    out[O_N_SOLVES] = n_solves
+    out[O_N_SOLVES] = n_solves[0]  # linear solves this step (cost diagnostics)
     s_max = ext_max = short_max = 0.0
     for i in range(n):
         base = OUT_LEG + OUT_PER_LEG * i
@@ -565,23 +473,17 @@ def _solve_measures(out, f_new, n_solves, r_wp, st_fn, st_wall, n):
     out[O_EXT_MAX] = ext_max
     out[O_SHORT_MAX] = short_max
 
-
-@numba.njit(cache=True, inline="always")
-def _filter_acceleration(out, v_new, v, g_par):
-    """Platform acceleration (v_n+1 - v_n) / dt through the first-order low-pass of
-    ``acceleration_filter`` (gravity not included) and its magnitude."""
+    for a in range(nv):
+        if not math.isfinite(v_new[a]) or abs(v_new[a]) > _MAX_SPEED:
+            return STEP_DIVERGED
+    # platform acceleration, first-order low-pass (gravity not included)
     alpha = g_par[G_ALPHA_ACC]
-    dt = g_par[G_DT]
     for kk in range(3):
         acc = (v_new[3 + kk] - v[3 + kk]) / dt
         out[O_ACC_VEC + kk] += alpha * (acc - out[O_ACC_VEC + kk])
     out[O_ACC] = math.sqrt(out[O_ACC_VEC] ** 2 + out[O_ACC_VEC + 1] ** 2 + out[O_ACC_VEC + 2] ** 2)
 
-
-@numba.njit(cache=True, inline="always")
-def _update_positions(q, w_pos, index, dt):
-    """q_n+1 = q_n + dt w: the attitude quaternion turned by the rotation vector dt w_ang (exact
-    for a constant rate, renormalised), the platform origin and the joint coordinates added."""
+    # --- integrate positions -----------------------------------------------------------------
     wx, wy, wz = w_pos[0], w_pos[1], w_pos[2]
     wn = math.sqrt(wx * wx + wy * wy + wz * wz)
     if wn * dt > 1e-12:
@@ -598,9 +500,17 @@ def _update_positions(q, w_pos, index, dt):
             q[kk] /= norm
     for kk in range(3):
         q[4 + kk] += dt * w_pos[3 + kk]
-    for i in range(index.shape[0]):
+    for i in range(n):
         for kk in range(3):
             q[index[i, kk]] += dt * w_pos[index[i, 3 + kk]]
+    for a in range(nv):
+        v[a] = v_new[a]
+    for a in range(nq):
+        if not math.isfinite(q[a]):
+            return STEP_DIVERGED
+    out[O_SPEED] = math.sqrt(v[3] ** 2 + v[4] ** 2 + v[5] ** 2)  # platform speed after the step
+    out[O_RATE] = math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2)  # platform rate after the step
+    return _track(track, out, g_par)
 
 
 @numba.njit(cache=True)
