@@ -29,13 +29,17 @@ import math
 from dataclasses import dataclass, field
 from functools import lru_cache
 
+import numba
 import numpy as np
 from scipy import ndimage
 
 from landsafe.terrain.features import HalfSphereBoulder, PikeCrater
+from landsafe.touchdown.slots import (TP_BLOCK_RISE, TP_GX, TP_GY, TP_HAS_GRID, TP_HAS_WALL, TP_NX, TP_NY,
+                                      TP_PAD_RADIUS, TP_PIXEL, TP_RAMP_NORMAL, TP_SIZE, TP_WALL_HEIGHT, TP_WALL_NORMAL,
+                                      TP_WALL_POINT, TP_X0, TP_Y0)
 
 __all__ = ["Terrain", "Obstacle", "plane_terrain", "feature_terrain", "dtm_terrain", "terrain_for",
-           "FEATURE_KINDS"]
+           "FEATURE_KINDS", "pad_terrain", "grid_cell", "bilinear"]
 
 FEATURE_KINDS = {"F": None, "flat": None, "B": HalfSphereBoulder, "boulder": HalfSphereBoulder,
                  "C": PikeCrater, "crater": PikeCrater}
@@ -154,9 +158,8 @@ class Terrain:
         """(params, heights, dh/dx, dh/dy, clearance heights) for the numba kernels, cached per
         (pad radius, clearance sampling radius) [m].
 
-        params = [gx, gy, x0, y0, pixel, nx, ny, has_grid, has_wall, n_w (3), w0 (3), wall_height,
-        block_rise, pad radius (the block's top carries a pad whose rim
-        overlaps it), unused (2), n_ramp (3)]; the first three grids hold the pad-dilated feature
+        params: the ``TP_*`` slots of ``landsafe.touchdown.slots`` (plane gradient, grid geometry,
+        obstacle face and block, ramp normal); the first three grids hold the pad-dilated feature
         heights (or the DTM) relative to the plane and their gradients, the last the feature
         heights dilated by ``clearance_radius`` only: sampled at points no farther apart than
         that radius, they give the highest protuberance inside the footprint without missing a
@@ -194,19 +197,20 @@ class Terrain:
             x0, y0 = float(origin[0]), float(origin[1])
             has_grid = 1.0
         g_y, g_x = np.gradient(heights, pixel)
-        n_ramp = self.plane_normal
-        params = np.zeros(23)
-        params[0:9] = [gx, gy, x0, y0, pixel, heights.shape[1], heights.shape[0], has_grid, 0.0]
-        params[20:23] = n_ramp
+        params = np.zeros(TP_SIZE)
+        params[[TP_GX, TP_GY, TP_X0, TP_Y0, TP_PIXEL]] = [gx, gy, x0, y0, pixel]
+        params[TP_NX], params[TP_NY] = heights.shape[1], heights.shape[0]
+        params[TP_HAS_GRID] = has_grid
+        params[TP_RAMP_NORMAL:TP_RAMP_NORMAL + 3] = self.plane_normal
         if self.obstacle is not None:
             c, s = math.cos(self.downhill_azimuth), math.sin(self.downhill_azimuth)
             d = self.obstacle.distance
-            params[8] = 1.0
-            params[9:12] = -self.downhill  # face normal, pointing uphill towards the lander
-            params[12:15] = [d * c, d * s, -d * math.tan(self.slope)]
-            params[15] = self.obstacle.height
-            params[16] = self.obstacle.height / math.cos(self.slope)
-            params[17] = pad_radius
+            params[TP_HAS_WALL] = 1.0
+            params[TP_WALL_NORMAL:TP_WALL_NORMAL + 3] = -self.downhill  # pointing uphill towards the lander
+            params[TP_WALL_POINT:TP_WALL_POINT + 3] = [d * c, d * s, -d * math.tan(self.slope)]
+            params[TP_WALL_HEIGHT] = self.obstacle.height
+            params[TP_BLOCK_RISE] = self.obstacle.height / math.cos(self.slope)
+            params[TP_PAD_RADIUS] = pad_radius
         return (params, np.ascontiguousarray(heights), np.ascontiguousarray(g_x), np.ascontiguousarray(g_y),
                 np.ascontiguousarray(raw))
 
@@ -221,20 +225,67 @@ def _dilate(heights: np.ndarray, radius_px: float) -> np.ndarray:
     return ndimage.maximum_filter(heights, footprint=disc, mode="constant", cval=0.0)
 
 
+@numba.njit(cache=True, inline="always")
+def grid_cell(x0, y0, pixel, nx, ny, x, y):
+    """Cell (i, j) and fractions (tx, ty) of (x, y) [m] on a grid of nx x ny nodes with node
+    [0, 0] at (x0, y0) and spacing ``pixel``; i = -1 outside the grid."""
+    fx = (x - x0) / pixel
+    fy = (y - y0) / pixel
+    if fx >= 0.0 and fy >= 0.0 and fx <= nx - 1 and fy <= ny - 1:
+        i = min(int(fx), nx - 2)
+        j = min(int(fy), ny - 2)
+        return i, j, fx - i, fy - j
+    return -1, -1, 0.0, 0.0
+
+
+@numba.njit(cache=True, inline="always")
+def bilinear(grid, i, j, tx, ty):
+    """Bilinear value of ``grid`` (rows along y) in cell (i, j) at fractions (tx, ty)
+    (``grid_cell``): the one interpolation of every terrain grid (heights, gradients, clearance)."""
+    return ((1 - tx) * (1 - ty) * grid[j, i] + tx * (1 - ty) * grid[j, i + 1]
+            + (1 - tx) * ty * grid[j + 1, i] + tx * ty * grid[j + 1, i + 1])
+
+
+@numba.njit(cache=True)
+def _bilinear_points(grid, x0, y0, pixel, xs, ys):
+    out = np.zeros(xs.shape[0])
+    for k in range(xs.shape[0]):
+        i, j, tx, ty = grid_cell(x0, y0, pixel, grid.shape[1], grid.shape[0], xs[k], ys[k])
+        if i >= 0:
+            out[k] = bilinear(grid, i, j, tx, ty)
+    return out
+
+
 def _bilinear_numpy(grid, x, y):
-    heights, pixel, origin = grid
-    heights = np.asarray(heights, dtype=float)
-    ny, nx = heights.shape
-    fx = (np.asarray(x, dtype=float) - origin[0]) / pixel
-    fy = (np.asarray(y, dtype=float) - origin[1]) / pixel
-    inside = (fx >= 0) & (fx <= nx - 1) & (fy >= 0) & (fy <= ny - 1)
-    i = np.clip(np.floor(fx).astype(int), 0, nx - 2)
-    j = np.clip(np.floor(fy).astype(int), 0, ny - 2)
-    tx = np.clip(fx - i, 0.0, 1.0)
-    ty = np.clip(fy - j, 0.0, 1.0)
-    z = ((1 - tx) * (1 - ty) * heights[j, i] + tx * (1 - ty) * heights[j, i + 1]
-         + (1 - tx) * ty * heights[j + 1, i] + tx * ty * heights[j + 1, i + 1])
-    return np.where(inside, z, 0.0)
+    """``bilinear`` at the points (x, y) [m] (broadcast) of a (values, pixel, origin) grid; 0 outside."""
+    values, pixel, origin = grid
+    x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+    z = _bilinear_points(np.ascontiguousarray(values, dtype=float), float(origin[0]), float(origin[1]),
+                         float(pixel), x.ravel(), y.ravel())
+    return z.reshape(x.shape)
+
+
+@numba.njit(cache=True, inline="always")
+def pad_terrain(tp, th, tgx, tgy, x, y, z):
+    """(height [m], dh/dx, dh/dy) of the pad-dilated terrain (``kernel_data``) at (x, y) under a
+    pad sole at height z: plane plus the bilinear grid, plus the obstacle block's top."""
+    h = tp[TP_GX] * x + tp[TP_GY] * y
+    hx = tp[TP_GX]
+    hy = tp[TP_GY]
+    if tp[TP_HAS_GRID] != 0.0:
+        i, j, tx, ty = grid_cell(tp[TP_X0], tp[TP_Y0], tp[TP_PIXEL], int(tp[TP_NX]), int(tp[TP_NY]), x, y)
+        if i >= 0:
+            h += bilinear(th, i, j, tx, ty)
+            hx += bilinear(tgx, i, j, tx, ty)
+            hy += bilinear(tgy, i, j, tx, ty)
+    if tp[TP_HAS_WALL] != 0.0:
+        # on top of the block (its top is parallel to the ramp): a pad whose rim overlaps the top
+        # and whose sole is above half the face height; lower, the face stops it (``simulate``)
+        past = -((x - tp[TP_WALL_POINT]) * tp[TP_WALL_NORMAL] + (y - tp[TP_WALL_POINT + 1]) * tp[TP_WALL_NORMAL + 1]
+                 + (h - tp[TP_WALL_POINT + 2]) * tp[TP_WALL_NORMAL + 2])
+        if past > -tp[TP_PAD_RADIUS] and z - h > 0.5 * tp[TP_BLOCK_RISE]:
+            h += tp[TP_BLOCK_RISE]
+    return h, hx, hy
 
 
 def plane_terrain(slope_deg: float = 0.0, downhill_azimuth: float = 0.0) -> Terrain:
