@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import time
 
 import numpy as np
 
@@ -127,6 +128,18 @@ CALIBRATION_REFINED = {
 }
 """``--calibrate refined``: around the sets of the coarse sweep that tip test 2 with the right
 outcomes elsewhere, with rod yields beyond the +-10 % read as Table 3-3's fit tolerance."""
+CALIBRATION_NEAR = tuple({"contact_damping_ratio": 1.0, "pad_mass": 2.7, "gap": -0.05, "obstacle_height": 0.2,
+                          "mu_ramp": mu, "rod_yield": y} for mu, y in ((0.25, 1.3), (0.26, 1.2), (0.26, 1.3)))
+"""``--calibrate near``: the three sets of the refined sweep within 20 % on every peak (compiled
+engine, docs/touchdown.md), to rerun on the Drake engine."""
+CALIBRATION_HIGH_MU = {
+    "contact_damping_ratio": (0.2, 1.0), "pad_mass": (2.7, 5.4), "gap": (0.1, 0.0, -0.05), "obstacle_height": (0.2,),
+    "mu_ramp": (0.3, 0.5), "rod_yield": (1.0,),
+}
+"""``--calibrate high-mu``: ramp friction above tan 15 deg over the readings that move test 2's
+margin most on the compiled engine (damping, face, pad mass), for the Drake engine's test 2."""
+CALIBRATIONS = {"coarse": CALIBRATION_GRID, "refined": CALIBRATION_REFINED, "near": CALIBRATION_NEAR,
+                "high-mu": CALIBRATION_HIGH_MU}
 TARGETS = {(1, "max_tilt"): (21.2, 21.2), (1, "s_p1"): (95.0, 95.0), (3, "s_p1"): (140.0, 140.0),
            (3, "s_s11_compression"): (44.0, 80.0), (3, "s_s12_compression"): (44.0, 80.0),
            (4, "s_s11_tension"): (10.0, 14.0), (4, "s_s12_tension"): (10.0, 14.0), (4, "s_p1"): (84.0, 84.0)}
@@ -145,21 +158,32 @@ def _ours_s_p1(result) -> float:
     return 1e3 * float(result.timeseries.primary_stroke.sel(leg=1).max())
 
 
-def calibration_sweep(grid: dict | None = None) -> list[dict]:
-    """Rows of the joint sweep (module docstring): the set, each test's outcome and peaks, the
-    largest relative miss of the reported peaks and whether the set is admissible."""
+def _calibration_sets(grid: dict | tuple) -> list[dict]:
+    """The parameter sets of a named calibration: a grid's product, or an explicit tuple of sets."""
     import itertools
 
+    if isinstance(grid, dict):
+        return [dict(zip(grid, values)) for values in itertools.product(*grid.values())]
+    return [dict(p) for p in grid]
+
+
+def calibration_sweep(grid: dict | tuple | None = None, engine: str = "compiled") -> list[dict]:
+    """The rows of ``calibration_rows`` as a list."""
+    return list(calibration_rows(grid, engine))
+
+
+def calibration_rows(grid: dict | tuple | None = None, engine: str = "compiled"):
+    """Yields the rows of the joint sweep (module docstring) on ``engine`` (``touchdown.engine``): the set, each
+    test's outcome and peaks, the largest relative miss of the reported peaks and whether the set is
+    admissible. The dt/2 check halves the engine's own step (``dt`` or ``drake_time_step``)."""
     from landsafe.touchdown.validation.drop_tests import drop_test_rows
 
-    grid = grid or CALIBRATION_GRID
     base = load_lander_spec(LEM4C)
-    keys = list(grid)
-    rows = []
-    for values in itertools.product(*grid.values()):
-        p = dict(zip(keys, values))
+    step_key = "drake_time_step" if engine == "drake" else "dt"
+    for p in _calibration_sets(grid or CALIBRATION_GRID):
         spec = _variant(base, p["pad_mass"], p["rod_yield"])
-        settings = TouchdownConfig(t_max=1.5, record_every=1, contact_damping_ratio=p["contact_damping_ratio"])
+        settings = TouchdownConfig(t_max=1.5, record_every=1, contact_damping_ratio=p["contact_damping_ratio"],
+                                   engine=engine)
         cfg = ValidationConfig(mu_ramp=p["mu_ramp"], obstacle_height=p["obstacle_height"])
         res2 = _drop(spec, 2, settings, gap=p["gap"], record=True, cfg=cfg)
         row = {**p, "T2": res2.status, "T2_min_d_stab": res2.measures["stability_distance"]}
@@ -181,7 +205,7 @@ def calibration_sweep(grid: dict | None = None) -> list[dict]:
                                  and ours.get((4, "rebound")) == 1.0 and miss <= 0.2)
             row["T1_time_to_rest"] = ours.get((1, "time_to_rest"), math.nan)
             if row["admissible"]:  # the campaign-step criterion: < 3 % on the peaks when dt halves
-                half = settings.model_copy(update={"dt": settings.dt / 2.0})
+                half = settings.model_copy(update={step_key: getattr(settings, step_key) / 2.0})
                 change = 0.0
                 for number in (1, 2, 3, 4):
                     fine = _drop(spec, number, half, gap=p["gap"], record=True, cfg=cfg)
@@ -193,8 +217,7 @@ def calibration_sweep(grid: dict | None = None) -> list[dict]:
                 row["dt_change"] = change
         else:
             row["admissible"] = False
-        rows.append(row)
-    return rows
+        yield row
 
 
 SET_DOWN_STARTS = ((0.0, 0.0), (0.0, 1e-3), (0.05, 1e-3), (0.2, 1e-3), (0.5, 1e-3))
@@ -345,15 +368,18 @@ def main(argv: list[str] | None = None) -> int:
     group = parser.add_mutually_exclusive_group(required=True)
     group.add_argument("--contact", action="store_true", help="pad-contact damping x stiffness sweep")
     group.add_argument("--obstacle", action="store_true", help="obstacle-face position sweep")
-    group.add_argument("--calibrate", nargs="?", const="coarse", choices=("coarse", "refined"),
+    group.add_argument("--calibrate", nargs="?", const="coarse", choices=tuple(CALIBRATIONS),
                        help="joint sweep of the readings vs drop tests 1-4 (coarse: CALIBRATION_GRID, 864 sets, "
-                            "about 5 min; refined: CALIBRATION_REFINED)")
+                            "about 5 min; refined: CALIBRATION_REFINED; near: CALIBRATION_NEAR; high-mu: "
+                            "CALIBRATION_HIGH_MU)")
     group.add_argument("--set-down", action="store_true", help="set-down ladder with its per-step account")
     group.add_argument("--leading-impact", action="store_true", help="drop test 2's leading impact per candidate")
     group.add_argument("--pivot", action="store_true", help="pivot-energy diagnostic per run")
     group.add_argument("--friction", metavar="SPEC", help="secondary tension vs pad friction for a lander spec")
     parser.add_argument("-n", type=int, default=60, help="with --friction: touchdowns per case (default 60); with --pivot: lunar "
                                                          "touchdowns per slope (default 60)")
+    parser.add_argument("--engine", choices=("compiled", "drake"), default="compiled",
+                        help="with --calibrate: touchdown engine of the drop tests (drake: 10-20 s CPU per test)")
     args = parser.parse_args(argv)
     if args.contact:
         for r in contact_sweep():
@@ -366,10 +392,10 @@ def main(argv: list[str] | None = None) -> int:
                   f"on face {r['t_face']:.2f} s;  min d_stab {r['stability_distance']:.2f} m  max tilt "
                   f"{math.degrees(r['max_tilt']):.1f} deg  s_p {1e3 * r['primary_stroke']:.0f} mm", flush=True)
     elif args.calibrate is not None:
-        grid = CALIBRATION_GRID if args.calibrate == "coarse" else CALIBRATION_REFINED
-        rows = calibration_sweep(grid)
-        for r in rows:
-            head = "  ".join(f"{k} {r[k]:g}" for k in grid)
+        rows, cpu = [], time.process_time()
+        for r in calibration_rows(CALIBRATIONS[args.calibrate], args.engine):
+            rows.append(r)
+            head = "  ".join(f"{k} {r[k]:g}" for k in CALIBRATION_GRID)
             line = f"{head}:  T2 {r['T2']:8s} (min d_stab {r['T2_min_d_stab']:+.3f} m)"
             if r["T2"] == "unstable":
                 peaks = "  ".join(f"{k} {v:.1f}" for k, v in r.items() if k.startswith(("T1_", "T3_", "T4_")))
@@ -377,7 +403,8 @@ def main(argv: list[str] | None = None) -> int:
                          f"{100 * r['worst_miss']:.0f} %")
                 if r["admissible"]:
                     line += f"  ADMISSIBLE; peaks change by {100 * r['dt_change']:.1f} % at dt/2"
-            print(line, flush=True)
+            print(f"{line}  [{time.process_time() - cpu:.0f} s CPU]", flush=True)
+            cpu = time.process_time()
         n_tip = sum(r["T2"] == "unstable" for r in rows)
         print(f"{len(rows)} sets: test 2 unstable in {n_tip}, admissible {sum(r['admissible'] for r in rows)}")
     elif args.set_down:
