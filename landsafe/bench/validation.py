@@ -133,11 +133,12 @@ CALIBRATION_NEAR = tuple({"contact_damping_ratio": 1.0, "pad_mass": 2.7, "gap": 
 """``--calibrate near``: the three sets of the refined sweep within 20 % on every peak (compiled
 engine, docs/touchdown.md), to rerun on the Drake engine."""
 CALIBRATION_HIGH_MU = {
-    "contact_damping_ratio": (0.2, 1.0), "pad_mass": (2.7, 5.4), "gap": (0.1, 0.0, -0.05), "obstacle_height": (0.2,),
-    "mu_ramp": (0.3, 0.5), "rod_yield": (1.0,),
+    "mu_ramp": (0.3, 0.5), "pad_mass": (2.7, 5.4), "contact_damping_ratio": (0.2, 1.0), "gap": (0.1, 0.0, -0.05),
+    "obstacle_height": (0.2,), "rod_yield": (1.0,),
 }
 """``--calibrate high-mu``: ramp friction above tan 15 deg over the readings that move test 2's
-margin most on the compiled engine (damping, face, pad mass), for the Drake engine's test 2."""
+margin most on the compiled engine (damping, face, pad mass), for the Drake engine's test 2;
+ordered so that the sets nearest to tipping on the compiled engine (mu 0.3, 2.7 kg) run first."""
 CALIBRATIONS = {"coarse": CALIBRATION_GRID, "refined": CALIBRATION_REFINED, "near": CALIBRATION_NEAR,
                 "high-mu": CALIBRATION_HIGH_MU}
 TARGETS = {(1, "max_tilt"): (21.2, 21.2), (1, "s_p1"): (95.0, 95.0), (3, "s_p1"): (140.0, 140.0),
