@@ -187,7 +187,8 @@ def calibration_rows(grid: dict | tuple | None = None, engine: str = "compiled")
                                    engine=engine)
         cfg = ValidationConfig(mu_ramp=p["mu_ramp"], obstacle_height=p["obstacle_height"])
         res2 = _drop(spec, 2, settings, gap=p["gap"], record=True, cfg=cfg)
-        row = {**p, "T2": res2.status, "T2_min_d_stab": res2.measures["stability_distance"]}
+        row = {**p, "T2": res2.status, "T2_min_d_stab": res2.measures["stability_distance"],
+               "T2_end": res2.simulated_time}
         if res2.status == "unstable":
             ours = {}
             for number in (1, 3, 4):
@@ -397,7 +398,7 @@ def main(argv: list[str] | None = None) -> int:
         for r in calibration_rows(CALIBRATIONS[args.calibrate], args.engine):
             rows.append(r)
             head = "  ".join(f"{k} {r[k]:g}" for k in CALIBRATION_GRID)
-            line = f"{head}:  T2 {r['T2']:8s} (min d_stab {r['T2_min_d_stab']:+.3f} m)"
+            line = f"{head}:  T2 {r['T2']:8s} (min d_stab {r['T2_min_d_stab']:+.3f} m, end {r['T2_end']:.2f} s)"
             if r["T2"] == "unstable":
                 peaks = "  ".join(f"{k} {v:.1f}" for k, v in r.items() if k.startswith(("T1_", "T3_", "T4_")))
                 line += (f"  T1 {r['T1']}  T3 {r['T3']}  T4 {r['T4']}  {peaks}  worst miss "
