@@ -18,6 +18,7 @@
                 peaks are within 20 % (T1 tilt 21.2 deg, s_p1 95 mm; T3 s_p1 140 mm, secondary
                 compression 44-80 mm; T4 tension 10-14 mm, s_p1 84 mm). Test 2 is run first and
                 the others only where it tips (docs/touchdown.md, calibration section).
+                ``near`` / ``high-mu`` name the subsets rerun with ``--engine drake``.
 ``--set-down``  the set-down ladder (issue #17): LEM-4C aligned with a 15 deg rigid slope, mu 0.5,
                 lunar g, 3 s, rest stop held off, from v 0 / gap 0 to 0.5 m/s; per start the
                 drift and a per-step account per pad of its downhill displacement while sticking,
