@@ -75,14 +75,14 @@ LADDER = ((0.0, 0.0), (0.0, 1e-3), (0.05, 1e-3), (0.2, 1e-3), (0.5, 1e-3))
 
 
 def set_down_ladder(settings: dict[str, TouchdownConfig]) -> list[dict]:
-    """LEM-4C aligned with a 15 deg rigid slope (yaw 15 deg), mu 0.5, lunar g, 3 s with the rest
-    stop held off, for each start of ``LADDER``: drift and the horizontal speed at the end."""
+    """LEM-4C aligned with a 15 deg rigid slope (yaw -15 deg: Psi < 0 tilts the thrust axis
+    downhill in the thesis's sign convention), mu 0.5, lunar g, 3 s with the rest stop held off, for each start of ``LADDER``: drift and the horizontal speed at the end."""
     from landsafe.touchdown.terrain import plane_terrain
 
     spec = load_lander_spec(LEM4C)
     rows = []
     for v, gap in LADDER:
-        cond = TouchdownConditions(v_vertical=v, yaw=math.radians(15.0))
+        cond = TouchdownConditions(v_vertical=v, yaw=math.radians(-15.0))
         for engine in ENGINES:
             st = settings[engine].model_copy(update={"t_max": 3.0, "rest_hold": 5.0, "initial_gap": gap})
             res = simulate_touchdown(spec, plane_terrain(15.0), cond, "R", "L", st, record=True, mu=0.5)
