@@ -18,11 +18,9 @@ import yaml
 from affine import Affine
 from rasterio.crs import CRS
 
-pytest.importorskip("landsafe.terrain.dem", reason="terrain reader (landsafe.terrain.dem) not present")
-
-from landsafe.assessment.checks import check_assessment_outputs  # noqa: E402
-from landsafe.config import config_dict, load_config  # noqa: E402
-from landsafe.io import read_table, write_raster  # noqa: E402
+from landsafe.assessment.checks import check_assessment_outputs
+from landsafe.config import config_dict, load_config
+from landsafe.io import read_table, write_raster
 
 pytestmark = pytest.mark.workflow
 REPO = Path(__file__).resolve().parents[2]

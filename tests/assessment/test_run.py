@@ -8,13 +8,11 @@ import rasterio
 from affine import Affine
 from rasterio.crs import CRS
 
-pytest.importorskip("landsafe.terrain.dem", reason="terrain reader (landsafe.terrain.dem) not present")
-
-from landsafe.assessment.contact import contact_probability  # noqa: E402
-from landsafe.assessment.failure_maps import MODES  # noqa: E402
-from landsafe.assessment.plots import plot_contributions, plot_failure_maps  # noqa: E402
-from landsafe.assessment.run import TERRAIN_LAYERS, build_failure_maps, build_safety, safety_markdown  # noqa: E402
-from landsafe.io import write_raster  # noqa: E402
+from landsafe.assessment.contact import contact_probability
+from landsafe.assessment.failure_maps import MODES
+from landsafe.assessment.plots import plot_contributions, plot_failure_maps
+from landsafe.assessment.run import TERRAIN_LAYERS, build_failure_maps, build_safety, safety_markdown
+from landsafe.io import write_raster
 
 MOON_SPS = CRS.from_proj4("+proj=stere +lat_0=-90 +lon_0=0 +k=1 +x_0=0 +y_0=0 +R=1737400 +units=m +no_defs").to_wkt()
 PIX = Affine(2.0, 0.0, 1000.0, 0.0, -2.0, -2000.0)
@@ -60,6 +58,16 @@ def site(tmp_path):
     return tmp_path, paths, models, disp
 
 
+def _reads(cell: str, value: float) -> bool:
+    """A percent cell of safety.md shows ``value`` (2 decimals; '> 99.99' / '< 0.01' near 100 / 0 %)."""
+    cell = cell.strip()
+    if cell == "> 99.99":
+        return 0.99995 <= value < 1.0
+    if cell == "< 0.01":
+        return 0.0 < value < 1e-4
+    return float(cell) == pytest.approx(100.0 * value, abs=0.005)
+
+
 def test_chain(site):
     tmp, terrain, models, disp = site
     out = {m: tmp / f"failure_{m}.tif" for m in MODES}
@@ -89,7 +97,13 @@ def test_chain(site):
     cells = agg["cells"]["any"]
     assert cells.p_fail[3, 7] == pytest.approx(comp[15:20, 35:40].mean())
     md = safety_markdown(rows, "test", "RLL")
-    assert "| Instability |" in md and "99.85" in md
+    # the P_safe columns hold this site's results; the thesis's Table 8-8 only its own last column
+    inst = next(line for line in md.splitlines() if line.startswith("| Instability |")).split("|")[1:-1]
+    ours = by["instability"]
+    assert _reads(inst[1], ours["p_safe_p0"]) and _reads(inst[2], ours["p_safe_p1"])
+    fail0, fail1 = inst[3].split("/")
+    assert _reads(fail0, ours["p_fail_p0"]) and _reads(fail1, ours["p_fail_p1"])
+    assert ours["p_safe_p0"] != pytest.approx(ours["thesis_p_safe_p0"], abs=5e-5)  # not the reference
 
     plot_failure_maps(res["maps"], PIX, [0.005, 0.01], tmp / "maps.png", hillshade=np.ones((40, 40)), dpi=40)
     plot_contributions(cells.p_fail, cells.assessed, {k: r.data for k, r in agg["dispersion"].items()}, CELL,

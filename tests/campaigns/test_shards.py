@@ -74,11 +74,6 @@ def test_unknown_status_becomes_failed():
 
 
 def test_real_simulator_shard_size_does_not_change_the_data(tmp_path):
-    pytest.importorskip("landsafe.touchdown.simulate")
-    try:
-        from landsafe.touchdown import simulate_touchdown  # noqa: F401
-    except ImportError:
-        pytest.skip("landsafe.touchdown.simulate_touchdown not available yet")
     from pathlib import Path
 
     from landsafe.campaigns.shards import run_case_shard

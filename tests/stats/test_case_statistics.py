@@ -96,13 +96,14 @@ def test_plots_are_written(tmp_path):
 
 
 def test_failure_model_satisfies_the_assessment_reader():
-    fm = pytest.importorskip("landsafe.assessment.failure_maps")
+    from landsafe.assessment.failure_maps import validate_mode_model
+
     records = [case_statistics(synthetic_case(s, 200), LIMITS) for s in (5, 10, 15, 20, 25)]
     group = {"name": "TOY-F-R-L", "lander": "TOY", "slopes_deg": [5, 10, 15, 20, 25]}
     for family in ("lognormal", "weibull"):
         model = build_failure_model(group, records, records[0], {"instability_family": family})
         for mode, spec in model["modes"].items():
-            fm.validate_mode_model(mode, spec, where=f"{family}/{mode}")
+            validate_mode_model(mode, spec, where=f"{family}/{mode}")
 
 
 def test_summary_table_lists_cases_by_slope():
