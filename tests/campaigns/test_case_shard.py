@@ -1,0 +1,101 @@
+"""What the simulate_shard / aggregate rules call, in-process: run_case_shard, the real-simulator
+closure, the touchdown-position radius and the provenance attributes of a case file."""
+
+from __future__ import annotations
+
+import hashlib
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from landsafe.campaigns.aggregate import case_provenance_attrs, file_sha256
+from landsafe.campaigns.cases import parse_case
+from landsafe.campaigns.config import SamplingConfig
+from landsafe.campaigns.sampling import ranges_si, sample_conditions
+from landsafe.campaigns.shards import SampleResult, position_radius, run_case_shard, touchdown_simulator
+from landsafe.lander import load_lander_spec
+from landsafe.terrain.features import PikeCrater
+
+RLL = Path(__file__).resolve().parents[2] / "config" / "landers" / "rll.yaml"
+MEASURES = {"primary_stroke": ("m", "maximum primary strut stroke (eq. 6.14)")}
+
+
+def _echo(cond):
+    """A stand-in simulator whose measure is its own input, so the conditions can be read back."""
+    return SampleResult("stable", "", {"primary_stroke": cond["v_vertical"] + 10.0 * cond["x_offset"]})
+
+
+def test_position_radius_is_the_features_zone_of_influence():
+    spec = load_lander_spec(RLL)
+    assert position_radius(parse_case("RLL-S10-F-R-L"), spec) == 0.0
+    crater = PikeCrater(diameter=4.0)
+    assert position_radius(parse_case("RLL-S10-C40-R-L"), spec) == pytest.approx(
+        crater.radius_of_influence + spec.footprint_diameter / 2)
+
+
+@pytest.mark.parametrize("case", ["RLL-S10-F-R-L", "RLL-S20-C40-R-L"])
+def test_run_case_shard_samples_its_slice_of_the_case(case):
+    sampling = {"n_samples": 10, "shard_size": 4}
+    ds = run_case_shard(case, 1, 5, sampling, RLL, simulate=_echo, measures=MEASURES)
+    idx = [4, 5, 6, 7]                                            # shard 1 of size 4
+    assert ds["sample"].values.tolist() == idx
+    radius = position_radius(parse_case(case), load_lander_spec(RLL))
+    assert ds.attrs["position_radius_m"] == radius
+    expect = sample_conditions(5, case, idx, ranges_si(SamplingConfig().ranges), radius)
+    for name, values in expect.items():
+        np.testing.assert_array_equal(ds[name].values, values, err_msg=name)
+    np.testing.assert_array_equal(ds["primary_stroke"].values, expect["v_vertical"] + 10.0 * expect["x_offset"])
+    offsets = np.hypot(ds["x_offset"].values, ds["y_offset"].values)
+    assert np.all(offsets <= radius) and (radius == 0.0 or offsets.max() > 0.0)
+    # the last shard is the remainder
+    assert run_case_shard(case, 2, 5, sampling, RLL, simulate=_echo, measures=MEASURES).sizes["sample"] == 2
+
+
+def test_run_case_shard_needs_the_measures_of_an_injected_simulator():
+    with pytest.raises(ValueError, match="measures"):
+        run_case_shard("RLL-S10-F-R-L", 0, 5, {"n_samples": 4, "shard_size": 4}, RLL, simulate=_echo)
+
+
+def test_touchdown_simulator_runs_the_case_terrain_soil_and_gravity():
+    from landsafe.touchdown import MEASURES as TD_MEASURES, TouchdownConditions, simulate_touchdown
+    from landsafe.touchdown.config import TouchdownConfig
+    from landsafe.touchdown.terrain import plane_terrain
+
+    spec = load_lander_spec(RLL)
+    settings = {"t_max": 0.3, "dt": 1e-3}
+    simulate, measures = touchdown_simulator(parse_case("RLL-S12-F-S-L"), spec, settings)
+    assert measures == {k: (v[0], v[1]) for k, v in TD_MEASURES.items()}
+    cond = dict(v_vertical=2.0, v_horizontal=0.5, azimuth=0.3, roll=0.2, pitch=0.01, yaw=0.0)
+    got = simulate(cond)
+    ref = simulate_touchdown(spec, plane_terrain(12), TouchdownConditions(**cond), soil="S", gravity="L",
+                             settings=TouchdownConfig(**settings))
+    assert got.status == ref.status and got.status != "failed"
+    np.testing.assert_equal(got.measures, ref.measures)  # NaN (never at rest) equals NaN
+    # a different slope gives a different run: the closure used the case's terrain
+    other = simulate_touchdown(spec, plane_terrain(0), TouchdownConditions(**cond), soil="S", gravity="L",
+                               settings=TouchdownConfig(**settings))
+    assert other.measures["max_tilt"] != got.measures["max_tilt"]
+
+
+def test_case_provenance_attrs():
+    config = {"run": {"seed": 7}, "sampling": {"n_samples": 12, "shard_size": 5, "ranges": {"v_vertical": [1, 3]}},
+              "touchdown": {"dt": 1e-3}}
+    scope, attrs = case_provenance_attrs("RLL-S20-C40-S-L", config, RLL)
+    sha = file_sha256(RLL)
+    assert len(sha) == 64 and sha == hashlib.sha256(RLL.read_bytes()).hexdigest()
+    # the hash scope: what the samples depend on, never the shard size
+    assert scope == {"run": {"seed": 7}, "sampling": {"n_samples": 12, "ranges": {"v_vertical": [1, 3]}},
+                     "touchdown": {"dt": 1e-3}, "lander_spec_sha256": sha}
+    spec = load_lander_spec(RLL)
+    assert attrs["case_id"] == "RLL-S20-C40-S-L" and attrs["lander"] == "RLL" and attrs["slope_deg"] == 20
+    assert attrs["feature"] == "C40" and attrs["soil"] == "S" and attrs["gravity"] == "L"
+    assert attrs["terrain"] == "20 deg plane, Pike crater, diameter 4 m"
+    assert attrs["n_samples"] == 12 and attrs["lander_spec_sha256"] == sha and attrs["lander_spec"] == str(RLL)
+    assert attrs["sampling_ranges"] == '{"v_vertical": [1, 3]}'
+    assert math.isclose(attrs["position_radius_m"], position_radius(parse_case("RLL-S20-C40-S-L"), spec))
+    no_touchdown = {k: v for k, v in config.items() if k != "touchdown"}
+    flat_scope, flat = case_provenance_attrs("RLL-S00-F-R-L", no_touchdown, RLL)
+    assert flat_scope["touchdown"] == {}
+    assert flat["terrain"] == "0 deg plane, flat plane" and flat["position_radius_m"] == 0.0
