@@ -1,37 +1,14 @@
 """Drop tests 1, 3, 4 of Table 4-2: outcomes and peaks within the bands the thesis's numbers allow.
 
-Band reason (issue #17's acceptance criterion): every peak within +-20 % of the thesis value
-(5.2.2-5.2.5). Where the thesis reports a *range* (test 3's two secondary compressions 44 and
-80 mm, test 4's two tensions 10 and 14 mm, measured on the two struts of leg 1), the band is
-[0.8 lower, 1.2 upper] of that range. The thesis values are written here, not read from
-``DROP_TESTS``, so that an edit of the reference table cannot move the band.
+The bands and their reason (+-20 % of the thesis values, issue #17) are in tests/drop_test_bands.py.
 """
 
 from __future__ import annotations
 
 import pytest
 
+from drop_test_bands import BANDS, OUTCOMES, REBOUND
 from landsafe.touchdown.validation import drop_test_rows, run_drop_test
-
-
-def band(low_mm: float, high_mm: float | None = None) -> tuple[float, float]:
-    """+-20 % around a thesis value, or around a thesis range."""
-    high_mm = low_mm if high_mm is None else high_mm
-    return 0.8 * low_mm, 1.2 * high_mm
-
-
-#: (test, quantity in drop_tests.csv) -> band (mm), thesis source
-BANDS = {
-    (1, "s_p1"): (band(95.0), "5.2.2: 95 mm at t = 0.11 s"),
-    (3, "s_p1"): (band(140.0), "5.2.4: 140 mm at t = 0.16 s"),
-    (3, "s_s11_compression"): (band(44.0, 80.0), "5.2.4: 80 / 44 mm measured on the two struts"),
-    (3, "s_s12_compression"): (band(44.0, 80.0), "5.2.4: 80 / 44 mm measured on the two struts"),
-    (4, "s_s11_tension"): (band(10.0, 14.0), "5.2.5: 14 / 10 mm on the two struts"),
-    (4, "s_s12_tension"): (band(10.0, 14.0), "5.2.5: 14 / 10 mm on the two struts"),
-    (4, "s_p1"): (band(84.0), "5.2.5: 84 mm at t = 0.00 s"),
-}
-#: Table 4-2 / 5.2: outcome; 5.2.5: test 4 bounces off the plate
-OUTCOMES = {1: "stable", 3: "stable", 4: "stable"}
 
 
 @pytest.fixture(scope="module")
@@ -59,7 +36,7 @@ def test_drop_test_peak_in_thesis_band(drop_rows, key):
 
 
 def test_drop_test_4_rebounds(drop_rows):
-    assert drop_rows[4][1]["rebound"]["ours"] == 1.0  # 5.2.5, t = 0.14 s
+    assert drop_rows[4][1]["rebound"]["ours"] == REBOUND[4]  # 5.2.5, t = 0.14 s
 
 
 def test_drop_test_rows_read_the_right_channels(drop_rows):

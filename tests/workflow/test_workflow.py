@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 import yaml
 
+from drop_test_bands import BANDS, OUTCOMES, REBOUND
 from workflow_helpers import REPO, copy_workflow, run_snakemake
 
 pytestmark = pytest.mark.workflow
@@ -84,6 +85,8 @@ def test_end_to_end_values_are_in_range(ci_run):
 
     from landsafe.assessment.checks import check_assessment_outputs
     from landsafe.io import read_table
+    from landsafe.lander import load_lander_spec
+    from landsafe.terrain.characterize import window_size
 
     results = ci_run / "results"
     assert check_assessment_outputs(results, "ci-site") == []
@@ -91,8 +94,17 @@ def test_end_to_end_values_are_in_range(ci_run):
     terrain = results / "terrain" / "ci-site"
     with rasterio.open(terrain / "dem.tif") as dem:
         crs, shape = dem.crs, dem.shape
-    ranges = {"slope": (0, 90), "slope_sigma": (0, 90), "roughness": (-50, 50), "roughness_sigma": (0, 50),
-              "n_inliers": (0, 10_000)}
+    # Physical ranges on the CI site (config/ci.yaml: 2 m/px, craters <= 150 m; the RLL footprint
+    # gives the window of 7.2): a slope magnitude lies in [0, 90) deg; the roughness is the
+    # deviation from the mean plane inside one footprint window, and exceeding the footprint
+    # diameter would need relief steeper than 45 deg across the whole window (the site's slopes
+    # stay below 50 deg; the CI run gives |R| <= 1.5 m); the plane fit uses 3..n^2 inlier nodes
+    # (eq. 7.4-7.6; the CI run gives 4-9).
+    config = yaml.safe_load((ci_run / "config" / "ci.yaml").read_text())
+    footprint = load_lander_spec(ci_run / "config" / "landers" / "rll.yaml").footprint_diameter
+    n = window_size(footprint, config["sites"]["ci-site"]["synthetic"]["pixel_size"])
+    ranges = {"slope": (0, 90), "slope_sigma": (0, 90), "roughness": (-footprint, footprint),
+              "roughness_sigma": (0, footprint), "n_inliers": (3, n * n)}
     for name, (lo, hi) in ranges.items():
         with rasterio.open(terrain / f"{name}.tif") as src:
             assert src.crs == crs and src.shape == shape, name
@@ -100,6 +112,8 @@ def test_end_to_end_values_are_in_range(ci_run):
             values = values[np.isfinite(values)]
             assert values.size > 0.5 * shape[0] * shape[1], f"{name}: mostly nodata"
             assert lo <= values.min() and values.max() <= hi, name
+            if name == "n_inliers":
+                assert np.array_equal(values, np.round(values)), "eta is a node count"
 
     dispersion = results / "dispersion" / "ci-site"
     masses = []
@@ -120,3 +134,10 @@ def test_end_to_end_values_are_in_range(ci_run):
 
     rows = read_table(results / "validation" / "lem4c" / "drop_tests.csv")
     assert {row["test"] for row in rows} >= {"1", "2", "3", "4"}
+    ours = {(int(row["test"]), row["quantity"]): row["ours"] for row in rows}
+    for number, outcome in OUTCOMES.items():
+        assert ours[(number, "outcome")] == outcome, number
+    for (number, quantity), ((lo, hi), source) in BANDS.items():
+        assert lo <= float(ours[(number, quantity)]) <= hi, (number, quantity, source)
+    for number, rebound in REBOUND.items():
+        assert float(ours[(number, "rebound")]) == rebound
