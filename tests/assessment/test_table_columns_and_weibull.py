@@ -1,0 +1,37 @@
+"""The safety.csv column table and the Weibull instability family's argument checks."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy import stats
+
+from landsafe.assessment import run
+from landsafe.assessment.failure_maps import MODES
+from landsafe.assessment.instability import weibull_instability, weibull_instability_probability
+from landsafe.assessment.safety import CellAggregate, landing_safety, safety_table
+
+
+def test_safety_columns_describe_every_column_of_the_table():
+    columns = run._safety_columns()
+    assert columns == run.SAFETY_COLUMNS
+    res = landing_safety(np.array([[0.5, 0.5]]), CellAggregate(np.array([[0.1, 0.0]]), np.ones((1, 2))))
+    rows = safety_table({m: {"p0": res, "p1": res} for m in MODES}, {})
+    assert list(columns) == list(rows[0])
+    for disp, what in (("p0", "without HDA (P0)"), ("p1", "with HDA (P1)")):
+        for key in ("p_safe", "p_fail", "p_nodata", "p_outside", "p_safe_if_unassessed_safe"):
+            assert what in columns[f"{key}_{disp}"], key
+    assert "eq. 1.3" in columns["p_safe_p0"] and "orientation only" in columns["thesis_p_safe_p1"]
+    assert "without HDA" in columns["thesis_p_safe_p0"] and "with HDA" in columns["thesis_p_safe_p1"]
+
+
+def test_weibull_family_checks_its_parameters():
+    s = np.array([0.0, 5.0, 12.0])
+    np.testing.assert_allclose(weibull_instability(s, 0.5, 0.5), stats.weibull_min.cdf(s, 0.5, scale=0.5))
+    np.testing.assert_allclose(weibull_instability([5, 12], 2, 10), 1 - np.exp(-(np.array([5.0, 12.0]) / 10) ** 2))
+    for k, lam in ((0.0, 10.0), (2.0, 0.0), (-1.0, 10.0), (2.0, -1.0)):
+        with pytest.raises(ValueError, match="Weibull k and lambda must be > 0"):
+            weibull_instability(s, k, lam)
+    p = weibull_instability_probability(np.array([10.0, np.nan]), np.array([1.0, 1.0]), np.array([20, 20]), 3.0, 15.0)
+    s_ub = 10.0 + 1.0 / np.sqrt(20) * stats.t.ppf(0.95, 19)
+    assert p[0] == pytest.approx(1 - np.exp(-(s_ub / 15.0) ** 3)) and np.isnan(p[1])
