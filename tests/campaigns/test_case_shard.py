@@ -4,7 +4,6 @@ closure, the touchdown-position radius and the provenance attributes of a case f
 from __future__ import annotations
 
 import hashlib
-import math
 from pathlib import Path
 
 import numpy as np
@@ -80,21 +79,25 @@ def test_touchdown_simulator_runs_the_case_terrain_soil_and_gravity():
 
 
 def test_case_provenance_attrs():
-    config = {"run": {"seed": 7}, "sampling": {"n_samples": 12, "shard_size": 5, "ranges": {"v_vertical": [1, 3]}},
+    ranges = {"yaw": [-5, 5], "v_vertical": [1, 3]}
+    config = {"run": {"seed": 7}, "sampling": {"n_samples": 12, "shard_size": 5, "ranges": ranges},
               "touchdown": {"dt": 1e-3}}
     scope, attrs = case_provenance_attrs("RLL-S20-C40-S-L", config, RLL)
     sha = file_sha256(RLL)
     assert len(sha) == 64 and sha == hashlib.sha256(RLL.read_bytes()).hexdigest()
     # the hash scope: what the samples depend on, never the shard size
-    assert scope == {"run": {"seed": 7}, "sampling": {"n_samples": 12, "ranges": {"v_vertical": [1, 3]}},
+    assert scope == {"run": {"seed": 7}, "sampling": {"n_samples": 12, "ranges": ranges},
                      "touchdown": {"dt": 1e-3}, "lander_spec_sha256": sha}
     spec = load_lander_spec(RLL)
-    assert attrs["case_id"] == "RLL-S20-C40-S-L" and attrs["lander"] == "RLL" and attrs["slope_deg"] == 20
-    assert attrs["feature"] == "C40" and attrs["soil"] == "S" and attrs["gravity"] == "L"
-    assert attrs["terrain"] == "20 deg plane, Pike crater, diameter 4 m"
-    assert attrs["n_samples"] == 12 and attrs["lander_spec_sha256"] == sha and attrs["lander_spec"] == str(RLL)
-    assert attrs["sampling_ranges"] == '{"v_vertical": [1, 3]}'
-    assert math.isclose(attrs["position_radius_m"], position_radius(parse_case("RLL-S20-C40-S-L"), spec))
+    assert attrs == {
+        "case_id": "RLL-S20-C40-S-L", "lander": "RLL", "slope_deg": 20,
+        "terrain": "20 deg plane, Pike crater, diameter 4 m", "feature": "C40", "soil": "S", "gravity": "L",
+        "sampling_ranges": '{"v_vertical": [1, 3], "yaw": [-5, 5]}',              # sorted keys: a stable hash
+        "sampling_ranges_units": "m s-1 (velocities), deg (angles)", "n_samples": 12,
+        "position_radius_m": pytest.approx(position_radius(parse_case("RLL-S20-C40-S-L"), spec), rel=1e-15),
+        "lander_spec": str(RLL), "lander_spec_sha256": sha,
+        "config_hash_scope": "run.seed, sampling (without shard_size), touchdown, lander spec",
+        "Conventions": "CF-1.10"}
     no_touchdown = {k: v for k, v in config.items() if k != "touchdown"}
     flat_scope, flat = case_provenance_attrs("RLL-S00-F-R-L", no_touchdown, RLL)
     assert flat_scope["touchdown"] == {}

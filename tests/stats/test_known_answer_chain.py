@@ -136,7 +136,7 @@ def test_failure_modes_sides_and_lander_limits():
         "secondary_compression": ("secondary_compression", "above"),  # eq. 6.16
     }
     # RLL limits of Table 8-2 (config/landers/rll.yaml), each under its own mode
-    assert LIMITS == {"instability": 0.0, "ground_contact": 0.0, "primary_stroke": 0.280,
+    assert lander_limits(SPEC) == LIMITS == {"instability": 0.0, "ground_contact": 0.0, "primary_stroke": 0.280,
                       "secondary_tension": 0.050, "secondary_compression": 0.140}
 
 
