@@ -102,3 +102,19 @@ def test_case_provenance_attrs():
     flat_scope, flat = case_provenance_attrs("RLL-S00-F-R-L", no_touchdown, RLL)
     assert flat_scope["touchdown"] == {}
     assert flat["terrain"] == "0 deg plane, flat plane" and flat["position_radius_m"] == 0.0
+
+
+def test_run_case_shard_warns_with_the_case_and_its_dimensions(caplog):
+    import logging
+
+    with caplog.at_level(logging.WARNING, logger="landsafe"):
+        ds = run_case_shard("RLL-S20-C40-R-L", 0, 5, SamplingConfig(n_samples=300, shard_size=2), RLL,
+                            simulate=_echo, measures=MEASURES)
+    assert ds.sizes["sample"] == 2
+    # a feature case samples 8 dimensions: 300 < 4 * 2^8 (eq. 6.11)
+    assert "case RLL-S20-C40-R-L" in caplog.text and "k = 8" in caplog.text
+    caplog.clear()
+    with caplog.at_level(logging.WARNING, logger="landsafe"):
+        run_case_shard("RLL-S20-F-R-L", 0, 5, {"n_samples": 300, "shard_size": 2}, RLL, simulate=_echo,
+                       measures=MEASURES)
+    assert "eq. 6.11" not in caplog.text                          # 6 dimensions: 300 >= 4 * 2^6

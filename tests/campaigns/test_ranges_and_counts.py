@@ -30,3 +30,12 @@ def test_eq_6_11_count_boundary():
     assert check_sample_count(256, 6) and not check_sample_count(255, 6)        # 4 * 2^6 = 256
     assert check_sample_count(128, 6, factor=2.0) and not check_sample_count(127, 6, factor=2.0)
     assert check_sample_count(1024, 8) and not check_sample_count(1023, 8)
+
+
+def test_shard_count_boundaries():
+    from landsafe.campaigns.sampling import n_shards
+
+    assert n_shards(1, 1) == 1 and n_shards(5, 1) == 5 and n_shards(5, 2) == 3 and n_shards(4, 2) == 2
+    for n, size in ((0, 5), (5, 0), (-1, 5), (5, -1)):
+        with pytest.raises(ValueError, match=f"got {n}, {size}"):
+            n_shards(n, size)
