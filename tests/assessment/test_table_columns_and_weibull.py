@@ -35,3 +35,22 @@ def test_weibull_family_checks_its_parameters():
     p = weibull_instability_probability(np.array([10.0, np.nan]), np.array([1.0, 1.0]), np.array([20, 20]), 3.0, 15.0)
     s_ub = 10.0 + 1.0 / np.sqrt(20) * stats.t.ppf(0.95, 19)
     assert p[0] == pytest.approx(1 - np.exp(-(s_ub / 15.0) ** 3)) and np.isnan(p[1])
+
+
+def test_failure_maps_need_every_mode_and_pass_the_confidence():
+    from landsafe.assessment.failure_maps import TerrainLayers, failure_map, failure_maps
+
+    terrain = TerrainLayers(*(np.array([[12.0]]), np.array([[1.5]]), np.array([[0.1]]), np.array([[0.02]]),
+                              np.array([[10.0]])))
+    models = {"instability": {"kind": "cdf", "family": "lognormal", "params": {"mu": 3.0, "sigma": 0.5}},
+              "ground_contact": {"kind": "clearance_normal", "mean": 0.5, "std": 0.1},
+              "primary_stroke": {"kind": "trend", "a": 0.01, "b": 0.1},
+              "secondary_compression": {"kind": "trend", "a": 0.01, "b": 0.1},
+              "secondary_tension": {"kind": "trend", "a": 0.05, "b": -0.1}}
+    maps = failure_maps(models, terrain, confidence=0.8)
+    for mode in MODES:
+        assert maps[mode][0, 0] == failure_map(mode, models[mode], terrain, 0.8)[0, 0]
+    assert maps["instability"][0, 0] < failure_map("instability", models["instability"], terrain)[0, 0]
+    partial = {m: v for m, v in models.items() if m != "secondary_tension"}
+    with pytest.raises(ValueError, match=r"missing for modes \['secondary_tension'\]"):
+        failure_maps(partial, terrain)
