@@ -54,3 +54,13 @@ def test_failure_maps_need_every_mode_and_pass_the_confidence():
     partial = {m: v for m, v in models.items() if m != "secondary_tension"}
     with pytest.raises(ValueError, match=r"missing for modes \['secondary_tension'\]"):
         failure_maps(partial, terrain)
+
+
+def test_safety_rows_label_and_optimistic_column():
+    res = landing_safety(np.array([[0.5, 0.3]]), CellAggregate(np.array([[0.1, np.nan]]), np.array([[1.0, 0.0]])))
+    rows = safety_table({"instability": {"p0": res}, "tipping": {"p0": res}}, {"instability": "Instability"})
+    assert rows[0]["label"] == "Instability" and rows[1]["label"] == "tipping"     # unknown mode: its name
+    assert rows[0]["p_fail_p0"] == pytest.approx(0.05) and rows[0]["p_nodata_p0"] == pytest.approx(0.3)
+    assert rows[0]["p_safe_if_unassessed_safe_p0"] == pytest.approx(0.95)          # 1 - p_fail
+    assert rows[0]["p_safe_p0"] == pytest.approx(0.45) and rows[0]["p_outside_p0"] == pytest.approx(0.2)
+    assert np.isnan(rows[1]["thesis_p_safe_p0"])                                    # no Table 8-8 row
