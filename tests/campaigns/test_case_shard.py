@@ -118,3 +118,21 @@ def test_run_case_shard_warns_with_the_case_and_its_dimensions(caplog):
         run_case_shard("RLL-S20-F-R-L", 0, 5, {"n_samples": 300, "shard_size": 2}, RLL, simulate=_echo,
                        measures=MEASURES)
     assert "eq. 6.11" not in caplog.text                          # 6 dimensions: 300 >= 4 * 2^6
+
+
+def test_touchdown_simulator_puts_the_feature_under_the_lander():
+    from landsafe.touchdown import TouchdownConditions, simulate_touchdown
+    from landsafe.touchdown.config import TouchdownConfig
+    from landsafe.touchdown.terrain import feature_terrain, plane_terrain
+
+    spec = load_lander_spec(RLL)
+    settings = {"t_max": 0.3, "dt": 1e-3}
+    simulate, _ = touchdown_simulator(parse_case("RLL-S05-C40-R-L"), spec, settings)
+    cond = dict(v_vertical=2.0, v_horizontal=0.3, azimuth=0.0, roll=0.0, pitch=0.0, yaw=0.0, x_offset=1.9)
+    got = simulate(cond)
+    on_crater = simulate_touchdown(spec, feature_terrain(PikeCrater(diameter=4.0), 5), TouchdownConditions(**cond),
+                                   soil="R", gravity="L", settings=TouchdownConfig(**settings))
+    on_plane = simulate_touchdown(spec, plane_terrain(5), TouchdownConditions(**cond), soil="R", gravity="L",
+                                  settings=TouchdownConfig(**settings))
+    np.testing.assert_equal(got.measures, on_crater.measures)
+    assert got.measures["max_tilt"] != on_plane.measures["max_tilt"]
