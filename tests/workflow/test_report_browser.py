@@ -45,7 +45,9 @@ def test_report_lists_every_figure_with_its_caption(report):
 
     shown = probe_text(exe, report, REPORT_PROBE)
     assert "PROBE DONE" in shown and "MISSING" not in shown, shown[-2000:]
-    flat = _plain(shown)
+    # innerText holds no markup: stripping "tags" from it would eat the text between a caption's
+    # "<= x" and the next ">" (the encounter and safety captions have both)
+    flat = re.sub(r"\s+", "", shown)
     missing = []
     for path, item in results.items():
         caption = _plain(item["caption"])
