@@ -7,7 +7,7 @@ status and reason rules, and with ``record=True`` the same Dataset variables.
 What is shared with the compiled loop, so that a fix there applies here:
 
 * the initial state: the compiled run's own construction (``simulate._Run``: attitude matrix,
-  body-rate convention ``C_PB``, initial pad gap) gives the platform pose and velocity; the legs
+  body-rate convention ``C_PT`` (the thesis's signs), initial pad gap) gives the platform pose and velocity; the legs
   start deployed, moving with the platform; the pads are set level with the terrain under them;
 * the measures: ``stability_distance_kernel`` (eq. 3.10) on the system COM and the pad joints,
   ``ground_clearance_kernel`` (eq. 3.11) on the spec's belly points, the same running extremes,
