@@ -114,6 +114,14 @@ def shard_dataset(idx, conditions, values, status, reasons, measures) -> xr.Data
     return xr.Dataset(data, coords=coords)
 
 
+def case_terrain(case):
+    """The terrain of a campaign case: its slope plane with its feature at the origin (6.2)."""
+    from landsafe.touchdown.terrain import feature_terrain, plane_terrain
+
+    feature = case.feature.build()
+    return plane_terrain(case.slope_deg) if feature is None else feature_terrain(feature, case.slope_deg)
+
+
 def touchdown_simulator(case, spec, settings: Mapping | None = None) -> tuple[Simulate, dict]:
     """``simulate`` closure and MEASURES for a case with the real simulator (``landsafe.touchdown``).
 
@@ -122,11 +130,9 @@ def touchdown_simulator(case, spec, settings: Mapping | None = None) -> tuple[Si
     """
     from landsafe.touchdown import MEASURES, TouchdownConditions, simulate_touchdown
     from landsafe.touchdown.config import TouchdownConfig
-    from landsafe.touchdown.terrain import feature_terrain, plane_terrain
 
     touchdown_settings = TouchdownConfig.model_validate(dict(settings or {}))
-    feature = case.feature.build()
-    terrain = plane_terrain(case.slope_deg) if feature is None else feature_terrain(feature, case.slope_deg)
+    terrain = case_terrain(case)
 
     def simulate(cond: Mapping[str, float]) -> SampleResult:
         res = simulate_touchdown(spec, terrain, TouchdownConditions(**cond), soil=case.soil, gravity=case.gravity,

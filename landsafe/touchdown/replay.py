@@ -25,14 +25,6 @@ import numpy as np
 from landsafe.touchdown.animation import record_trajectory, write_animation
 
 
-def case_terrain(case):
-    """The terrain of a campaign case: its slope plane with its feature at the origin (6.2)."""
-    from landsafe.touchdown.terrain import feature_terrain, plane_terrain
-
-    feature = case.feature.build()
-    return plane_terrain(case.slope_deg) if feature is None else feature_terrain(feature, case.slope_deg)
-
-
 def _same(a: float, b: float) -> bool:
     return (math.isnan(a) and math.isnan(b)) or a == b
 
@@ -47,7 +39,7 @@ def replay_sample(netcdf: str | Path, sample: int, html: str | Path, plot: str |
 
     from landsafe.campaigns.aggregate import file_sha256
     from landsafe.campaigns.cases import parse_case
-    from landsafe.campaigns.shards import CONDITION_ATTRS, STATUS_FLAGS
+    from landsafe.campaigns.shards import CONDITION_ATTRS, STATUS_FLAGS, case_terrain
     from landsafe.lander import load_lander_spec
     from landsafe.touchdown import MEASURES, TouchdownConditions, simulate_touchdown
     from landsafe.touchdown.config import TouchdownConfig
