@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from landsafe.bench.validation import SET_DOWN_STARTS
 from landsafe.lander import load_lander_spec
 from landsafe.touchdown import TouchdownConditions, simulate_touchdown
 from landsafe.touchdown.config import TouchdownConfig
@@ -70,18 +71,15 @@ def ensemble(slope: float, n: int, seed: int, settings: dict[str, TouchdownConfi
     return out
 
 
-LADDER = ((0.0, 0.0), (0.0, 1e-3), (0.05, 1e-3), (0.2, 1e-3), (0.5, 1e-3))
-"""Set-down ladder of issue #17: (sink speed [m/s], initial gap [m])."""
-
-
 def set_down_ladder(settings: dict[str, TouchdownConfig]) -> list[dict]:
     """LEM-4C aligned with a 15 deg rigid slope (yaw -15 deg: Psi < 0 tilts the thrust axis
-    downhill in the thesis's sign convention), mu 0.5, lunar g, 3 s with the rest stop held off, for each start of ``LADDER``: drift and the horizontal speed at the end."""
+    downhill in the thesis's sign convention), mu 0.5, lunar g, 3 s with the rest stop held off,
+    for each start of ``SET_DOWN_STARTS``: drift and the horizontal speed at the end."""
     from landsafe.touchdown.terrain import plane_terrain
 
     spec = load_lander_spec(LEM4C)
     rows = []
-    for v, gap in LADDER:
+    for v, gap in SET_DOWN_STARTS:
         cond = TouchdownConditions(v_vertical=v, yaw=math.radians(-15.0))
         for engine in ENGINES:
             st = settings[engine].model_copy(update={"t_max": 3.0, "rest_hold": 5.0, "initial_gap": gap})
