@@ -25,25 +25,33 @@
 #    rho_eff 71 kg/m3, not the structure's outline; Fig. 8-1 gives no attachment dimension).
 #  * Chosen: primary attachment at the top deck, x = 1.658, r_h = 1.650 m; junction on the
 #    upper tube 1.880 m from it (0.15 m above the tube's lower end); secondary struts from the
-#    lower platform rim (x = 0, r = 1.28). Their member = body 1.24 m (Annex A2) + bending rod
-#    0.135 m (LEM, 3.3.2.2) = 1.375 m fixes the azimuth offset: 22.06 deg (the struts open
-#    +-20.3 deg about the leg plane at the junction; LEM 39 deg). Leg statics: tilt 26.0 deg,
-#    primary 0.899 F, secondaries 0.368 F each -> 3.07 kN at crush = 0.88 x 3.5 kN.
+#    lower platform rim (x = 0, r = 1.248). Their member = body 1.24 m (Annex A2) + bending rod
+#    0.135 m (LEM, 3.3.2.2) = 1.375 m fixes the azimuth offset: 20.28 deg (LEM 52.6 deg at the
+#    baseplate). Leg statics: tilt 26.0 deg, primary 0.898 F, secondaries 0.363 F each ->
+#    3.03 kN at crush = 0.87 x 3.5 kN.
 #    Smallest attachment radius with margin found by a sweep over (r_h, d, r_s) with the member
 #    length held: r_h ~1.6 m is the limit at d = 1.99 m (0.90); r_h = 1.65 m with d = 1.88 m
-#    leaves 2 % margin and a wider strut pair than d = 1.99 m would.
+#    leaves margin and a wider strut pair than d = 1.99 m would.
+#  * I_xx (yaw, about the vertical axis) and the platform radius. The legs on the outrigger add
+#    about 27 kg m2 to I_xx against a platform-edge layout: with Annex A2's platform as given
+#    (R_a 1.280 m, I_xx 494 kg m2) the lander has I_xx = 754 kg m2, +7.7 % of Table 8-1's ~700
+#    (ESA 2008; Annex A2's own bodies give >= ~727 with any leg layout, because the 604 kg
+#    platform alone is 494 and the pads at r = 2.8 m add 47). Every layout that meets the rule
+#    with that platform has I_xx >= ~742 (sweep over r_h 1.2-1.65 m, attachment heights
+#    1.0-2.2 m, d 1.2-1.99 m, r_s 1.0-1.5 m, secondary base heights -0.3-1.2 m). Table 8-1 and
+#    Annex A2 both hold to 5 % only with the smeared platform (rho_eff 71 kg/m3, a
+#    mass-equivalent solid, not an outline) slightly narrower: R_a = 1.248 m (-2.5 %; its
+#    I_xx 470.4 = -4.8 % of Annex A2's 494, I_yy 373.5 = -3.0 % of 385). Then I_xx = 729.1
+#    (+4.2 %), with mass, I_yy, I_zz, h_COM, d_FP and clearance exact. The footprint is left
+#    exact on purpose: d_FP sets the tip-over lever, I_xx only the yaw response.
 #  * Platform height above ground b (pad soles at x = -b) and trim-mass height x_t are then fixed
-#    by h_COM = 1.820 m and Iyy = 1000 kg m2: b = 0.740 m, x_t = 3.037 m. So the soles are at
-#    x = -0.740, the pad joints at -0.700; the strut (attachment to pad joint) is 2.623 m and
-#    the tubes (2.03 + 1.07 m) overlap by 0.477 m >= the 0.280 m stroke. The 100 kg trim mass
+#    by h_COM = 1.820 m and Iyy = 1000 kg m2: b = 0.735 m, x_t = 3.069 m. So the soles are at
+#    x = -0.735, the pad joints at -0.695; the strut (attachment to pad joint) is 2.619 m and
+#    the tubes (2.03 + 1.07 m) overlap by 0.481 m >= the 0.280 m stroke. The 100 kg trim mass
 #    stands for the upper structure (payload, mast, solar array) that the annex does not list:
-#    its centre is 1.38 m above the platform top.
-#  * Cost of the rule: Ixx = 754 kg m2, +7.7 % of Table 8-1's ~700 (the platform-edge layout
-#    had +3.9 %): the legs sit further out. Every layout that meets the rule has Ixx >= ~750
-#    (sweep above), so the rule and "Ixx within 5 % of ~700" cannot both hold with the Annex A2
-#    bodies; the binding design rule wins, Iyy / Izz / mass / h_COM / d_FP / clearance are exact.
+#    its centre is 1.41 m above the platform top.
 #  * Design ground clearance 0.630 m: the belly envelope (engine nozzle exit plane, radius 0.8 m)
-#    lies 0.110 m below the platform cylinder, at x = -0.740 + 0.630 = -0.110.
+#    lies 0.105 m below the platform cylinder, at x = -0.735 + 0.630 = -0.105.
 #  * Absorbers (Table 8-2): primary one stage 7.5 kN over 280 mm (2.10 kJ). k_ps is not given:
 #    we keep the LEM's elastic deflection at crush onset (3.7 kN / 1.91 MN/m = 1.94 mm):
 #    k_ps = 7.5 kN / 1.937 mm = 3.87 MN/m. Secondary: Table 8-2 laws; k_ss is not given: with
@@ -57,10 +65,10 @@ kinematics: cantilever
 n_legs: 4
 
 platform:
-  - name: platform            # Annex A2 'Platform': solid cylinder (R_i = 0) about x
+  - name: platform            # Annex A2 'Platform': solid cylinder (R_i = 0) about x, R_a trimmed
     shape: tube
     mass: 604.0
-    outer_radius: 1.280
+    outer_radius: 1.248       # m: Annex A2 R_a 1.280 - 2.5 % (I_xx, header)
     inner_radius: 0.0
     length: 1.658
     positions: [[0.829, 0.0, 0.0]]
@@ -70,14 +78,14 @@ platform:
     outer_radius: 0.250
     inner_radius: 0.0
     length: 0.500
-    positions: [[3.037, 0.0, 0.0]]   # derived from h_COM = 1.82 m (see header)
+    positions: [[3.069, 0.0, 0.0]]   # derived from h_COM = 1.82 m and I_yy (header)
 
 leg:
   primary_attachment: {height: 1.658, radial: 1.650}   # m: top-level outrigger, load-limiter rule (header)
-  footpad_joint: {height: -0.700, radial: 2.800}       # m: d_FP = 5.6 m, soles at x = -0.740
+  footpad_joint: {height: -0.695, radial: 2.800}       # m: d_FP = 5.6 m, soles at x = -0.735
   upper_tube: {outer_radius: 0.043, inner_radius: 0.035, length: 2.030, mass: 4.60}   # Annex A2 'Leg'
   lower_tube: {outer_radius: 0.035, inner_radius: 0.025, length: 1.070, mass: 4.10}   # Annex A2 'Primary Strut'
-  secondary_attachment: {height: 0.0, radial: 1.280, azimuth_offset_deg: 22.06}
+  secondary_attachment: {height: 0.0, radial: 1.248, azimuth_offset_deg: 20.28}
   junction_distance: 1.880    # m from the primary attachment, on the upper tube (header)
   secondary_tube: {outer_radius: 0.025, inner_radius: 0.020, length: 1.240, mass: 0.65}
   footpad:
@@ -108,7 +116,7 @@ limits:                       # Table 8-2 max. strokes
   secondary_tension: 0.050
   secondary_compression: 0.140
 
-belly: {height: -0.110, radius: 0.800}
+belly: {height: -0.105, radius: 0.800}
 
 engine: {enabled: false}      # eq. 3.9 available; off by default
 

@@ -61,9 +61,24 @@ def test_rll_matches_table_8_1():
     assert mp.com_height == pytest.approx(1.82, rel=0.01)
     assert mp.ground_clearance == pytest.approx(0.63, rel=1e-9)
     assert np.diag(mp.inertia)[1:] == pytest.approx([1000.0, 1000.0], rel=0.05)
-    # Ixx ~700: the load-limiter design rule moves the legs out, +7.7 % (rll.yaml header)
-    assert mp.inertia[0, 0] == pytest.approx(700.0, rel=0.08)
+    # Ixx ~700 within 5 % although the load-limiter rule moves the legs out (rll.yaml header)
+    assert mp.inertia[0, 0] == pytest.approx(700.0, rel=0.05)
     assert mp.com_height == pytest.approx(0.65 * 2.8, rel=0.01)   # h_COM ~ 0.65 r_FP
+
+
+def test_rll_bodies_stay_within_5_percent_of_annex_a2():
+    # The platform is narrowed for I_xx (rll.yaml header); it must stay an Annex A2 platform.
+    spec = load_lander_spec(LANDERS / "rll.yaml")
+    platform = next(b for b in spec.platform if b.name == "platform")
+    assert (platform.mass, platform.length) == (604.0, 1.658)
+    assert platform.outer_radius == pytest.approx(1.280, rel=0.05)
+    axial, transverse = tube_inertia(platform.mass, platform.outer_radius, platform.inner_radius, platform.length)
+    assert axial == pytest.approx(494.0, rel=0.05)
+    assert transverse == pytest.approx(385.0, rel=0.05)
+    leg = spec.leg
+    assert (leg.upper_tube.length, leg.lower_tube.length, leg.secondary_tube.length) == (2.030, 1.070, 1.240)
+    assert (leg.upper_tube.mass, leg.lower_tube.mass, leg.secondary_tube.mass, leg.footpad.mass) == (
+        4.60, 4.10, 0.65, 1.50)
 
 
 def test_legs_are_rotationally_symmetric():

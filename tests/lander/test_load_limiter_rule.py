@@ -28,7 +28,7 @@ def test_every_shipped_lander_meets_the_rule(path):
 def test_rll_ratio_and_member_length():
     spec = load_lander_spec(LANDERS / "rll.yaml")
     s = leg_statics(spec)
-    assert s.yield_ratio == pytest.approx(0.877, abs=0.005)        # rll.yaml header
+    assert s.yield_ratio == pytest.approx(0.866, abs=0.005)        # rll.yaml header
     assert math.degrees(s.strut_tilt) == pytest.approx(26.0, abs=0.05)
     # the azimuth offset is the one that keeps the member at body 1.24 m + rod 0.135 m
     assert secondary_strut_length(spec) == pytest.approx(1.375, abs=1e-3)
@@ -39,7 +39,8 @@ def _former_rll(tmp_path: Path) -> Path:
     data = yaml.safe_load((LANDERS / "rll.yaml").read_text())
     data["leg"]["primary_attachment"]["radial"] = 1.280
     data["leg"]["junction_distance"] = 1.600
-    data["leg"]["secondary_attachment"]["azimuth_offset_deg"] = 35.75
+    data["leg"]["secondary_attachment"].update(radial=1.280, azimuth_offset_deg=35.75)
+    data["leg"]["footpad_joint"]["height"] = -0.700
     path = tmp_path / "former_rll.yaml"
     path.write_text(yaml.safe_dump(data))
     return path
