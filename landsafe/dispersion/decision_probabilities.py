@@ -126,24 +126,31 @@ def _add_factor(a0, a0_c, s_tilde, s_comp, t0, r, ck):
 
 
 @numba.njit(cache=True)
-def _exact_kernel(c, out, work_c, work_mom, gl2x, gl2w, gl4x, gl4w, gl6x, gl6w, gl8x, gl8w,
+def _exact_kernel(c, lam, low_limit, out, work_c, work_mom, gl2x, gl2w, gl4x, gl4w, gl6x, gl6w, gl8x, gl8w,
                   n_series, tol, seg_ratio):
-    """Exact max-probabilities for offsets ``c`` (ascending, c[0] = 0); writes ``out``.
+    """Exact max-probabilities of ``lam`` alternatives from the best ``m = c.size`` of their
+    offsets ``c`` (ascending, c[0] = 0); writes ``out[:m]``.
 
-    ``work_c`` (lam x (n_series+1)) and ``work_mom`` (n_seg_max x (n_series+1)) are scratch.
-    Returns the number of t-segments swept.
+    ``c`` may be a prefix (m < lam) that holds every offset with ``1 - c > low_limit``: the
+    sweep never needs the others if it stops above ``low_limit`` (then their probability is
+    0 and the numbers are those of the full list). ``lam`` enters the stopping bound.
+    ``work_c`` (m x (n_series+1)) and ``work_mom`` (n_seg_max x (n_series+1)) are scratch.
+    Returns the number of t-segments swept, or -1 if the sweep went below ``low_limit``
+    before stopping (the caller then passes the full list).
     """
-    lam = c.size
+    m_c = c.size
     if lam == 1:
         out[0] = 1.0
         return 0
     ns = n_series
-    seg_of = np.full(lam, -1, dtype=np.int64)
+    seg_of = np.full(m_c, -1, dtype=np.int64)
     s_tilde = np.zeros(ns)
     s_comp = np.zeros(ns)
     s_sum = np.zeros(ns)
     a0_sum = 0.0
     cum = np.zeros(ns + 1)
+    node_d = np.empty(8)  # (t - t0) / r at the Gauss nodes of one piece (at most 8)
+    node_p = np.empty(8)
     n_active = 0
     n_seg_max = work_mom.shape[0]
     stopped = False
@@ -170,7 +177,7 @@ def _exact_kernel(c, out, work_c, work_mom, gl2x, gl2w, gl4x, gl4w, gl6x, gl6w, 
         t_cur = top
         while t_cur > low:
             # factors whose breakpoint tau_k = 1 - c_k is at or above t_cur are linear below it
-            while n_active < lam and 1.0 - c[n_active] >= t_cur:
+            while n_active < m_c and 1.0 - c[n_active] >= t_cur:
                 k = n_active
                 seg_of[k] = seg
                 for n in range(ns + 1):
@@ -180,8 +187,12 @@ def _exact_kernel(c, out, work_c, work_mom, gl2x, gl2w, gl4x, gl4w, gl6x, gl6w, 
                 for n in range(ns):
                     s_sum[n] = s_tilde[n] + s_comp[n]
                 a0_sum = a0 + a0_c
+            if n_active == m_c < lam and low < low_limit:
+                # the next breakpoint 1 - c (<= low_limit) may lie in this segment: not in the
+                # prefix; otherwise it lies below ``low`` and the full list would do the same
+                return -1
             t_end = low
-            if n_active < lam and 1.0 - c[n_active] > low:
+            if n_active < m_c and 1.0 - c[n_active] > low:
                 t_end = 1.0 - c[n_active]
             h_total = t_cur - t_end
             if h_total > 0.0:
@@ -205,17 +216,25 @@ def _exact_kernel(c, out, work_c, work_mom, gl2x, gl2w, gl4x, gl4w, gl6x, gl6w, 
                     gx = gl8x
                     gw = gl8w
                 h = h_total / n_sub
+                n_q = gx.size
                 for sub in range(n_sub):
                     hi = t_cur - sub * h
                     mid = hi - 0.5 * h
-                    for q_i in range(gx.size):
-                        t = mid + 0.5 * h * gx[q_i]
-                        delta = (t - t0) / r
-                        g = math.exp(_series_logg(delta, a0_sum, s_sum)) * 0.5 * h * gw[q_i]
-                        p = g
-                        for n in range(ns + 1):
-                            cum[n] += p
-                            p *= -delta
+                    # the nodes side by side: their Horner and moment chains are independent,
+                    # so the loops pipeline (same operations in the same order per node)
+                    for q_i in range(n_q):
+                        node_d[q_i] = (mid + 0.5 * h * gx[q_i] - t0) / r
+                        node_p[q_i] = 0.0
+                    for n in range(ns, 0, -1):
+                        coef = (1.0 if n % 2 == 1 else -1.0) * s_sum[n - 1] / n
+                        for q_i in range(n_q):
+                            node_p[q_i] = node_p[q_i] * node_d[q_i] + coef
+                    for q_i in range(n_q):
+                        node_p[q_i] = math.exp(a0_sum + node_p[q_i] * node_d[q_i]) * 0.5 * h * gw[q_i]
+                    for n in range(ns + 1):
+                        for q_i in range(n_q):
+                            cum[n] += node_p[q_i]
+                            node_p[q_i] *= -node_d[q_i]
             t_cur = t_end
             # all that is left below t_cur is bounded by lam * G(t_cur) (see docstring)
             g_end = math.exp(_series_logg((t_cur - t0) / r, a0_sum, s_sum))
@@ -226,7 +245,7 @@ def _exact_kernel(c, out, work_c, work_mom, gl2x, gl2w, gl4x, gl4w, gl6x, gl6w, 
             work_mom[seg, n] = cum[n]
         seg += 1
     n_seg = seg
-    for i in range(lam):
+    for i in range(m_c):
         out[i] = 0.0
         s0 = seg_of[i]
         if s0 < 0:
@@ -275,7 +294,7 @@ def exact_probabilities(c: np.ndarray) -> np.ndarray:
     out = np.empty(c.size)
     work_c = np.empty((c.size, _N_SERIES + 1))
     work_mom = np.empty((_MAX_SEGMENTS, _N_SERIES + 1))
-    _exact_kernel(c, out, work_c, work_mom, *_GL[2], *_GL[4], *_GL[6], *_GL[8],
+    _exact_kernel(c, c.size, 0.0, out, work_c, work_mom, *_GL[2], *_GL[4], *_GL[6], *_GL[8],
                   _N_SERIES, TRUNCATION_MASS, _SEGMENT_RATIO)
     return out
 

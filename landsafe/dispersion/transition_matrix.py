@@ -28,97 +28,225 @@ import scipy.sparse as sp
 from landsafe.dispersion import decision_probabilities as dp
 from landsafe.dispersion.adjacency import stencil
 
-_CHUNK = 1024  # nodes per kernel call: bounds the scratch memory to chunk x stencil entries
+_CHUNK = 1024  # nodes per call of the numpy methods: bounds their scratch to chunk x stencil entries
+_BLOCK_ENTRIES = 1 << 22  # entries of T written per exact-kernel call before the block is copied out
+_BOUND_BINS = 128  # offset bins of the stopping bound (a power of two: off * bins is exact)
+
+
+def _stencil_runs(dr: np.ndarray, dc: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The stencil as row runs (d_row, first d_col, last d_col): a disk is one run per row."""
+    rows = np.unique(dr)
+    lo = np.array([dc[dr == d].min() for d in rows], dtype=np.int64)
+    hi = np.array([dc[dr == d].max() for d in rows], dtype=np.int64)
+    if int((hi - lo + 1).sum()) != dr.size:
+        raise ValueError("adjacency stencil is not one contiguous run per row")
+    return rows.astype(np.int64), lo, hi
+
+
+def _log_bound_table(bins: int) -> np.ndarray:
+    """``log min(1, low_s + (b + 1) / bins)`` for every t-segment s (low end ``low_s``) and
+    offset bin b: an upper bound on ``log min(1, low_s + c)`` for every offset c in bin b."""
+    seg = np.arange(dp._MAX_SEGMENTS)
+    low = dp._SEGMENT_RATIO * dp._SEGMENT_RATIO ** seg
+    return np.log(np.minimum(1.0, low[:, None] + (np.arange(bins)[None, :] + 1.0) / bins))
 
 
 @numba.njit(cache=True)
-def _columns_kernel(scores, nrows, ncols, dr, dc, start, stop, eps, greedy, out_rows, out_vals, out_count,
-                    gl2x, gl2w, gl4x, gl4w, gl6x, gl6w, gl8x, gl8w, n_series, tol, seg_ratio, max_segments):
-    n_st = dr.size
-    cand_idx = np.empty(n_st, dtype=np.int64)
-    cand_s = np.empty(n_st)
-    work_c = np.empty((n_st, n_series + 1))
-    work_mom = np.empty((max_segments, n_series + 1))
-    probs = np.empty(n_st)
-    max_lambda = 0
-    for j in range(start, stop):
-        slot = j - start
+def _greedy_columns(scores, nrows, ncols, dr, dc, rows):
+    """Eq. 9 with the tie rule: ``rows[j]`` = the node a vehicle above node j diverts to."""
+    for j in range(scores.size):
         r = j // ncols
         c = j - r * ncols
-        m = 0
         best = -np.inf
-        for s in range(n_st):
+        target = j
+        # the stencil starts with the own cell and runs by distance: first best = tie rule
+        for s in range(dr.size):
             rr = r + dr[s]
             cc = c + dc[s]
             if rr < 0 or rr >= nrows or cc < 0 or cc >= ncols:
                 continue
-            idx = rr * ncols + cc
-            v = scores[idx]
-            if math.isfinite(v):
-                cand_idx[m] = idx
-                cand_s[m] = v
-                m += 1
-                if v > best:
+            v = scores[rr * ncols + cc]
+            if v > best and math.isfinite(v):
+                best = v
+                target = rr * ncols + cc
+        rows[j] = target
+
+
+@numba.njit(cache=True)
+def _sort_by_offset(off, idx, m, out_off, out_idx, first):
+    """``off[:m]`` ascending into ``out_off`` (``idx`` carried along into ``out_idx``).
+
+    A counting sort into about 2 m buckets of equal width (monotone in the offset), then an
+    insertion sort, which has only the few pairs within a bucket left to order: O(m) for
+    offsets that are spread out, against O(m log m) for a comparison sort. ``first`` is
+    scratch of at least 2 m + 2 entries. Ties may come out in any order.
+    """
+    top = 0.0
+    for k in range(m):
+        top = max(top, off[k])
+    n_b = 2 * m
+    scale = n_b / top if top > 0.0 else 0.0
+    first[:n_b + 1] = 0
+    for k in range(m):
+        first[min(int(off[k] * scale), n_b - 1) + 1] += 1
+    for b in range(n_b):
+        first[b + 1] += first[b]
+    for k in range(m):
+        b = min(int(off[k] * scale), n_b - 1)
+        out_off[first[b]] = off[k]
+        out_idx[first[b]] = idx[k]
+        first[b] += 1
+    for k in range(1, m):
+        v = out_off[k]
+        if v >= out_off[k - 1]:
+            continue
+        i = out_idx[k]
+        q = k
+        while q > 0 and out_off[q - 1] > v:
+            out_off[q] = out_off[q - 1]
+            out_idx[q] = out_idx[q - 1]
+            q -= 1
+        out_off[q] = v
+        out_idx[q] = i
+
+
+@numba.njit(cache=True)
+def _exact_columns(scores, nrows, ncols, run_dr, run_lo, run_hi, n_st, start, eps, rows, vals, counts,
+                   log_bound, gl2x, gl2w, gl4x, gl4w, gl6x, gl6w, gl8x, gl8w, n_series, tol, seg_ratio,
+                   max_segments):
+    """Exact columns (A5 eq. 15) from node ``start`` on, written to ``rows``/``vals`` in CSC
+    order (ascending row in each column) until the buffer may not hold another column.
+
+    Per column only the candidates the sweep of ``_exact_kernel`` can reach are sorted: an
+    upper bound on G from a histogram of the offsets gives the t-segment by whose end the
+    sweep has stopped (``lambda G < TRUNCATION_MASS``), and only the offsets whose breakpoint
+    lies above that segment's low end are passed - the kernel's numbers are those of the
+    full list. Should the bound not hold (it does up to rounding), the kernel says so and
+    the column is redone with the full list.
+    Returns (next node, entries written, max lambda).
+    """
+    n_bins = log_bound.shape[1]
+    cand_off = np.empty(n_st)
+    cand_idx = np.empty(n_st, dtype=np.int64)
+    pre_off = np.empty(n_st)
+    pre_idx = np.empty(n_st, dtype=np.int64)
+    sorted_off = np.empty(n_st)
+    sorted_idx = np.empty(n_st, dtype=np.int64)
+    buckets = np.empty(2 * n_st + 2, dtype=np.int64)
+    hist = np.zeros(n_bins, dtype=np.int64)
+    work_c = np.empty((n_st, n_series + 1))
+    work_mom = np.empty((max_segments, n_series + 1))
+    probs = np.empty(n_st)
+    out_idx = np.empty(n_st, dtype=np.int64)
+    out_p = np.empty(n_st)
+    log_tol = math.log(0.5 * tol)  # a factor 2 margin for the rounding of G in the kernel
+    pos = 0
+    max_lambda = 0
+    j = start
+    while j < scores.size and pos + n_st <= rows.size:
+        r = j // ncols
+        c = j - r * ncols
+        best = -np.inf
+        for q in range(run_dr.size):
+            rr = r + run_dr[q]
+            if rr < 0 or rr >= nrows:
+                continue
+            base = rr * ncols
+            for cc in range(max(0, c + run_lo[q]), min(ncols, c + run_hi[q] + 1)):
+                v = scores[base + cc]
+                if v > best and math.isfinite(v):
                     best = v
-        if m == 0:
-            out_rows[slot, 0] = j
-            out_vals[slot, 0] = 1.0
-            out_count[slot] = 1
+        if best == -np.inf:  # nothing with data in view: the vehicle stays
+            rows[pos] = j
+            vals[pos] = 1.0
+            counts[j] = 1
+            pos += 1
+            j += 1
             continue
-        if greedy:
-            # the stencil starts with the own cell and runs by distance: first best = tie rule
-            for k in range(m):
-                if cand_s[k] == best:
-                    out_rows[slot, 0] = cand_idx[k]
-                    out_vals[slot, 0] = 1.0
-                    out_count[slot] = 1
-                    break
-            continue
+        threshold = best - 2.0 * eps
+        hist[:] = 0
         lam = 0
-        for k in range(m):
-            if cand_s[k] >= best - 2.0 * eps:
-                cand_idx[lam] = cand_idx[k]
-                cand_s[lam] = cand_s[k]
-                lam += 1
-        if lam > max_lambda:
-            max_lambda = lam
-        order = np.argsort(-cand_s[:lam], kind="mergesort")
-        offs = np.empty(lam)
+        for q in range(run_dr.size):
+            rr = r + run_dr[q]
+            if rr < 0 or rr >= nrows:
+                continue
+            base = rr * ncols
+            for cc in range(max(0, c + run_lo[q]), min(ncols, c + run_hi[q] + 1)):
+                v = scores[base + cc]
+                if threshold <= v <= best:  # the candidates (A5 after eq. 11); NaN and inf fail
+                    off = min(max((best - v) / (2.0 * eps), 0.0), 1.0)
+                    cand_off[lam] = off
+                    cand_idx[lam] = base + cc
+                    lam += 1
+                    hist[min(int(off * n_bins), n_bins - 1)] += 1
+        max_lambda = max(max_lambda, lam)
+        # G(low_s) <= prod_b min(1, low_s + upper edge of bin b)^count_b
+        low_limit = -1.0
+        log_lam = math.log(lam)
+        for s in range(max_segments):
+            acc = log_lam
+            for b in range(n_bins):
+                if hist[b] > 0:
+                    acc += hist[b] * log_bound[s, b]
+            if acc < log_tol:
+                low_limit = seg_ratio * seg_ratio ** s
+                break
+        m = 0
         for k in range(lam):
-            v = (best - cand_s[order[k]]) / (2.0 * eps)
-            offs[k] = min(max(v, 0.0), 1.0)
-        dp._exact_kernel(offs, probs[:lam], work_c, work_mom, gl2x, gl2w, gl4x, gl4w, gl6x, gl6w,
-                         gl8x, gl8w, n_series, tol, seg_ratio)
+            if 1.0 - cand_off[k] > low_limit:
+                pre_off[m] = cand_off[k]
+                pre_idx[m] = cand_idx[k]
+                m += 1
+        # ties are interchangeable: equal offsets get equal numbers whatever their order
+        _sort_by_offset(pre_off, pre_idx, m, sorted_off, sorted_idx, buckets)
+        n_seg = dp._exact_kernel(sorted_off[:m], lam, low_limit, probs, work_c, work_mom, gl2x, gl2w, gl4x,
+                                 gl4w, gl6x, gl6w, gl8x, gl8w, n_series, tol, seg_ratio)
+        if n_seg < 0:
+            m = lam
+            _sort_by_offset(cand_off, cand_idx, m, sorted_off, sorted_idx, buckets)
+            dp._exact_kernel(sorted_off[:m], lam, low_limit, probs, work_c, work_mom, gl2x, gl2w, gl4x,
+                             gl4w, gl6x, gl6w, gl8x, gl8w, n_series, tol, seg_ratio)
         n_out = 0
-        for k in range(lam):
+        for k in range(m):
             if probs[k] > 0.0:
-                out_rows[slot, n_out] = cand_idx[order[k]]
-                out_vals[slot, n_out] = probs[k]
+                out_idx[n_out] = sorted_idx[k]
+                out_p[n_out] = probs[k]
                 n_out += 1
-        out_count[slot] = n_out
-    return max_lambda
+        by_row = np.argsort(out_idx[:n_out])
+        for k in range(n_out):
+            rows[pos + k] = out_idx[by_row[k]]
+            vals[pos + k] = out_p[by_row[k]]
+        counts[j] = n_out
+        pos += n_out
+        j += 1
+    return j, pos, max_lambda
 
 
-def _gate_columns_python(scores, shape, dr, dc, start, stop, eps, method, lambda_break, out_rows, out_vals, out_count):
-    """Approximate / hybrid columns (eq. 16-23): O(lambda^2) or more per node, plain numpy."""
+def _gate_columns_python(scores, shape, dr, dc, start, stop, eps, method, lambda_break):
+    """Approximate / hybrid columns (eq. 16-23): O(lambda^2) or more per node, plain numpy.
+
+    Returns (rows, values) of the columns in CSC order, the entries per column and max lambda.
+    """
     nrows, ncols = shape
     max_lambda = 0
+    rows, vals, counts = [], [], np.empty(stop - start, dtype=np.int64)
     for j in range(start, stop):
-        slot = j - start
         r, c = divmod(j, ncols)
         rr, cc = r + dr, c + dc
         ok = (rr >= 0) & (rr < nrows) & (cc >= 0) & (cc < ncols)
         idx = rr[ok] * ncols + cc[ok]
         col_scores = scores[idx]
         if not np.isfinite(col_scores).any():
-            out_rows[slot, 0], out_vals[slot, 0], out_count[slot] = j, 1.0, 1
-            continue
-        sel, p = dp.decision_probabilities(col_scores, eps, method=method, lambda_break=lambda_break)
-        max_lambda = max(max_lambda, dp.candidates(col_scores, eps).size)
-        out_rows[slot, :sel.size] = idx[sel]
-        out_vals[slot, :sel.size] = p
-        out_count[slot] = sel.size
-    return max_lambda
+            sel_rows, p = np.array([j]), np.ones(1)
+        else:
+            sel, p = dp.decision_probabilities(col_scores, eps, method=method, lambda_break=lambda_break)
+            max_lambda = max(max_lambda, dp.candidates(col_scores, eps).size)
+            sel_rows = idx[sel]
+        by_row = np.argsort(sel_rows)
+        rows.append(sel_rows[by_row])
+        vals.append(p[by_row])
+        counts[j - start] = sel_rows.size
+    return np.concatenate(rows), np.concatenate(vals), counts, max_lambda
 
 
 def gate_transition_matrix(scores: np.ndarray, cell_size: float, radius: float, eps: float,
@@ -139,42 +267,50 @@ def gate_transition_matrix(scores: np.ndarray, cell_size: float, radius: float, 
         raise ValueError(f"score map must be 2-D (got shape {scores.shape})")
     shape = scores.shape
     n = scores.size
+    if n >= np.iinfo(np.int32).max:
+        raise ValueError(f"score map of {n} cells is too large for 32-bit row indices")
     flat = np.ascontiguousarray(scores.ravel())
     dr, dc, _ = stencil(cell_size, radius)
     greedy = method == "greedy" or eps == 0.0
-    counts = np.empty(n, dtype=np.int64)
-    rows_parts, vals_parts = [], []
-    max_lambda = 0
-    for start in range(0, n, _CHUNK):
-        stop = min(n, start + _CHUNK)
-        width = 1 if greedy else dr.size
-        out_rows = np.empty((stop - start, width), dtype=np.int64)
-        out_vals = np.empty((stop - start, width))
-        out_count = np.empty(stop - start, dtype=np.int64)
-        if greedy or method == "exact":
-            lam = _columns_kernel(flat, shape[0], shape[1], dr, dc, start, stop, float(eps), greedy,
-                                  out_rows, out_vals, out_count, *dp._GL[2], *dp._GL[4], *dp._GL[6], *dp._GL[8],
-                                  dp._N_SERIES, dp.TRUNCATION_MASS, dp._SEGMENT_RATIO, dp._MAX_SEGMENTS)
-        else:
-            lam = _gate_columns_python(flat, shape, dr, dc, start, stop, float(eps), method, lambda_break,
-                                       out_rows, out_vals, out_count)
-        max_lambda = max(max_lambda, int(lam))
-        keep = np.arange(width)[None, :] < out_count[:, None]
-        rows_parts.append(out_rows[keep].astype(np.int32))
-        vals_parts.append(out_vals[keep])
-        counts[start:stop] = out_count
-        del out_rows, out_vals
+    max_lambda = 1 if greedy else 0
+    if greedy:
+        rows = np.empty(n, dtype=np.int32)
+        _greedy_columns(flat, shape[0], shape[1], dr, dc, rows)
+        vals, counts = np.ones(n), np.ones(n, dtype=np.int64)
+    elif method == "exact":
+        run_dr, run_lo, run_hi = _stencil_runs(dr, dc)
+        log_bound = _log_bound_table(_BOUND_BINS)
+        counts = np.empty(n, dtype=np.int64)
+        rows_buf = np.empty(max(dr.size, _BLOCK_ENTRIES), dtype=np.int32)
+        vals_buf = np.empty(rows_buf.size)
+        rows_parts, vals_parts = [], []
+        j = 0
+        while j < n:
+            j, written, lam = _exact_columns(flat, shape[0], shape[1], run_dr, run_lo, run_hi, dr.size, j,
+                                             float(eps), rows_buf, vals_buf, counts, log_bound,
+                                             *dp._GL[2], *dp._GL[4], *dp._GL[6], *dp._GL[8], dp._N_SERIES,
+                                             dp.TRUNCATION_MASS, dp._SEGMENT_RATIO, dp._MAX_SEGMENTS)
+            rows_parts.append(rows_buf[:written].copy())
+            vals_parts.append(vals_buf[:written].copy())
+            max_lambda = max(max_lambda, int(lam))
+        del rows_buf, vals_buf
+        rows = np.concatenate(rows_parts)
+        del rows_parts
+        vals = np.concatenate(vals_parts)
+        del vals_parts
+    else:
+        parts = [_gate_columns_python(flat, shape, dr, dc, start, min(n, start + _CHUNK), float(eps), method,
+                                      lambda_break) for start in range(0, n, _CHUNK)]
+        rows = np.concatenate([p[0] for p in parts]).astype(np.int32)
+        vals = np.concatenate([p[1] for p in parts])
+        counts = np.concatenate([p[2] for p in parts])
+        max_lambda = max(p[3] for p in parts)
     indptr = np.concatenate([[0], np.cumsum(counts)])
     if indptr[-1] < np.iinfo(np.int32).max:  # keep 32-bit indices: scipy would upcast a mix
         indptr = indptr.astype(np.int32)
-    rows = np.concatenate(rows_parts)
-    del rows_parts
-    vals = np.concatenate(vals_parts)
-    del vals_parts
     t = sp.csc_matrix((vals, rows, indptr), shape=(n, n))
-    t.sort_indices()
     col_sums = np.asarray(t.sum(axis=0)).ravel()
-    stats = {"nnz": int(t.nnz), "max_lambda": 1 if greedy else max_lambda,
+    stats = {"nnz": int(t.nnz), "max_lambda": max_lambda,
              "max_column_sum_error": float(np.abs(col_sums - 1.0).max())}
     return t, stats
 
