@@ -145,3 +145,24 @@ def test_pruning_and_small_eps_recovers_greedy():
         dp.decision_probabilities(scores, 0.0)
     with pytest.raises(ValueError, match="unknown"):
         dp.decision_probabilities(scores, 0.1, method="greedy")
+
+
+def test_exact_kernel_on_a_prefix_equals_the_full_list_or_says_it_is_short():
+    c = np.sort(np.random.default_rng(7).uniform(0.0, 1.0, 200))  # the sweep ends in segment 4
+    c[0] = 0.0
+    full = dp.exact_probabilities(c)
+    outcomes = set()
+    for s in range(8):
+        low = dp._SEGMENT_RATIO * dp._SEGMENT_RATIO ** s
+        prefix = np.ascontiguousarray(c[1.0 - c > low])
+        out = np.empty(prefix.size)
+        n_seg = dp._exact_kernel(prefix, c.size, low, out, np.empty((prefix.size, dp._N_SERIES + 1)),
+                                 np.empty((dp._MAX_SEGMENTS, dp._N_SERIES + 1)), *dp._GL[2], *dp._GL[4],
+                                 *dp._GL[6], *dp._GL[8], dp._N_SERIES, dp.TRUNCATION_MASS, dp._SEGMENT_RATIO)
+        if n_seg < 0:
+            outcomes.add("short")
+        else:
+            np.testing.assert_array_equal(out, full[:prefix.size])
+            assert np.all(full[prefix.size:] == 0.0)
+            outcomes.add("complete")
+    assert outcomes == {"short", "complete"}

@@ -46,3 +46,50 @@ def test_methods_give_different_matrices():
             for m in ("exact", "approximate", "hybrid")}
     assert abs(mats["exact"] - mats["approximate"]).max() > 1e-6
     assert abs(mats["exact"] - mats["hybrid"]).max() > 1e-9
+
+
+def lunar_score_map(n: int, cell: float):
+    """Score and eps of the benchmark's lunar-like terrain (per_term score, Table 8-7 errors)."""
+    from landsafe.bench.dispersion import hazard_maps
+    from landsafe.dispersion.score import score, score_divisors, score_error
+
+    maps = hazard_maps(n, cell, "lunar")
+    w, errors = (0.25, 0.5, 0.25), (2.5, 0.35, 5.0)
+    d = score_divisors(maps["slope"], maps["roughness"], maps["illumination"], w, errors, "per_term")
+    return score(maps["slope"], maps["roughness"], maps["illumination"], w, d), score_error(w, errors, d)
+
+
+def full_list_columns(s: np.ndarray, cell: float, radius: float, eps: float) -> tuple[np.ndarray, np.ndarray]:
+    """T column by column the way it was built before the candidate prefix: every candidate
+    sorted, the exact integral over the full list. Returns T (dense) and lambda per column."""
+    g = adjacency_matrix(s.shape, cell, radius).tocsc()
+    flat = s.ravel()
+    t = np.zeros((s.size, s.size))
+    lam = np.zeros(s.size, dtype=int)
+    for j in range(s.size):
+        nb = g.indices[g.indptr[j]:g.indptr[j + 1]]
+        idx, p = dp.decision_probabilities(flat[nb], eps)
+        t[nb[idx], j] = p
+        lam[j] = dp.candidates(flat[nb], eps).size
+    return t, lam
+
+
+def test_exact_columns_equal_the_full_candidate_lists_on_lunar_terrain():
+    s, eps = lunar_score_map(30, 5.0)
+    t, stats = gate_transition_matrix(s, 5.0, 70.0, eps)
+    reference, lam = full_list_columns(s, 5.0, 70.0, eps)
+    assert np.abs(t.toarray() - reference).max() <= 1e-12
+    assert t.has_sorted_indices and stats["max_lambda"] == lam.max()
+    # the sweep stops before the last candidates in most columns: the prefix is what is tested
+    assert np.mean(np.diff(t.indptr) < lam) > 0.5
+
+
+def test_exact_columns_redo_a_column_whose_prefix_is_short(monkeypatch):
+    from landsafe.dispersion import transition_matrix as tm
+
+    s, eps = lunar_score_map(20, 5.0)
+    exact, _ = gate_transition_matrix(s, 5.0, 50.0, eps)
+    # a bound that claims the sweep stops in the first t-segment: every prefix is too short
+    monkeypatch.setattr(tm, "_log_bound_table", lambda bins: np.full((dp._MAX_SEGMENTS, bins), -100.0))
+    redone, _ = gate_transition_matrix(s, 5.0, 50.0, eps)
+    assert (abs(exact - redone) > 0).nnz == 0 and redone.nnz == exact.nnz
