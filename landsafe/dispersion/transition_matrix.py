@@ -110,9 +110,72 @@ def _sort_by_offset(off, idx, m, out_off, out_idx, first):
         out_idx[q] = i
 
 
+def _row_max_table(scores: np.ndarray) -> np.ndarray:
+    """Sparse table of row maxima: ``table[k, i, c] = max(scores[i, c:c + 2**k])`` over the finite
+    scores (NaN and inf count as -inf), so the maximum of any run of a row is two look-ups."""
+    finite = np.where(np.isfinite(scores), scores, -np.inf)
+    levels = int(finite.shape[1]).bit_length()
+    table = np.full((levels,) + finite.shape, -np.inf)
+    table[0] = finite
+    for k in range(1, levels):
+        w = 1 << (k - 1)
+        table[k, :, :finite.shape[1] - 2 * w + 1] = np.maximum(table[k - 1, :, :finite.shape[1] - 2 * w + 1],
+                                                              table[k - 1, :, w:finite.shape[1] - w + 1])
+    return table
+
+
 @numba.njit(cache=True)
-def _exact_columns(scores, nrows, ncols, run_dr, run_lo, run_hi, n_st, start, eps, rows, vals, counts,
-                   log_bound, gl2x, gl2w, gl4x, gl4w, gl6x, gl6w, gl8x, gl8w, n_series, tol, seg_ratio,
+def _collect(scores, nrows, ncols, run_dr, run_lo, run_hi, r, c, best, eps, v_min, cand_off, cand_idx, hist):
+    """Count the candidates of node (r, c) (A5 after eq. 11: score >= best - 2 eps) and keep
+    those scoring at least ``v_min``: their offsets, indices and offset histogram.
+    Returns (lambda, number kept)."""
+    n_bins = hist.size
+    threshold = best - 2.0 * eps
+    hist[:] = 0
+    lam = 0
+    kept = 0
+    for q in range(run_dr.size):
+        rr = r + run_dr[q]
+        if rr < 0 or rr >= nrows:
+            continue
+        base = rr * ncols
+        for cc in range(max(0, c + run_lo[q]), min(ncols, c + run_hi[q] + 1)):
+            v = scores[base + cc]
+            if threshold <= v <= best:  # NaN and inf fail
+                lam += 1
+                if v >= v_min:
+                    off = min(max((best - v) / (2.0 * eps), 0.0), 1.0)
+                    cand_off[kept] = off
+                    cand_idx[kept] = base + cc
+                    kept += 1
+                    hist[min(int(off * n_bins), n_bins - 1)] += 1
+    return lam, kept
+
+
+@numba.njit(cache=True)
+def _stop_segment(hist, lam, log_bound, low_min, seg_ratio, log_tol):
+    """Low end of the first t-segment by whose end the sweep has surely stopped, among the
+    segments whose low end is at least ``low_min``; -1 if none.
+
+    G(low_s) <= prod_b min(1, low_s + upper edge of bin b)^count_b (factors not in the
+    histogram must be inactive there, i.e. have ``c >= 1 - low_min``)."""
+    log_lam = math.log(lam)
+    for s in range(log_bound.shape[0]):
+        low = seg_ratio * seg_ratio ** s
+        if low < low_min:
+            break
+        acc = log_lam
+        for b in range(hist.size):
+            if hist[b] > 0:
+                acc += hist[b] * log_bound[s, b]
+        if acc < log_tol:
+            return low
+    return -1.0
+
+
+@numba.njit(cache=True)
+def _exact_columns(scores, row_max, levels, nrows, ncols, run_dr, run_lo, run_hi, n_st, start, eps, rows, vals,
+                   counts, log_bound, gl2x, gl2w, gl4x, gl4w, gl6x, gl6w, gl8x, gl8w, n_series, tol, seg_ratio,
                    max_segments):
     """Exact columns (A5 eq. 15) from node ``start`` on, written to ``rows``/``vals`` in CSC
     order (ascending row in each column) until the buffer may not hold another column.
@@ -121,11 +184,14 @@ def _exact_columns(scores, nrows, ncols, run_dr, run_lo, run_hi, n_st, start, ep
     upper bound on G from a histogram of the offsets gives the t-segment by whose end the
     sweep has stopped (``lambda G < TRUNCATION_MASS``), and only the offsets whose breakpoint
     lies above that segment's low end are passed - the kernel's numbers are those of the
-    full list. Should the bound not hold (it does up to rounding), the kernel says so and
-    the column is redone with the full list.
-    Returns (next node, entries written, max lambda).
+    full list. The offsets are first computed only for candidates within ``2 eps CAP`` of the
+    best (enough when the sweep stops above ``t = 1 - CAP``); otherwise all are collected.
+    Should the bound not hold (it does up to rounding), the kernel says so and the column is
+    redone with the full list. ``row_max``/``levels``: :func:`_row_max_table` and
+    ``levels[n] = floor(log2 n)``. Returns (next node, entries written, max lambda).
     """
-    n_bins = log_bound.shape[1]
+    cap = 0.5
+    low_min = 1.0 - cap + 1e-9  # rounding margin of the score threshold below
     cand_off = np.empty(n_st)
     cand_idx = np.empty(n_st, dtype=np.int64)
     pre_off = np.empty(n_st)
@@ -133,7 +199,7 @@ def _exact_columns(scores, nrows, ncols, run_dr, run_lo, run_hi, n_st, start, ep
     sorted_off = np.empty(n_st)
     sorted_idx = np.empty(n_st, dtype=np.int64)
     buckets = np.empty(2 * n_st + 2, dtype=np.int64)
-    hist = np.zeros(n_bins, dtype=np.int64)
+    hist = np.zeros(log_bound.shape[1], dtype=np.int64)
     work_c = np.empty((n_st, n_series + 1))
     work_mom = np.empty((max_segments, n_series + 1))
     probs = np.empty(n_st)
@@ -151,11 +217,10 @@ def _exact_columns(scores, nrows, ncols, run_dr, run_lo, run_hi, n_st, start, ep
             rr = r + run_dr[q]
             if rr < 0 or rr >= nrows:
                 continue
-            base = rr * ncols
-            for cc in range(max(0, c + run_lo[q]), min(ncols, c + run_hi[q] + 1)):
-                v = scores[base + cc]
-                if v > best and math.isfinite(v):
-                    best = v
+            a = max(0, c + run_lo[q])
+            b = min(ncols - 1, c + run_hi[q])
+            k = levels[b - a + 1]
+            best = max(best, row_max[k, rr, a], row_max[k, rr, b - (1 << k) + 1])
         if best == -np.inf:  # nothing with data in view: the vehicle stays
             rows[pos] = j
             vals[pos] = 1.0
@@ -163,36 +228,17 @@ def _exact_columns(scores, nrows, ncols, run_dr, run_lo, run_hi, n_st, start, ep
             pos += 1
             j += 1
             continue
-        threshold = best - 2.0 * eps
-        hist[:] = 0
-        lam = 0
-        for q in range(run_dr.size):
-            rr = r + run_dr[q]
-            if rr < 0 or rr >= nrows:
-                continue
-            base = rr * ncols
-            for cc in range(max(0, c + run_lo[q]), min(ncols, c + run_hi[q] + 1)):
-                v = scores[base + cc]
-                if threshold <= v <= best:  # the candidates (A5 after eq. 11); NaN and inf fail
-                    off = min(max((best - v) / (2.0 * eps), 0.0), 1.0)
-                    cand_off[lam] = off
-                    cand_idx[lam] = base + cc
-                    lam += 1
-                    hist[min(int(off * n_bins), n_bins - 1)] += 1
+        lam, kept = _collect(scores, nrows, ncols, run_dr, run_lo, run_hi, r, c, best, eps, best - 2.0 * eps * cap,
+                             cand_off, cand_idx, hist)
         max_lambda = max(max_lambda, lam)
-        # G(low_s) <= prod_b min(1, low_s + upper edge of bin b)^count_b
-        low_limit = -1.0
-        log_lam = math.log(lam)
-        for s in range(max_segments):
-            acc = log_lam
-            for b in range(n_bins):
-                if hist[b] > 0:
-                    acc += hist[b] * log_bound[s, b]
-            if acc < log_tol:
-                low_limit = seg_ratio * seg_ratio ** s
-                break
+        low_limit = _stop_segment(hist, lam, log_bound, low_min, seg_ratio, log_tol)
+        if low_limit < 0.0:  # the sweep may go below 1 - cap: every candidate is needed
+            if kept < lam:
+                lam, kept = _collect(scores, nrows, ncols, run_dr, run_lo, run_hi, r, c, best, eps, -np.inf,
+                                     cand_off, cand_idx, hist)
+            low_limit = _stop_segment(hist, lam, log_bound, -1.0, seg_ratio, log_tol)
         m = 0
-        for k in range(lam):
+        for k in range(kept):
             if 1.0 - cand_off[k] > low_limit:
                 pre_off[m] = cand_off[k]
                 pre_idx[m] = cand_idx[k]
@@ -202,6 +248,9 @@ def _exact_columns(scores, nrows, ncols, run_dr, run_lo, run_hi, n_st, start, ep
         n_seg = dp._exact_kernel(sorted_off[:m], lam, low_limit, probs, work_c, work_mom, gl2x, gl2w, gl4x,
                                  gl4w, gl6x, gl6w, gl8x, gl8w, n_series, tol, seg_ratio)
         if n_seg < 0:
+            if kept < lam:
+                lam, kept = _collect(scores, nrows, ncols, run_dr, run_lo, run_hi, r, c, best, eps, -np.inf,
+                                     cand_off, cand_idx, hist)
             m = lam
             _sort_by_offset(cand_off, cand_idx, m, sorted_off, sorted_idx, buckets)
             dp._exact_kernel(sorted_off[:m], lam, low_limit, probs, work_c, work_mom, gl2x, gl2w, gl4x,
@@ -280,14 +329,16 @@ def gate_transition_matrix(scores: np.ndarray, cell_size: float, radius: float, 
     elif method == "exact":
         run_dr, run_lo, run_hi = _stencil_runs(dr, dc)
         log_bound = _log_bound_table(_BOUND_BINS)
+        row_max = _row_max_table(scores)
+        levels = np.array([max(k.bit_length() - 1, 0) for k in range(shape[1] + 1)], dtype=np.int64)
         counts = np.empty(n, dtype=np.int64)
         rows_buf = np.empty(max(dr.size, _BLOCK_ENTRIES), dtype=np.int32)
         vals_buf = np.empty(rows_buf.size)
         rows_parts, vals_parts = [], []
         j = 0
         while j < n:
-            j, written, lam = _exact_columns(flat, shape[0], shape[1], run_dr, run_lo, run_hi, dr.size, j,
-                                             float(eps), rows_buf, vals_buf, counts, log_bound,
+            j, written, lam = _exact_columns(flat, row_max, levels, shape[0], shape[1], run_dr, run_lo, run_hi,
+                                             dr.size, j, float(eps), rows_buf, vals_buf, counts, log_bound,
                                              *dp._GL[2], *dp._GL[4], *dp._GL[6], *dp._GL[8], dp._N_SERIES,
                                              dp.TRUNCATION_MASS, dp._SEGMENT_RATIO, dp._MAX_SEGMENTS)
             rows_parts.append(rows_buf[:written].copy())
