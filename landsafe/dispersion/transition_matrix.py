@@ -13,6 +13,13 @@ adjacency stencil of :mod:`landsafe.dispersion.adjacency` (eq. 8) - and stored a
   probabilities of :mod:`landsafe.dispersion.decision_probabilities` for the adjacent scores.
   Equal scores are indistinguishable under sensor errors, so they share the probability.
 
+The exact columns come from one numba kernel that writes them straight in CSC order. Its
+sweep down t (``decision_probabilities._exact_kernel``) stops long before the last candidates
+are reached (at 2.5 m cells about 600 of 6000 get a probability above 0), so per column it
+sorts only the candidates the sweep can reach, chosen by a rigorous bound on G (the kernel
+flags a short list and the column is then redone in full): the numbers are those of the full
+candidate list, bit for bit.
+
 A node without any adjacent cell with data (all NaN) keeps its mass: ``t_jj = 1``. A sequence of
 gates (eq. 7) is applied one matrix after the other, never multiplied out (fill-in).
 """
