@@ -36,7 +36,7 @@ from landsafe.dispersion import decision_probabilities as dp
 from landsafe.dispersion.adjacency import stencil
 
 _CHUNK = 1024  # nodes per call of the numpy methods: bounds their scratch to chunk x stencil entries
-_BLOCK_ENTRIES = 1 << 22  # entries of T written per exact-kernel call before the block is copied out
+_BLOCK_ENTRIES = 1 << 22  # room for entries of T the exact kernel is given per call
 _BOUND_BINS = 128  # offset bins of the stopping bound (a power of two: off * bins is exact)
 
 
@@ -339,23 +339,24 @@ def gate_transition_matrix(scores: np.ndarray, cell_size: float, radius: float, 
         row_max = _row_max_table(scores)
         levels = np.array([max(k.bit_length() - 1, 0) for k in range(shape[1] + 1)], dtype=np.int64)
         counts = np.empty(n, dtype=np.int64)
-        rows_buf = np.empty(max(dr.size, _BLOCK_ENTRIES), dtype=np.int32)
-        vals_buf = np.empty(rows_buf.size)
-        rows_parts, vals_parts = [], []
+        block = max(dr.size, _BLOCK_ENTRIES)
+        rows, vals = np.empty(block, dtype=np.int32), np.empty(block)
+        written = 0
         j = 0
         while j < n:
-            j, written, lam = _exact_columns(flat, row_max, levels, shape[0], shape[1], run_dr, run_lo, run_hi,
-                                             dr.size, j, float(eps), rows_buf, vals_buf, counts, log_bound,
-                                             *dp._GL[2], *dp._GL[4], *dp._GL[6], *dp._GL[8], dp._N_SERIES,
-                                             dp.TRUNCATION_MASS, dp._SEGMENT_RATIO, dp._MAX_SEGMENTS)
-            rows_parts.append(rows_buf[:written].copy())
-            vals_parts.append(vals_buf[:written].copy())
+            if rows.size - written < block:
+                # grown in place (realloc): the final arrays are never copied, and the pages
+                # not yet written are not resident, so the peak stays near nnz x 12 bytes
+                rows.resize(rows.size + max(block, rows.size // 2), refcheck=False)
+                vals.resize(rows.size, refcheck=False)
+            j, added, lam = _exact_columns(flat, row_max, levels, shape[0], shape[1], run_dr, run_lo, run_hi,
+                                           dr.size, j, float(eps), rows[written:], vals[written:], counts,
+                                           log_bound, *dp._GL[2], *dp._GL[4], *dp._GL[6], *dp._GL[8],
+                                           dp._N_SERIES, dp.TRUNCATION_MASS, dp._SEGMENT_RATIO, dp._MAX_SEGMENTS)
+            written += added
             max_lambda = max(max_lambda, int(lam))
-        del rows_buf, vals_buf
-        rows = np.concatenate(rows_parts)
-        del rows_parts
-        vals = np.concatenate(vals_parts)
-        del vals_parts
+        rows.resize(written, refcheck=False)
+        vals.resize(written, refcheck=False)
     else:
         parts = [_gate_columns_python(flat, shape, dr, dc, start, min(n, start + _CHUNK), float(eps), method,
                                       lambda_break) for start in range(0, n, _CHUNK)]
