@@ -2,8 +2,9 @@
 
 * netCDF (campaigns, time series): CF ``units`` and ``long_name`` on every variable and
   coordinate, provenance in the global attributes.
-* GeoTIFF (rasters): CRS WKT and transform of the source passed through, nodata declared, LZW,
-  tiled 256 x 256, provenance in the dataset tags, unit and description on the band.
+* GeoTIFF (rasters, ``landsafe.raster``): Cloud-Optimized (LZW, 256 x 256 tiles, overviews), CRS
+  WKT and transform of the source passed through, nodata declared, provenance in the dataset
+  tags, unit and description on the band.
 * Tables: CSV (provenance as leading ``#`` comment lines) plus a JSON twin carrying the units.
 
 Every writer is atomic: it writes a temporary file in the target folder and renames it on
@@ -80,24 +81,13 @@ def write_netcdf(ds, path: str | Path, provenance: Mapping[str, Any]) -> None:
 def write_raster(path: str | Path, array: np.ndarray, *, crs_wkt: str, transform, provenance: Mapping[str, Any],
                  units: str, description: str, nodata: float | int | None = float("nan"),
                  dtype: str = "float32") -> None:
-    """Single-band GeoTIFF: the source CRS (WKT, no EPSG needed) and affine transform passed through."""
-    import rasterio
-    from rasterio.crs import CRS
+    """Single-band Cloud-Optimized GeoTIFF of an array on the grid ``transform`` in the CRS ``crs_wkt``
+    (WKT, no EPSG needed), through the raster layer (``landsafe.raster.write_raster``)."""
+    from landsafe.raster import as_raster
+    from landsafe.raster import write_raster as write_cog
 
-    data = np.asarray(array)
-    if data.ndim != 2:
-        raise ValueError(f"raster {path}: expected a 2-D array, got shape {data.shape}")
-    if not crs_wkt:
-        raise ValueError(f"raster {path}: no CRS given (crs_wkt is empty)")
-    profile = dict(driver="GTiff", height=data.shape[0], width=data.shape[1], count=1, dtype=dtype,
-                   crs=CRS.from_wkt(crs_wkt), transform=transform, nodata=nodata, compress="lzw",
-                   tiled=True, blockxsize=256, blockysize=256)
-    with atomic_output(path) as tmp:
-        with rasterio.open(tmp, "w", **profile) as dst:
-            dst.write(data.astype(dtype, copy=False), 1)
-            dst.set_band_description(1, description)
-            dst.update_tags(1, units=units, description=description)
-            dst.update_tags(**{k: str(v) for k, v in provenance.items()})
+    write_cog(path, as_raster(array, crs_wkt=crs_wkt, transform=transform, name=Path(path).stem), provenance=provenance,
+              units=units, description=description, nodata=nodata, dtype=dtype)
 
 
 def write_table(csv_path: str | Path, rows, *, units: Mapping[str, str], provenance: Mapping[str, Any],

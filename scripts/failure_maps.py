@@ -2,10 +2,11 @@
 
 from landsafe.assessment.failure_maps import MODES
 from landsafe.assessment.plots import plot_failure_maps
-from landsafe.assessment.run import TERRAIN_LAYERS, build_failure_maps, read_raster
+from landsafe.assessment.run import TERRAIN_LAYERS, build_failure_maps
 from landsafe.io import write_json
 from landsafe.logs import setup_logging
 from landsafe.provenance import provenance
+from landsafe.raster import open_raster
 
 log = setup_logging(snakemake.log[0])  # noqa: F821 (injected by Snakemake)
 sm = snakemake  # noqa: F821
@@ -23,8 +24,8 @@ result = build_failure_maps(
     thresholds=list(params.class_thresholds), provenance=prov, landing_zone=dict(params.landing_zone))
 write_json(sm.output.summary, {"site": site, "lander": params.lander, "confidence": params.confidence,
                                "class_thresholds": list(params.class_thresholds), **result["summary"]}, prov)
-hillshade = read_raster(sm.input.hillshade).data
-plot_failure_maps(result["maps"], result["grid"].transform, list(params.class_thresholds), sm.output.png,
+hillshade = open_raster(sm.input.hillshade).values
+plot_failure_maps(result["maps"], result["grid"].rio.transform(), list(params.class_thresholds), sm.output.png,
                   hillshade=hillshade, window=result["window"],
                   title=f"{params.lander} at {site}, landing zone: zones of failure probability (Fig. 8-9)",
                   dpi=int(params.plot_dpi), fits=result["summary"]["fits"],

@@ -28,6 +28,6 @@ with atomic_output(sm.output.md) as tmp:
                    + f"\nProvenance: config_hash {prov['config_hash']}, landsafe {prov['landsafe_version']}.\n")
 disp = agg["dispersion"]
 plot_contributions(agg["cells"]["any"].p_fail, agg["cells"]["any"].assessed,
-                   {k: r.data for k, r in disp.items()}, disp["p0"].transform, sm.output.png,
+                   {k: r.values for k, r in disp.items()}, disp["p0"].rio.transform(), sm.output.png,
                    title=f"{sm.params.lander} at {site}: terms of eq. 1.3", dpi=int(sm.params.plot_dpi))
 log.info("safety of %s written", site)

@@ -10,8 +10,9 @@ import numpy as np
 from affine import Affine
 
 from landsafe.assessment.failure_maps import FIGURE_8_9_ORDER, MODE_LABELS, classify
+from landsafe.raster import plot_extent
 
-__all__ = ["NODATA_COLOR", "UNASSESSED_COLOR", "zone_window", "panel_images", "plot_failure_maps", "plot_contributions"]
+__all__ = ["NODATA_COLOR", "UNASSESSED_COLOR", "panel_images", "plot_failure_maps", "plot_contributions"]
 
 #: Pixels without elevation data (terrain nodata) in a mode that has a failure model.
 NODATA_COLOR = (1.0, 0.0, 1.0, 0.85)
@@ -21,33 +22,8 @@ UNASSESSED_COLOR = (0.35, 0.45, 0.70, 0.85)
 _MAX_PLOT_PX = 1200  # display decimation only; the GeoTIFFs keep full resolution
 
 
-def _extent(transform: Affine, shape) -> list[float]:
-    left, top = transform.c, transform.f
-    right, bottom = left + transform.a * shape[1], top + transform.e * shape[0]
-    return [left, right, bottom, top]
-
-
 def _stride(shape) -> int:
     return max(1, int(np.ceil(max(shape) / _MAX_PLOT_PX)))
-
-
-def zone_window(transform: Affine, shape, center, size: float) -> tuple[slice, slice]:
-    """Rows/columns of the DTM covered by the square landing zone (``center`` None = DTM centre).
-
-    Same convention as the dispersion stage's zone grid (site ``landing_zone``, thesis 8.1).
-    """
-    ny, nx = shape
-    if center is None:
-        center = (transform.c + transform.a * nx / 2.0, transform.f + transform.e * ny / 2.0)
-    cx, cy = float(center[0]), float(center[1])
-    inv = ~transform
-    c0, r0 = inv.a * (cx - size / 2) + inv.b * (cy + size / 2) + inv.c, inv.d * (cx - size / 2) + inv.e * (cy + size / 2) + inv.f
-    c1, r1 = inv.a * (cx + size / 2) + inv.b * (cy - size / 2) + inv.c, inv.d * (cx + size / 2) + inv.e * (cy - size / 2) + inv.f
-    rows = slice(max(0, int(np.floor(min(r0, r1)))), min(ny, int(np.ceil(max(r0, r1)))))
-    cols = slice(max(0, int(np.floor(min(c0, c1)))), min(nx, int(np.ceil(max(c0, c1)))))
-    if rows.stop <= rows.start or cols.stop <= cols.start:
-        raise ValueError(f"landing zone centred at {center} (size {size} m) lies outside the DTM")
-    return rows, cols
 
 
 def _class_colors(n_classes: int):
@@ -93,7 +69,7 @@ def plot_failure_maps(maps: Mapping[str, np.ndarray], transform: Affine, thresho
                       unassessed=(), bound_only=()) -> None:
     """Fig. 8-9: classes of P_fail per mode (a)-(e) and composite (f) over the hillshade.
 
-    ``window`` (rows, cols), e.g. from :func:`zone_window`, crops to the landing zone as the
+    ``window`` (rows, cols), e.g. from ``landsafe.raster.zone_window``, crops to the landing zone as the
     thesis's figure does; the GeoTIFFs keep the whole DTM. ``fits``, ``unassessed`` and
     ``bound_only`` (``failure_maps.json``) label the panels (:func:`panel_images`).
     """
@@ -111,8 +87,7 @@ def plot_failure_maps(maps: Mapping[str, np.ndarray], transform: Affine, thresho
                           unassessed, bound_only)
     if hillshade is not None:
         hillshade = np.asarray(hillshade)[rows, cols]
-    transform = transform @ Affine.translation(cols.start or 0, rows.start or 0)
-    ext = _extent(transform, shape)
+    ext = plot_extent(transform, np.shape(maps[names[0]]), (rows, cols))
     colors = _class_colors(len(thresholds) + 1)
     fig, axes = plt.subplots(2, 3, figsize=(13, 9.0), constrained_layout=True)
     for ax, name, letter in zip(axes.ravel(), names, "abcdef"):
@@ -148,7 +123,7 @@ def plot_contributions(p_fail_cells: np.ndarray, assessed: np.ndarray, dispersio
     import matplotlib.pyplot as plt
     from matplotlib.colors import LogNorm
 
-    ext = _extent(transform, np.shape(p_fail_cells))
+    ext = plot_extent(transform, np.shape(p_fail_cells))
     f = np.where(assessed > 0, p_fail_cells, 0.0)
     fig, axes = plt.subplots(1, len(dispersions), figsize=(6 * len(dispersions), 5.2), constrained_layout=True,
                              squeeze=False)

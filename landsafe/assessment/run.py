@@ -2,8 +2,8 @@
 
 ``build_failure_maps``: terrain rasters + failure-model JSONs -> per-mode maps, composite and
 classes on the DTM grid (8.2). ``build_safety``: those maps + the P0/P1 dispersions -> the
-Table 8-8 safety table (eq. 1.3). Upstream rasters are read with
-``landsafe.terrain.dem.read_dem``, outputs written with ``landsafe.io``.
+Table 8-8 safety table (eq. 1.3). Rasters are read and written through the raster layer
+(``landsafe.raster``): labelled DataArrays with their CRS and transform.
 """
 
 from __future__ import annotations
@@ -14,7 +14,6 @@ from pathlib import Path
 from typing import Mapping
 
 import numpy as np
-from affine import Affine
 
 from landsafe.assessment.failure_maps import (
     MODE_LABELS,
@@ -26,11 +25,10 @@ from landsafe.assessment.failure_maps import (
     fit_description,
     load_failure_model,
 )
-from landsafe.assessment.plots import zone_window
 from landsafe.assessment.safety import SafetyResult, aggregate_to_cells, landing_safety, safety_table
+from landsafe.raster import check_same_grid, open_raster, write_raster, zone_window
 
-__all__ = ["SAFETY_COLUMNS", "TERRAIN_LAYERS", "Raster", "read_raster", "read_terrain", "build_failure_maps", "build_safety",
-           "safety_markdown"]
+__all__ = ["SAFETY_COLUMNS", "TERRAIN_LAYERS", "read_terrain", "build_failure_maps", "build_safety", "safety_markdown"]
 
 log = logging.getLogger("landsafe.assessment")
 
@@ -56,49 +54,17 @@ def _safety_columns() -> dict[str, str]:
 SAFETY_COLUMNS = _safety_columns()
 
 
-class Raster:
-    """A 2-D array with its CRS WKT and affine transform."""
-
-    def __init__(self, data: np.ndarray, crs_wkt: str, transform: Affine, path: str = ""):
-        self.data, self.crs_wkt, self.transform, self.path = data, crs_wkt, transform, path
-
-
-def read_raster(path: str | Path) -> Raster:
-    """Read a single-band raster through the terrain stage's reader (nodata -> NaN)."""
-    from landsafe.terrain.dem import read_dem
-
-    da = read_dem(str(path))
-    t = da.attrs["transform"]
-    transform = t if isinstance(t, Affine) else Affine(*list(t)[:6])
-    return Raster(np.asarray(da.values, dtype=float), str(da.attrs["crs_wkt"]), transform, str(path))
-
-
-def _same_crs(a: str, b: str) -> bool:
-    if a == b:
-        return True
-    from rasterio.crs import CRS
-
-    return CRS.from_wkt(a) == CRS.from_wkt(b)
-
-
-def _check_grid(ref: Raster, other: Raster) -> None:
-    if other.data.shape != ref.data.shape or not other.transform.almost_equals(ref.transform):
-        raise ValueError(f"raster {other.path} is not on the grid of {ref.path}: shape {other.data.shape} vs "
-                         f"{ref.data.shape}, transform {tuple(other.transform)[:6]} vs {tuple(ref.transform)[:6]}")
-    if not _same_crs(ref.crs_wkt, other.crs_wkt):
-        raise ValueError(f"raster {other.path} has a different CRS than {ref.path}")
-
-
-def read_terrain(paths: Mapping[str, str | Path]) -> tuple[TerrainLayers, Raster]:
-    """The five terrain rasters of a site (keys of :data:`TERRAIN_LAYERS`) and the reference grid."""
+def read_terrain(paths: Mapping[str, str | Path]):
+    """The five terrain rasters of a site (keys of :data:`TERRAIN_LAYERS`) and the reference grid
+    (the slope raster, a DataArray with its CRS and transform)."""
     missing = [k for k in TERRAIN_LAYERS if k not in paths]
     if missing:
         raise ValueError(f"terrain rasters missing: {missing}")
-    rasters = {k: read_raster(paths[k]) for k in TERRAIN_LAYERS}
+    rasters = {k: open_raster(paths[k]) for k in TERRAIN_LAYERS}
     ref = rasters["slope"]
     for r in rasters.values():
-        _check_grid(ref, r)
-    layers = TerrainLayers(**{TERRAIN_LAYERS[k]: r.data for k, r in rasters.items()})
+        check_same_grid(ref, r)
+    layers = TerrainLayers(**{TERRAIN_LAYERS[k]: r.values for k, r in rasters.items()})
     return layers, ref
 
 
@@ -114,14 +80,12 @@ def build_failure_maps(terrain_paths: Mapping[str, str | Path], model_paths: Map
     unassessed), the modes whose model is fitted to zero-failure bounds only (``bound_only``; in
     the composite, as upper bounds) and what each map was fitted from (``fits``).
     """
-    from landsafe.io import write_raster
-
     terrain, ref = read_terrain(terrain_paths)
     maps: dict[str, np.ndarray] = {}
     modelled: list[str] = []
     summary: dict = {"unfitted": {}, "bound_only": [], "fits": {}, "groups": {}, "classes": {},
                      "classes_landing_zone": {}}
-    window = (zone_window(ref.transform, terrain.shape, landing_zone.get("center"), float(landing_zone["size"]))
+    window = (zone_window(ref.rio.transform(), terrain.shape, landing_zone.get("center"), float(landing_zone["size"]))
               if landing_zone else (slice(None), slice(None)))
     for mode in MODES:
         model = load_failure_model(model_paths[mode], mode)
@@ -156,11 +120,11 @@ def build_failure_maps(terrain_paths: Mapping[str, str | Path], model_paths: Map
         if name == "any":
             meta["composite_modes"] = ",".join(modelled)
             meta["composite_rule"] = "1 - prod(1 - P_mode), modes independent"
-        write_raster(out_maps[name], m, crs_wkt=ref.crs_wkt, transform=ref.transform, provenance=meta,
-                     units="1", description=f"P_fail | land in pixel: {MODE_LABELS[name]} (thesis 8.2)")
+        write_raster(out_maps[name], ref.copy(data=m), provenance=meta, units="1",
+                     description=f"P_fail | land in pixel: {MODE_LABELS[name]} (thesis 8.2)")
         log.info("%s: %.4f %% nodata, max %.3g", name, 100 * np.mean(np.isnan(m)),
                  np.nanmax(m) if np.isfinite(m).any() else float("nan"))
-    write_raster(out_classes, classify(maps["any"], thresholds), crs_wkt=ref.crs_wkt, transform=ref.transform,
+    write_raster(out_classes, ref.copy(data=classify(maps["any"], thresholds)),
                  provenance=dict(provenance, class_thresholds=json.dumps(list(thresholds))), units="1",
                  description="Fig. 8-9 class of the composite: 0 no data, k = 1 + thresholds exceeded",
                  nodata=None, dtype="uint8")
@@ -175,35 +139,27 @@ def build_safety(failure_paths: Mapping[str, str | Path], dispersion_paths: Mapp
     """
     # A probability raster has no nodata (0 outside the zone); read raw values so that a
     # declared nodata value can never turn a probability into NaN.
-    disp = {k: _read_own(p) for k, p in dispersion_paths.items()}
+    disp = {k: open_raster(p, masked=False) for k, p in dispersion_paths.items()}
     ref = next(iter(disp.values()))
     for d in disp.values():
-        _check_grid(ref, d)
+        check_same_grid(ref, d)
     results: dict[str, dict[str, SafetyResult]] = {}
     cells = {}
     for name, path in failure_paths.items():
-        fm = _read_own(path)
-        if not _same_crs(fm.crs_wkt, ref.crs_wkt):
-            raise ValueError(f"failure map {path} and dispersion {ref.path} have different CRSs")
-        cells[name] = aggregate_to_cells(fm.data, fm.transform, ref.transform, ref.data.shape)
+        fm = open_raster(path, masked=False)  # this stage's own maps: NaN is their nodata, and may be all
+        if fm.rio.crs != ref.rio.crs:
+            raise ValueError(f"failure map {path} and dispersion {ref.attrs['source']} have different CRSs")
+        cells[name] = aggregate_to_cells(fm.values, fm.rio.transform(), ref.rio.transform(), ref.shape)
         results[name] = {}
         for k, d in disp.items():
             try:
-                results[name][k] = landing_safety(d.data, cells[name])
+                results[name][k] = landing_safety(d.values, cells[name])
             except ValueError as exc:
-                raise ValueError(f"dispersion {d.path} with failure map {path}: {exc}") from None
+                raise ValueError(f"dispersion {d.attrs['source']} with failure map {path}: {exc}") from None
         for k, res in results[name].items():
             log.info("%s %s: P_safe %.6f, P_fail %.3g, nodata %.3g, outside %.3g",
                      name, k, res.p_safe, res.p_fail, res.p_nodata, res.p_outside)
     return safety_table(results, MODE_LABELS), {"cells": cells, "dispersion": disp}
-
-
-def _read_own(path: str | Path) -> Raster:
-    """Raw band 1 of a raster: this stage's maps (may be all-NaN) and the P0/P1 dispersions."""
-    import rasterio
-
-    with rasterio.open(path) as src:
-        return Raster(src.read(1).astype(float), src.crs.to_wkt(), src.transform, str(path))
 
 
 def safety_markdown(rows: list[dict], site: str, lander: str, unfitted: Mapping[str, str] | None = None,

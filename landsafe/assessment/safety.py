@@ -27,6 +27,8 @@ from typing import Mapping
 import numpy as np
 from affine import Affine
 
+from landsafe.raster import cell_means
+
 __all__ = ["CellAggregate", "aggregate_to_cells", "SafetyResult", "landing_safety", "safety_table",
            "THESIS_TABLE_8_8"]
 
@@ -38,11 +40,6 @@ THESIS_TABLE_8_8 = {
     "secondary_compression": (99.61, 99.82),
     "secondary_tension": (99.55, 99.34),
 }
-
-
-def _apply(t: Affine, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Affine map of coordinate arrays (affine's ``*`` on tuples is deprecated)."""
-    return t.a * x + t.b * y + t.c, t.d * x + t.e * y + t.f
 
 
 @dataclass(frozen=True)
@@ -63,52 +60,11 @@ def aggregate_to_cells(p_fail_pixels: np.ndarray, pixel_transform: Affine,
 
     Both transforms are rasterio/affine pixel -> map transforms in the same CRS (the caller
     checks the CRS). Pixels outside the cell grid are ignored; cells outside the DTM have
-    ``assessed = 0``.
+    ``assessed = 0``; a cell holding no pixel centre takes the pixel under its centre
+    (``landsafe.raster.cell_means``).
     """
-    p = np.asarray(p_fail_pixels, dtype=float)
-    if p.ndim != 2:
-        raise ValueError(f"failure map must be 2-D, got shape {p.shape}")
-    ny, nx = (int(v) for v in cell_shape)
-    # Only the pixels under the cell grid matter (a 1 km zone is 4 % of a 5 km DTM): crop first.
-    gx, gy = _apply(cell_transform, np.array([0.0, nx, 0.0, nx]), np.array([0.0, 0.0, ny, ny]))
-    pc, pr = _apply(~pixel_transform, gx, gy)
-    r0, r1 = max(0, int(np.floor(pr.min())) - 1), min(p.shape[0], int(np.ceil(pr.max())) + 1)
-    c0, c1 = max(0, int(np.floor(pc.min())) - 1), min(p.shape[1], int(np.ceil(pc.max())) + 1)
-    if r1 <= r0 or c1 <= c0:
-        return CellAggregate(np.full((ny, nx), np.nan), np.zeros((ny, nx)))
-    p = p[r0:r1, c0:c1]
-    pixel_transform = pixel_transform @ Affine.translation(c0, r0)
-    rows, cols = np.indices(p.shape)
-    x, y = _apply(pixel_transform, cols.ravel() + 0.5, rows.ravel() + 0.5)
-    cc, cr = _apply(~cell_transform, x, y)
-    cc = np.floor(cc).astype(np.int64)
-    cr = np.floor(cr).astype(np.int64)
-    inside = (cc >= 0) & (cc < nx) & (cr >= 0) & (cr < ny)
-    idx = (cr * nx + cc)[inside]
-    vals = p.ravel()[inside]
-    valid = np.isfinite(vals)
-    n_cells = ny * nx
-    n_all = np.bincount(idx, minlength=n_cells).astype(float)
-    n_valid = np.bincount(idx[valid], minlength=n_cells).astype(float)
-    total = np.bincount(idx[valid], weights=vals[valid], minlength=n_cells)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        mean = np.where(n_valid > 0, total / n_valid, np.nan)
-        assessed = np.where(n_all > 0, n_valid / n_all, 0.0)
-
-    empty = np.flatnonzero(n_all == 0)
-    if empty.size:  # cells smaller than a pixel: the pixel under the cell centre
-        er, ec = np.divmod(empty, nx)
-        ex, ey = _apply(cell_transform, ec + 0.5, er + 0.5)
-        pc, pr = _apply(~pixel_transform, ex, ey)
-        pc = np.floor(pc).astype(np.int64)
-        pr = np.floor(pr).astype(np.int64)
-        on = (pc >= 0) & (pc < p.shape[1]) & (pr >= 0) & (pr < p.shape[0])
-        v = np.full(empty.size, np.nan)
-        v[on] = p[pr[on], pc[on]]
-        ok = np.isfinite(v)
-        mean[empty[ok]] = v[ok]
-        assessed[empty[ok]] = 1.0
-    return CellAggregate(mean.reshape(ny, nx), assessed.reshape(ny, nx))
+    mean, assessed = cell_means(p_fail_pixels, pixel_transform, cell_transform, cell_shape)
+    return CellAggregate(mean, assessed)
 
 
 _ROUNDING = 1e-12  # landing probabilities this far below 0 are round-off, not data errors

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from landsafe.dispersion.initial_dispersion import CellGrid
+from landsafe.raster import plot_extent
 
 
 def _pyplot():
@@ -17,11 +18,6 @@ def _pyplot():
     import matplotlib.pyplot as plt
 
     return plt
-
-
-def _extent(grid: CellGrid) -> tuple[float, float, float, float]:
-    return (grid.x_min, grid.x_min + grid.shape[1] * grid.cell_size,
-            grid.y_max - grid.shape[0] * grid.cell_size, grid.y_max)
 
 
 def mass_levels(p: np.ndarray, fractions=(0.99, 0.9, 0.5)) -> np.ndarray:
@@ -41,7 +37,7 @@ def plot_cell_probabilities(path: str | Path, grid: CellGrid, p0: np.ndarray, p1
     norm = LogNorm(vmin=top * 1e-6, vmax=top)
     fig, axes = plt.subplots(1, 2, figsize=(11, 5), constrained_layout=True)
     for ax, p, label in zip(axes, (p0, p1), ("initial (pre-HDA), eq. 8.8", "post-HDA, eq. 8.9")):
-        im = ax.imshow(np.where(p > 0, p, np.nan), extent=_extent(grid), norm=norm, cmap="viridis")
+        im = ax.imshow(np.where(p > 0, p, np.nan), extent=plot_extent(grid.transform, grid.shape), norm=norm, cmap="viridis")
         ax.set_title(label)
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
@@ -63,7 +59,7 @@ def plot_contours(path: str | Path, grid: CellGrid, p0: np.ndarray, p1: np.ndarr
         if levels.size:
             ax.contour(xc, yc, p, levels=levels, colors=colour, linewidths=1.0)
         ax.plot([], [], color=colour, label=f"{label} (99/90/50 % mass)")
-    ext = _extent(grid)
+    ext = plot_extent(grid.transform, grid.shape)
     ax.set_xlim(ext[0], ext[1])
     ax.set_ylim(ext[2], ext[3])
     ax.set_xlabel("x [m]")

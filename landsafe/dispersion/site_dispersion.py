@@ -18,6 +18,7 @@ from landsafe.dispersion.encounter import encounter_table, exceedance
 from landsafe.dispersion.initial_dispersion import CellGrid, initial_dispersion, mass_inside
 from landsafe.dispersion.score import score, score_divisors, score_error
 from landsafe.dispersion.transition_matrix import gate_transition_matrix, propagate
+from landsafe.raster import zone_centre
 
 MAP_NAMES = ("slope", "roughness", "illumination")
 
@@ -25,9 +26,7 @@ MAP_NAMES = ("slope", "roughness", "illumination")
 def zone_grid(center: tuple[float, float] | None, size: float, cell_size: float, dem_transform,
               dem_shape: tuple[int, int]) -> CellGrid:
     """The landing-zone grid: ``size`` x ``size`` m around ``center`` (None = the DTM's centre)."""
-    if center is None:
-        center = dem_transform @ (dem_shape[1] / 2.0, dem_shape[0] / 2.0)
-    return CellGrid.centred((float(center[0]), float(center[1])), (size, size), cell_size)
+    return CellGrid.centred(zone_centre(dem_transform, dem_shape, center), (size, size), cell_size)
 
 
 @dataclass

@@ -13,8 +13,8 @@ from landsafe.dispersion.config import DispersionConfig
 from landsafe.dispersion.encounter import QUANTITIES
 from landsafe.dispersion.hazard_maps import cell_hazard_maps
 from landsafe.dispersion.site_dispersion import MAP_NAMES, encounter_rows, site_dispersion, summary, zone_grid
-from landsafe.io import write_json, write_raster, write_table
-from landsafe.terrain.dem import read_dem
+from landsafe.io import write_json, write_table
+from landsafe.raster import as_raster, open_raster, plot_extent, write_raster
 
 ENCOUNTER_UNITS = {"quantity": "1", "direction": "1", "threshold": "see threshold_unit", "threshold_unit": "1",
                    "p_without_hda": "1", "p_with_hda": "1"}
@@ -36,17 +36,18 @@ def build_dispersion(inputs: Mapping[str, str], outputs: Mapping[str, str], cfg:
     ``inputs`` names the terrain rasters (``slope``, ``roughness``, ``illumination``,
     ``hillshade``); ``outputs`` the files of rule ``dispersion``. Returns the summary record.
     """
-    rasters = {name: read_dem(inputs[name]) for name in MAP_NAMES}
+    rasters = {name: open_raster(inputs[name]) for name in MAP_NAMES}
     ref = rasters["slope"]
-    grid = zone_grid(landing_zone["center"], landing_zone["size"], cfg.cell_size, ref.attrs["transform"], ref.shape)
+    grid = zone_grid(landing_zone["center"], landing_zone["size"], cfg.cell_size, ref.rio.transform(), ref.shape)
     log.info("site %s: landing zone %d x %d cells of %g m, west %.1f, north %.1f", site, grid.shape[0],
              grid.shape[1], grid.cell_size, grid.x_min, grid.y_max)
-    maps = cell_hazard_maps({name: (r.values, r.attrs["transform"]) for name, r in rasters.items()}, grid)
+    maps = cell_hazard_maps({name: (r.values, r.rio.transform()) for name, r in rasters.items()}, grid)
     result = site_dispersion(cfg, grid, maps, log=log)
     for key, p, what in (("p0", result.p0, "without HDA (initial dispersion, eq. 8.8)"),
                          ("p1", result.p1, "with HDA (after the decision gates, eq. 8.9)")):
-        write_raster(outputs[key], p, crs_wkt=ref.attrs["crs_wkt"], transform=grid.transform, provenance=provenance,
-                     units="1", description=f"probability to land in the cell {what}", nodata=None, dtype="float64")
+        write_raster(outputs[key], as_raster(p, crs_wkt=ref.rio.crs.to_wkt(), transform=grid.transform),
+                     provenance=provenance, units="1", description=f"probability to land in the cell {what}",
+                     nodata=None, dtype="float64")
     rows = encounter_rows(cfg, result, maps)
     write_table(outputs["encounter"], rows, provenance=provenance, units=ENCOUNTER_UNITS,
                 descriptions=ENCOUNTER_DESCRIPTIONS)
@@ -56,9 +57,8 @@ def build_dispersion(inputs: Mapping[str, str], outputs: Mapping[str, str], cfg:
 
     title = f"{site}: {cfg.decision_method} HDA, {len(cfg.gates)} gate(s)"
     plots.plot_cell_probabilities(outputs["cells_png"], grid, result.p0, result.p1, title)
-    hill = read_dem(inputs["hillshade"])
-    t = hill.attrs["transform"]
-    extent = (t.c, t.c + t.a * hill.shape[1], t.f + t.e * hill.shape[0], t.f)
-    plots.plot_contours(outputs["contours_png"], grid, result.p0, result.p1, np.asarray(hill.values), extent, title)
+    hill = open_raster(inputs["hillshade"])
+    plots.plot_contours(outputs["contours_png"], grid, result.p0, result.p1, np.asarray(hill.values),
+                        plot_extent(hill.rio.transform(), hill.shape), title)
     plots.plot_encounter(outputs["encounter_png"], rows, title)
     return info

@@ -4,12 +4,12 @@ Sub-modules, each with one job (import them directly; this package imports nothi
 that ``landsafe.terrain.features`` stays fast to import in the touchdown simulator):
 
 * ``features``      -- Pike crater and half-sphere boulder height fields (7.3, Fig. 7-9)
-* ``dem``           -- reading GDAL rasters (GeoTIFF, PDS3, ISIS) into xarray (``read_dem``)
+* ``dem``           -- user DTMs (GeoTIFF, PDS3, ISIS) with their DN -> height rule (``read_dem``; the raster layer is ``landsafe.raster``)
 * ``robust_plane``  -- deterministic-consensus robust plane fit, eq. 7.1-7.6, 7.12
 * ``characterize``  -- slope, roughness and their sigmas on a moving window, eq. 7.7-7.13
 * ``synthetic``     -- the embedded synthetic lunar south-polar landing site
 * ``illumination``  -- shadow / incidence map and hillshade (9.3)
-* ``statistics``    -- landing-zone window, statistics table, maps and distributions (Figs. 7-13..7-15)
+* ``statistics``    -- statistics table, maps and distributions (Figs. 7-13..7-15)
 * ``pipeline``      -- the workflow steps called by ``scripts/`` (``targets``: the rule file's helpers)
 * ``config``        -- ``SiteConfig``, ``SyntheticSiteConfig``, ``LandingZoneConfig``, ``TerrainConfig``
 """

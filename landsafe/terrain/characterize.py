@@ -82,16 +82,13 @@ def characterize_array(z: np.ndarray, pixel_size: float, footprint_m: float, rej
     return outs
 
 
-def _check_dem(dem) -> tuple[float, str]:
+def _check_dem(dem) -> float:
     from landsafe.terrain.dem import pixel_size_of
 
-    wkt = dem.attrs.get("crs_wkt")
-    if not wkt:
-        raise ValueError("DTM has no CRS (attrs['crs_wkt'] empty): read it with landsafe.terrain.dem.read_dem "
-                         "from a georeferenced file")
-    if "transform" not in dem.attrs:
-        raise ValueError("DTM has no affine transform (attrs['transform'])")
-    p = pixel_size_of(dem.attrs["transform"], dem.attrs.get("source", "DTM"))
+    if dem.rio.crs is None:
+        raise ValueError("DTM has no CRS: read it with landsafe.terrain.dem.read_dem from a georeferenced file, "
+                         "or build it with landsafe.raster.as_raster")
+    p = pixel_size_of(dem.rio.transform(), dem.attrs.get("source", "DTM"))
     units = dem.attrs.get("units", "m")
     if units not in ("m", "metre", "meter", "metres", "meters"):
         raise ValueError(f"DTM {dem.attrs.get('source', '')}: heights must be in m, got units {units!r}")
@@ -99,7 +96,7 @@ def _check_dem(dem) -> tuple[float, str]:
         raise ValueError(f"DTM must be 2-D, got dims {dem.dims}")
     if not np.isfinite(dem.values).any():
         raise ValueError(f"DTM {dem.attrs.get('source', '')} holds no valid height (all NaN)")
-    return p, wkt
+    return p
 
 
 def characterize(dem, footprint_m: float, reject_outliers: bool = True, outlier_threshold: float = 1.0,
@@ -108,7 +105,7 @@ def characterize(dem, footprint_m: float, reject_outliers: bool = True, outlier_
     ``threads`` bands of rows run concurrently (same numbers for any value)."""
     import xarray as xr
 
-    p, _ = _check_dem(dem)
+    p = _check_dem(dem)
     n = window_size(footprint_m, p)
     if min(dem.shape) < n:
         raise ValueError(f"DTM of {dem.shape[0]} x {dem.shape[1]} px is smaller than the {n} x {n} footprint window")
@@ -122,10 +119,9 @@ def characterize(dem, footprint_m: float, reject_outliers: bool = True, outlier_
             values = np.degrees(values)
         data[name] = xr.DataArray(values, dims=dem.dims, coords={d: dem.coords[d] for d in dem.dims},
                                   attrs={"units": units, "long_name": long_name})
-    attrs = {k: dem.attrs[k] for k in ("crs_wkt", "transform") if k in dem.attrs}
-    attrs.update(footprint_m=float(footprint_m), window_size=n, pixel_size=p, outlier_rejection=int(reject_outliers),
+    attrs = dict(footprint_m=float(footprint_m), window_size=n, pixel_size=p, outlier_rejection=int(reject_outliers),
                  outlier_threshold=float(outlier_threshold))
-    return xr.Dataset(data, attrs=attrs)
+    return xr.Dataset(data, attrs=attrs).rio.write_crs(dem.rio.crs).rio.write_transform(dem.rio.transform())
 
 
 def characterize_file(dem_path: str | Path, out_paths: dict[str, str | Path], footprint_m: float, *,
@@ -135,15 +131,13 @@ def characterize_file(dem_path: str | Path, out_paths: dict[str, str | Path], fo
 
     ``out_paths`` maps each name of :data:`OUTPUTS` to a file; ``threads`` blocks run concurrently
     (same numbers for any value). Returns the window size and pixel size.
-    The GeoTIFF layout is that of ``landsafe.io.write_raster`` (float32, LZW, tiled 256, NaN nodata).
+    The GeoTIFFs are the raster layer's (``landsafe.raster.raster_writer``: COG, float32, NaN nodata).
     """
     import contextlib
 
-    import rasterio
-    from rasterio.crs import CRS
     from rasterio.windows import Window
 
-    from landsafe.io import atomic_output
+    from landsafe.raster import raster_writer
     from landsafe.terrain.dem import DemSource
 
     missing = set(OUTPUTS) - set(out_paths)
@@ -155,17 +149,12 @@ def characterize_file(dem_path: str | Path, out_paths: dict[str, str | Path], fo
         p = src.pixel_size
         n = window_size(footprint_m, p)
         h = (n - 1) // 2
-        profile = dict(driver="GTiff", height=src.height, width=src.width, count=1, dtype="float32",
-                       crs=CRS.from_wkt(src.crs_wkt), transform=src.transform, nodata=float("nan"),
-                       compress="lzw", tiled=True, blockxsize=256, blockysize=256)
-        dsts = {}
-        for name, (units, long_name) in OUTPUTS.items():
-            tmp = stack.enter_context(atomic_output(out_paths[name]))
-            dst = stack.enter_context(rasterio.open(tmp, "w", **profile))
-            dst.set_band_description(1, long_name)
-            dst.update_tags(1, units=units, description=long_name)
-            dst.update_tags(**{k: str(v) for k, v in {**provenance, "footprint_m": footprint_m, "window_size": n}.items()})
-            dsts[name] = dst
+        prov = {**provenance, "footprint_m": footprint_m, "window_size": n}
+        dsts = {name: stack.enter_context(raster_writer(out_paths[name], crs_wkt=src.crs_wkt, transform=src.transform,
+                                                        shape=(src.height, src.width), provenance=prov, units=units,
+                                                        description=long_name))
+                for name, (units, long_name) in OUTPUTS.items()}
+
         def run(zpad):
             return characterize_array(zpad, p, footprint_m, reject_outliers, outlier_threshold, halo_padded=True)
 
@@ -186,6 +175,4 @@ def characterize_file(dem_path: str | Path, out_paths: dict[str, str | Path], fo
                         progress.update(row1 - row0)
         if not any_valid:
             raise ValueError(f"{src.path}: the DTM holds no valid height (all pixels are nodata)")
-        for dst in dsts.values():
-            dst.close()
     return {"window_size": n, "pixel_size": p}

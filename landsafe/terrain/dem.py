@@ -1,8 +1,9 @@
 """Reading DTMs (any GDAL raster: GeoTIFF, PDS3 .IMG via its .LBL, ISIS cubes) into xarray.
 
-``read_dem`` returns heights in metres as a float64 ``xr.DataArray`` (dims ``y``, ``x``; pixel
-centre coordinates in the raster's CRS) whose attrs carry the CRS WKT (as GDAL reports it,
-never re-projected or re-encoded), the affine transform and ``units = "m"``. Conventions:
+``read_dem`` returns heights in metres as a float64 raster of the raster layer
+(``landsafe.raster.as_raster``: dims ``y``, ``x``, pixel-centre coordinates, ``.rio.crs`` the CRS
+WKT as GDAL reports it, never re-projected or re-encoded, ``.rio.transform()``, ``units = "m"``).
+``DemSource`` reads the same heights in row blocks (rasters larger than memory). Conventions:
 
 * nodata (declared value or non-finite) -> NaN;
 * scale/offset: height = DN * scale + offset (GDAL semantics), except when the offset equals the
@@ -124,7 +125,7 @@ def _sphere_radius(wkt: str) -> float | None:
 
 
 def read_dem(path: str | Path, quality: str | Path | None = None):
-    """Heights (m) of a DTM as an ``xr.DataArray`` with ``crs_wkt``, ``transform``, ``units`` attrs.
+    """Heights (m) of a DTM as a raster of ``landsafe.raster`` (CRS and transform on ``.rio``).
 
     Also reads the workflow's other single-band rasters (slope.tif ...): ``units`` and
     ``long_name`` then come from the band's ``units`` tag and description.
@@ -133,20 +134,16 @@ def read_dem(path: str | Path, quality: str | Path | None = None):
     coordinate ``quality``. Errors name the file: missing CRS, non-square pixels, rotated grid,
     a quality raster on another grid, a DTM without a single valid height.
     """
-    import xarray as xr
+    from landsafe.raster import as_raster
 
     with DemSource(path) as src:
         z = src.read_rows(0, src.height)
-        t = src.transform
-        p = src.pixel_size
         if not np.isfinite(z).any():
             raise ValueError(f"{src.path}: the DTM holds no valid height (all pixels are nodata)")
-        x = t.c + p * (np.arange(src.width) + 0.5)
-        y = t.f - p * (np.arange(src.height) + 0.5)
-        attrs = {"crs_wkt": src.crs_wkt, "transform": t, "units": src.units, "long_name": src.description,
-                 "pixel_size": p, "source": str(src.path), "scale": src.scale, "offset": src.offset,
+        attrs = {"pixel_size": src.pixel_size, "source": str(src.path), "scale": src.scale, "offset": src.offset,
                  "offset_is_radius": int(src.offset_is_radius)}
-        da = xr.DataArray(z, dims=("y", "x"), coords={"y": y, "x": x}, attrs=attrs, name="height")
+        da = as_raster(z, crs_wkt=src.crs_wkt, transform=src.transform, units=src.units, long_name=src.description,
+                       name="height", attrs=attrs)
     if quality is not None:
         da = da.assign_coords(quality=(("y", "x"), _read_quality(quality, da)))
     return da
@@ -155,10 +152,11 @@ def read_dem(path: str | Path, quality: str | Path | None = None):
 def _read_quality(path: str | Path, dem) -> np.ndarray:
     import rasterio
 
+    t = dem.rio.transform()
     with rasterio.open(_resolve(path)) as q:
-        if (q.height, q.width) != dem.shape or not q.transform.almost_equals(dem.attrs["transform"]):
+        if (q.height, q.width) != dem.shape or not q.transform.almost_equals(t):
             raise ValueError(f"quality raster {path}: grid {q.height}x{q.width} {tuple(q.transform)[:6]} differs "
-                             f"from the DTM's {dem.shape[0]}x{dem.shape[1]} {tuple(dem.attrs['transform'])[:6]}")
+                             f"from the DTM's {dem.shape[0]}x{dem.shape[1]} {tuple(t)[:6]}")
         return q.read(1)
 
 
@@ -170,36 +168,30 @@ def ingest_dem(path: str | Path, out_path: str | Path, *, provenance: dict, qual
     the grid and copied to ``quality_out`` (uint8). Returns the grid's shape and pixel size.
     """
     import rasterio
-    from rasterio.crs import CRS
     from rasterio.windows import Window
 
-    from landsafe.io import atomic_output
+    from landsafe.raster import raster_writer
 
+    prov = {k: str(v) for k, v in provenance.items()}
     with DemSource(path) as src:
-        profile = dict(driver="GTiff", height=src.height, width=src.width, count=1, dtype="float32",
-                       crs=CRS.from_wkt(src.crs_wkt), transform=src.transform, nodata=float("nan"),
-                       compress="lzw", tiled=True, blockxsize=256, blockysize=256)
+        grid = dict(crs_wkt=src.crs_wkt, transform=src.transform, shape=(src.height, src.width))
         any_valid = False
-        with atomic_output(out_path) as tmp:
-            with rasterio.open(tmp, "w", **profile) as dst:
-                for row0 in range(0, src.height, block_rows):
-                    row1 = min(row0 + block_rows, src.height)
-                    z = src.read_rows(row0, row1)
-                    any_valid = any_valid or bool(np.isfinite(z).any())
-                    dst.write(z.astype("float32"), 1, window=Window(0, row0, src.width, row1 - row0))
-                dst.set_band_description(1, "terrain height")
-                dst.update_tags(1, units="m", description="terrain height")
-                dst.update_tags(**{k: str(v) for k, v in provenance.items()}, source=str(src.path),
-                                scale_applied=str(src.scale), offset_applied=str(src.offset))
-                if not any_valid:
-                    raise ValueError(f"{src.path}: the DTM holds no valid height (all pixels are nodata)")
+        with raster_writer(out_path, **grid, units="m", description="terrain height",
+                           provenance={**prov, "source": str(src.path), "scale_applied": str(src.scale),
+                                       "offset_applied": str(src.offset)}) as dst:
+            for row0 in range(0, src.height, block_rows):
+                row1 = min(row0 + block_rows, src.height)
+                z = src.read_rows(row0, row1)
+                any_valid = any_valid or bool(np.isfinite(z).any())
+                dst.write(z.astype("float32"), 1, window=Window(0, row0, src.width, row1 - row0))
+            if not any_valid:
+                raise ValueError(f"{src.path}: the DTM holds no valid height (all pixels are nodata)")
         if quality is not None:
             with rasterio.open(_resolve(quality)) as q:
                 if (q.height, q.width) != (src.height, src.width) or not q.transform.almost_equals(src.transform):
                     raise ValueError(f"quality raster {quality}: its grid differs from the DTM's {src.path}")
-                qprofile = {**profile, "dtype": "uint8", "nodata": None}
-                with atomic_output(quality_out) as tmp, rasterio.open(tmp, "w", **qprofile) as dst:
+                with raster_writer(quality_out, **grid, units="1", description="DTM quality code", nodata=None,
+                                   dtype="uint8", provenance=prov) as dst:
                     dst.write(q.read(1).astype("uint8"), 1)
-                    dst.update_tags(1, units="1", description="DTM quality code", meanings=QUALITY_MEANINGS)
-                    dst.update_tags(**{k: str(v) for k, v in provenance.items()})
+                    dst.update_tags(1, meanings=QUALITY_MEANINGS)
         return {"shape": (src.height, src.width), "pixel_size": src.pixel_size}

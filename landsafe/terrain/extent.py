@@ -6,7 +6,7 @@ opens the header for bounds, CRS and pixel size; a synthetic site's grid follows
 configuration, ``synthetic.site_grid``). Conventions as the stages that use them:
 
 * landing zone (8.1, ``sites.<name>.landing_zone``): a square of edge ``size`` about ``center``
-  (CRS metres), the DTM centre when ``center`` is null (``terrain.statistics.landing_zone_window``);
+  (CRS metres), the DTM centre when ``center`` is null (``landsafe.raster.zone_centre``);
 * initial dispersion (eq. 8.8, Table 8-7): a Gaussian about the zone centre + ``aim_offset`` with
   3-sigma semi-axes along / across the ground track, azimuth clockwise from grid north. Its
   3-sigma ellipse spans the half-widths ``sqrt((A sin a)^2 + (C cos a)^2)`` east-west and

@@ -8,11 +8,11 @@ and provenance. Output layout: ``results/terrain/{site}/`` (README, "Results").
 from __future__ import annotations
 
 import logging
-import math
 
 import numpy as np
 
-from landsafe.io import write_raster, write_table
+from landsafe.io import write_table
+from landsafe.raster import open_raster, write_raster, zone_window
 from landsafe.provenance import provenance
 from landsafe.terrain.config import SiteConfig, TerrainConfig
 
@@ -31,27 +31,24 @@ def prepare_synthetic_site(site: dict, dem_out, quality_out, config: dict, name:
     da = generate_site(cfg.synthetic)
     counts = {k: da.attrs[k] for k in ("n_craters", "n_fresh_craters", "n_boulders", "nodata_fraction")}
     prov = provenance(config, site=name, stage="terrain", **counts)
-    write_raster(dem_out, da.values, crs_wkt=da.attrs["crs_wkt"], transform=da.attrs["transform"], provenance=prov,
-                 units="m", description="synthetic terrain height relative to the 1737.4 km sphere")
-    write_raster(quality_out, da.quality.values, crs_wkt=da.attrs["crs_wkt"], transform=da.attrs["transform"],
-                 provenance={**prov, "meanings": QUALITY_MEANINGS}, units="1", nodata=None, dtype="uint8",
-                 description=f"DTM quality code (Fig. 8-4): {QUALITY_MEANINGS}")
+    write_raster(dem_out, da, provenance=prov, description="synthetic terrain height relative to the 1737.4 km sphere")
+    write_raster(quality_out, da.quality.drop_vars("quality"), provenance={**prov, "meanings": QUALITY_MEANINGS},
+                 units="1", nodata=None, dtype="uint8", description=f"DTM quality code (Fig. 8-4): {QUALITY_MEANINGS}")
     return {"shape": da.shape, **counts}
 
 
 def prepare_user_site(site: dict, dem_out, quality_out, config: dict, name: str) -> dict:
     """Ingest the user DTM of ``site['dtm']`` into ``dem.tif``; its quality raster (or all 'matched')."""
-    from landsafe.terrain.dem import QUALITY_MATCHED, QUALITY_MEANINGS, QUALITY_NODATA, DemSource, ingest_dem
+    from landsafe.terrain.dem import QUALITY_MATCHED, QUALITY_MEANINGS, QUALITY_NODATA, ingest_dem
 
     cfg = SiteConfig.model_validate(site)
     prov = provenance(config, site=name, stage="terrain", dtm=cfg.dtm)
     info = ingest_dem(cfg.dtm, dem_out, provenance=prov, quality=cfg.quality, quality_out=quality_out)
     if cfg.quality is None:  # no ancillary confidence: every valid node counts as image matched
-        with DemSource(dem_out) as src:
-            z = src.read_rows(0, src.height)
-            q = np.where(np.isfinite(z), QUALITY_MATCHED, QUALITY_NODATA).astype("uint8")
-            write_raster(quality_out, q, crs_wkt=src.crs_wkt, transform=src.transform, provenance=prov, units="1",
-                         nodata=None, dtype="uint8", description=f"DTM quality code (Fig. 8-4): {QUALITY_MEANINGS}")
+        z = open_raster(dem_out)
+        q = z.copy(data=np.where(np.isfinite(z.values), QUALITY_MATCHED, QUALITY_NODATA).astype("uint8"))
+        write_raster(quality_out, q, provenance=prov, units="1", nodata=None, dtype="uint8",
+                     description=f"DTM quality code (Fig. 8-4): {QUALITY_MEANINGS}")
     return info
 
 
@@ -91,30 +88,18 @@ def characterize_site(dem_path, out_paths: dict, terrain: dict, lander_file, con
     return info
 
 
-def _read(path):
-    import rasterio
-
-    with rasterio.open(path) as f:
-        data = f.read(1).astype(np.float64)
-        if f.nodata is not None and not math.isnan(f.nodata):
-            data[data == f.nodata] = np.nan
-        return data, f.transform, f.crs.to_wkt()
-
-
 def site_statistics(inputs: dict, table_out, maps_out, distributions_out, site: dict, terrain: dict,
                     config: dict, name: str, log: logging.Logger = _LOG) -> list[dict]:
     """statistics.csv (site and landing zone) and the plots of Figs. 7-13..7-15 / 8-3."""
     from landsafe.terrain.characterize import OUTPUTS
-    from landsafe.terrain.statistics import (STATISTICS_DESCRIPTIONS, STATISTICS_UNITS, landing_zone_window,
-                                             plot_distributions, plot_maps, raster_statistics)
+    from landsafe.terrain.statistics import (STATISTICS_DESCRIPTIONS, STATISTICS_UNITS, plot_distributions,
+                                             plot_maps, raster_statistics)
 
     scfg, tcfg = SiteConfig.model_validate(site), TerrainConfig.model_validate(terrain)
-    arrays, transform = {}, None
-    for key, (units, _) in OUTPUTS.items():
-        values, transform, _ = _read(inputs[key])
-        arrays[key] = (values, units)
-    shape = arrays["slope"][0].shape
-    lz = landing_zone_window(transform, shape, scfg.landing_zone.center, scfg.landing_zone.size)
+    rasters = {key: open_raster(inputs[key]) for key in OUTPUTS}
+    arrays = {key: (rasters[key].values, units) for key, (units, _) in OUTPUTS.items()}
+    transform = rasters["slope"].rio.transform()
+    lz = zone_window(transform, rasters["slope"].shape, scfg.landing_zone.center, scfg.landing_zone.size)
     regions = {"site": (slice(None), slice(None)), "landing_zone": lz}
     rows = raster_statistics(arrays, regions, tcfg.quantile)
     write_table(table_out, rows, units=STATISTICS_UNITS, descriptions=STATISTICS_DESCRIPTIONS,
@@ -139,7 +124,7 @@ def site_illumination(dem_path, illumination_out, hillshade_out, site: dict, con
 
     cfg = SiteConfig.model_validate(site)
     dem = read_dem(dem_path)
-    t, wkt, p = dem.attrs["transform"], dem.attrs["crs_wkt"], dem.attrs["pixel_size"]
+    t, p = dem.rio.transform(), dem.attrs["pixel_size"]
     prov = provenance(config, site=name, stage="terrain", sun_azimuth_deg=cfg.sun_azimuth,
                       sun_elevation_deg=cfg.sun_elevation)
     if cfg.illumination is not None:
@@ -156,7 +141,7 @@ def site_illumination(dem_path, illumination_out, hillshade_out, site: dict, con
         desc = (f"illumination at sun azimuth {cfg.sun_azimuth} deg, elevation {cfg.sun_elevation} deg: "
                 f"0 shadow or no DTM height, 1-255 lit (1 + 254 cos i)")
         log.info("site %s: %.1f %% of the nodes without light", name, 100 * float((image == ILLUMINATION_SHADOW).mean()))
-    write_raster(illumination_out, image, crs_wkt=wkt, transform=t, provenance=prov, units="1",
-                 description=desc, nodata=None, dtype="uint8")
-    write_raster(hillshade_out, hillshade(dem.values, p), crs_wkt=wkt, transform=t, provenance=prov, units="1",
+    write_raster(illumination_out, dem.copy(data=image), provenance=prov, units="1", description=desc, nodata=None,
+                 dtype="uint8")
+    write_raster(hillshade_out, dem.copy(data=hillshade(dem.values, p)), provenance=prov, units="1",
                  description="hillshade (sun azimuth 315 deg, elevation 45 deg), 0 = nodata", nodata=0, dtype="uint8")

@@ -1,9 +1,9 @@
 """Site statistics and plots of the slope/roughness rasters, in the manner of Figs. 7-13..7-15, 8-3.
 
-* :func:`landing_zone_window` -- the rows/columns of the landing zone (8.1: 1 x 1 km^2);
 * :func:`raster_statistics` -- one row per output and region (site, landing zone): valid
   fraction, mean, std, min/max and the 5/10/50/90/95 % and configured quantiles (Fig. 7-15 quotes
-  90 % quantiles);
+  90 % quantiles) over the site and its landing zone (8.1: 1 x 1 km^2;
+  ``landsafe.raster.zone_window``);
 * :func:`plot_maps`, :func:`plot_distributions` -- maps and magnitude-frequency distributions.
 """
 
@@ -13,30 +13,12 @@ import math
 
 import numpy as np
 
-__all__ = ["landing_zone_window", "raster_statistics", "STATISTICS_UNITS", "STATISTICS_DESCRIPTIONS", "plot_maps",
+from landsafe.raster import plot_extent
+
+__all__ = ["raster_statistics", "STATISTICS_UNITS", "STATISTICS_DESCRIPTIONS", "plot_maps",
            "plot_distributions"]
 
 PERCENTILES = (5, 10, 50, 90, 95)
-
-
-def landing_zone_window(transform, shape: tuple[int, int], center: tuple[float, float] | None, size: float):
-    """(row slice, column slice) of the square landing zone of edge ``size`` (m) about ``center``.
-
-    ``center`` in CRS coordinates (m), None = the raster centre. Clear error if the zone leaves the raster.
-    """
-    p = abs(transform.a)
-    rows, cols = shape
-    if center is None:
-        cx, cy = transform.c + 0.5 * cols * p, transform.f - 0.5 * rows * p
-    else:
-        cx, cy = center
-    half = 0.5 * size
-    c0, c1 = int(math.floor((cx - half - transform.c) / p)), int(math.ceil((cx + half - transform.c) / p))
-    r0, r1 = int(math.floor((transform.f - (cy + half)) / p)), int(math.ceil((transform.f - (cy - half)) / p))
-    if c0 < 0 or r0 < 0 or c1 > cols or r1 > rows:
-        raise ValueError(f"landing zone of {size} m about ({cx:.1f}, {cy:.1f}) leaves the {rows} x {cols} px DTM "
-                         f"(rows {r0}..{r1}, columns {c0}..{c1})")
-    return slice(r0, r1), slice(c0, c1)
 
 
 _ROW_UNIT = "see column 'units'"
@@ -73,16 +55,6 @@ def raster_statistics(arrays: dict[str, tuple[np.ndarray, str]], regions: dict[s
     return rows
 
 
-def _extent(transform, shape, rs=slice(None), cs=slice(None)):
-    p = abs(transform.a)
-    r0 = rs.start or 0
-    c0 = cs.start or 0
-    r1 = rs.stop if rs.stop is not None else shape[0]
-    c1 = cs.stop if cs.stop is not None else shape[1]
-    return [(transform.c + c0 * p) / 1e3, (transform.c + c1 * p) / 1e3,
-            (transform.f - r1 * p) / 1e3, (transform.f - r0 * p) / 1e3]
-
-
 def plot_maps(path, arrays, transform, lz, title: str) -> None:
     """Slope, roughness and sigma maps of the site with the landing zone outlined (Figs. 7-13, 7-14, 8-3)."""
     import matplotlib
@@ -107,13 +79,13 @@ def plot_maps(path, arrays, transform, lz, title: str) -> None:
             shown = values[rs, cs]
             step = max(1, max(shown.shape) // 1200)  # display only: no more pixels than the figure has
             im = ax.imshow(shown[::step, ::step], cmap=cmap, vmin=lims[0], vmax=lims[1],
-                           extent=_extent(transform, shape, rs, cs), interpolation="nearest")
+                           extent=plot_extent(transform, shape, (rs, cs), scale=1e3), interpolation="nearest")
             ax.set_title(f"{name} [{units}]" + (" - landing zone" if row else ""), fontsize=9)
             ax.set_xlabel("x [km]")
             ax.set_ylabel("y [km]")
             fig.colorbar(im, ax=ax, shrink=0.8)
             if row == 0:
-                e = _extent(transform, shape, *lz)
+                e = plot_extent(transform, shape, lz, scale=1e3)
                 ax.add_patch(Rectangle((e[0], e[2]), e[1] - e[0], e[3] - e[2], fill=False, ec="k", lw=1.2))
     fig.suptitle(title)
     fig.savefig(path, dpi=110)

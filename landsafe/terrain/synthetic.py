@@ -161,13 +161,14 @@ def site_grid(cfg) -> tuple[int, float, float]:
 
 
 def generate_site(cfg):
-    """The synthetic DTM of ``cfg`` (``SyntheticSiteConfig``) as an ``xr.DataArray`` like ``read_dem``'s.
+    """The synthetic DTM of ``cfg`` (``SyntheticSiteConfig``) as a raster like ``read_dem``'s.
 
-    attrs: ``crs_wkt`` (south polar stereographic, sphere R = 1737400 m), ``transform``, ``units``
-    and the population counts; coordinate ``quality`` (Fig. 8-4 codes).
+    CRS south polar stereographic (sphere R = 1737400 m); attrs ``units`` and the population
+    counts; coordinate ``quality`` (Fig. 8-4 codes).
     """
-    import xarray as xr
     from affine import Affine
+
+    from landsafe.raster import as_raster
     from scipy import ndimage
 
     p = float(cfg.pixel_size)
@@ -222,10 +223,9 @@ def generate_site(cfg):
         z[void] = np.nan
         holes = float(void.mean())
 
-    attrs = {"crs_wkt": SOUTH_POLAR_STEREOGRAPHIC_WKT, "transform": Affine(p, 0.0, x0, 0.0, -p, y0), "units": "m",
-             "long_name": "terrain height relative to the 1737.4 km sphere", "pixel_size": p,
-             "source": "landsafe.terrain.synthetic", "n_craters": int(diameters.size),
+    attrs = {"pixel_size": p, "source": "landsafe.terrain.synthetic", "n_craters": int(diameters.size),
              "n_fresh_craters": int(fresh.sum()), "n_boulders": int(bd.size), "nodata_fraction": holes,
              "quality_meanings": QUALITY_MEANINGS}
-    da = xr.DataArray(z, dims=("y", "x"), coords={"y": ys, "x": xs}, attrs=attrs, name="height")
+    da = as_raster(z, crs_wkt=SOUTH_POLAR_STEREOGRAPHIC_WKT, transform=Affine(p, 0.0, x0, 0.0, -p, y0), units="m",
+                   long_name="terrain height relative to the 1737.4 km sphere", name="height", attrs=attrs)
     return da.assign_coords(quality=(("y", "x"), quality))

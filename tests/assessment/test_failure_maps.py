@@ -111,11 +111,11 @@ def test_terrain_shapes_checked():
 def test_zone_window_matches_dispersion_convention():
     from affine import Affine
 
-    from landsafe.assessment.plots import zone_window
+    from landsafe.raster import zone_window
 
     t = Affine(2.0, 0.0, 1000.0, 0.0, -2.0, 2000.0)
     assert zone_window(t, (2500, 2500), None, 1000.0) == (slice(1000, 1500), slice(1000, 1500))
     assert zone_window(t, (2500, 2500), (1100.0, 1900.0), 100.0) == (slice(25, 75), slice(25, 75))
-    assert zone_window(t, (100, 100), None, 1e6) == (slice(0, 100), slice(0, 100))  # clipped to the DTM
-    with pytest.raises(ValueError, match="outside the DTM"):
-        zone_window(t, (100, 100), (-5000.0, 0.0), 100.0)
+    for centre, size in ((None, 1e6), ((-5000.0, 0.0), 100.0)):   # the config check refuses these sites first
+        with pytest.raises(ValueError, match="leaves the 100 x 100 px raster"):
+            zone_window(t, (100, 100), centre, size)

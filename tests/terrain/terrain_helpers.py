@@ -6,17 +6,17 @@ import numpy as np
 import xarray as xr
 from affine import Affine
 
+from landsafe.raster import as_raster
 from landsafe.terrain.synthetic import SOUTH_POLAR_STEREOGRAPHIC_WKT
 
 
 def make_dem(z, pixel_size, wkt=SOUTH_POLAR_STEREOGRAPHIC_WKT, x0=1000.0, y0=5000.0):
-    """A DataArray like read_dem's, node [0, 0] at the upper-left pixel centre."""
+    """A raster like read_dem's, node [0, 0] at the upper-left pixel centre; ``wkt=""``: no CRS."""
     z = np.asarray(z, dtype=float)
     t = Affine(pixel_size, 0.0, x0, 0.0, -pixel_size, y0)
-    xs = x0 + pixel_size * (np.arange(z.shape[1]) + 0.5)
-    ys = y0 - pixel_size * (np.arange(z.shape[0]) + 0.5)
-    return xr.DataArray(z, dims=("y", "x"), coords={"y": ys, "x": xs},
-                        attrs={"crs_wkt": wkt, "transform": t, "units": "m"})
+    if not wkt:
+        return xr.DataArray(z, dims=("y", "x"), attrs={"units": "m"})
+    return as_raster(z, crs_wkt=wkt, transform=t, units="m")
 
 
 def write_geotiff(path, z, pixel_size=2.0, wkt=SOUTH_POLAR_STEREOGRAPHIC_WKT, transform=None, nodata=np.nan,

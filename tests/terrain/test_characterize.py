@@ -89,8 +89,8 @@ def test_block_path_identical_to_in_memory(tmp_path):
     for name, path in outs.items():
         with rasterio.open(path) as f:
             got = f.read(1)
-            assert f.crs == rasterio.crs.CRS.from_wkt(dem.attrs["crs_wkt"])
-            assert f.transform == dem.attrs["transform"]
+            assert f.crs == dem.rio.crs and f.transform == dem.rio.transform()
+            assert f.tags(ns="IMAGE_STRUCTURE")["LAYOUT"] == "COG"
             assert f.tags(1)["units"] == OUTPUTS[name][0]
         assert np.array_equal(got, ref[name].values.astype("float32"), equal_nan=True), name
     assert np.isfinite(ref.slope.values).mean() > 0.7

@@ -18,9 +18,9 @@ def test_geotiff_roundtrip_nodata_and_crs(tmp_path):
     d = read_dem(path)
     assert d.dims == ("y", "x") and d.shape == (4, 5) and d.attrs["units"] == "m"
     assert np.isnan(d.values[1, 2]) and np.nansum(d.values) == 190.0 - 7.0
-    assert rasterio.crs.CRS.from_wkt(d.attrs["crs_wkt"]) == rasterio.crs.CRS.from_wkt(SOUTH_POLAR_STEREOGRAPHIC_WKT)
-    assert "EPSG" not in d.attrs["crs_wkt"].split("UNIT")[-1]  # no authority code is invented
-    assert d.attrs["transform"] == Affine(2.0, 0, 1000.0, 0, -2.0, 5000.0)
+    assert d.rio.crs == rasterio.crs.CRS.from_wkt(SOUTH_POLAR_STEREOGRAPHIC_WKT)
+    assert "EPSG" not in d.rio.crs.to_wkt().split("UNIT")[-1]  # no authority code is invented
+    assert d.rio.transform() == Affine(2.0, 0, 1000.0, 0, -2.0, 5000.0)
     assert d.x.values[0] == 1001.0 and d.y.values[0] == 4999.0   # pixel centres
 
 
@@ -87,4 +87,4 @@ def test_isis3_cube(tmp_path):
         dst.write(z, 1)
     d = read_dem(path)
     assert np.array_equal(d.values, z) and d.attrs["pixel_size"] == 2.0
-    assert "Polar" in d.attrs["crs_wkt"] and d.attrs["transform"] == Affine(2.0, 0, 100.0, 0, -2.0, 500.0)
+    assert "Polar" in d.rio.crs.to_wkt() and d.rio.transform() == Affine(2.0, 0, 100.0, 0, -2.0, 500.0)

@@ -9,7 +9,7 @@ from landsafe.terrain.characterize import OUTPUTS, characterize
 from landsafe.terrain.dem import read_dem
 from landsafe.terrain.pipeline import (characterize_site, prepare_synthetic_site, prepare_user_site,
                                        site_illumination, site_statistics)
-from landsafe.terrain.statistics import landing_zone_window
+from landsafe.raster import zone_window
 
 CONFIG = {"run": {"case_study": "t", "seed": 1}}
 SITE = {"synthetic": {"size": 400.0, "crater_max_diameter": 80.0, "seed": 3}, "landing_zone": {"size": 200.0}}
@@ -64,8 +64,8 @@ def test_user_geotiff_site(tmp_path):
 def test_landing_zone_outside_raster():
     from affine import Affine
     with pytest.raises(ValueError, match="landing zone"):
-        landing_zone_window(Affine(2.0, 0, 0, 0, -2.0, 0), (100, 100), None, 500.0)
-    rs, cs = landing_zone_window(Affine(2.0, 0, 0, 0, -2.0, 0), (100, 100), None, 100.0)
+        zone_window(Affine(2.0, 0, 0, 0, -2.0, 0), (100, 100), None, 500.0)
+    rs, cs = zone_window(Affine(2.0, 0, 0, 0, -2.0, 0), (100, 100), None, 100.0)
     assert (rs.start, rs.stop, cs.start, cs.stop) == (25, 75, 25, 75)
 
 

@@ -21,10 +21,10 @@ def test_synthetic_site_deterministic_and_georeferenced():
     assert a.shape == (300, 300)
     assert np.array_equal(a.values, b.values, equal_nan=True)
     assert not np.array_equal(a.values, generate_site(SyntheticSiteConfig(**{**SMALL, "seed": 6})).values, equal_nan=True)
-    crs = CRS.from_wkt(a.attrs["crs_wkt"])
-    assert crs.to_epsg() is None and "Polar_Stereographic" in a.attrs["crs_wkt"] and "1737400" in a.attrs["crs_wkt"]
+    crs, wkt = a.rio.crs, a.rio.crs.to_wkt()
+    assert crs.to_epsg() is None and "Polar_Stereographic" in wkt and "1737400" in wkt
     x, y = polar_stereographic_xy(cfg.center_lat, cfg.center_lon)
-    t = a.attrs["transform"]
+    t = a.rio.transform()
     assert abs(t.c + 300.0 - x) <= 2.0 and abs(t.f - 300.0 - y) <= 2.0   # centred on CR (Table 8-3)
     q = a.quality.values
     assert set(np.unique(q)) <= {QUALITY_NODATA, QUALITY_INTERPOLATED, QUALITY_MATCHED}

@@ -72,7 +72,7 @@ def test_synthetic_site_is_checked_against_its_configured_extent():
                       check_landers=False)
     ext = site_extent(cfg.sites["s"])
     dem = generate_site(cfg.sites["s"].synthetic)          # the grid the terrain stage will make
-    t = dem.attrs["transform"]
+    t = dem.rio.transform()
     assert (ext.left, ext.top, ext.right - ext.left) == (t.c, t.f, 200.0)
     far = {**site, "landing_zone": {"size": 100.0, "center": [ext.left, ext.top]}}
     with pytest.raises(ConfigError, match="sites.s.landing_zone.*the synthetic site spans"):
