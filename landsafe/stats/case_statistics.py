@@ -28,7 +28,9 @@ import xarray as xr
 
 from landsafe.stats.config import GncConfig, StatisticsConfig
 from landsafe.stats.distribution_identification import identify_distribution
-from landsafe.stats.exceedance import exceedance_probability
+from landsafe.campaigns.aggregate import status_counts
+from landsafe.campaigns.shards import STATUS_FLAGS
+from landsafe.stats.exceedance import exceedance_probability, kish_ess
 from landsafe.stats.weights import CONDITIONS, gnc_distributions, sample_weights, sampled_mass
 
 __all__ = ["FAILURE_MODES", "MEASURE_SUPPORT", "case_weights", "case_statistics", "lander_limits"]
@@ -46,7 +48,6 @@ FAILURE_MODES = {
 #: physical domain of each measure, for the domain check of 6.3.1
 MEASURE_SUPPORT = {"stability_distance": "real", "ground_clearance": "real", "primary_stroke": "positive",
                    "secondary_tension": "positive", "secondary_compression": "positive"}
-_FAILED = 2
 
 
 def lander_limits(spec) -> dict[str, float]:
@@ -81,7 +82,7 @@ def case_statistics(ds: xr.Dataset, limits: Mapping[str, float], gnc: GncConfig 
     settings = settings if isinstance(settings, StatisticsConfig) else StatisticsConfig.model_validate(settings or {})
     weights, mass = case_weights(ds, gnc)
     status = ds["status"].values
-    failed = status == _FAILED
+    failed = status == STATUS_FLAGS["failed"]
     untested = 1.0 - mass["total"]
     if untested > settings.max_untested_mass:
         log.warning("GNC mass outside the sampled ranges is %.3g (> %.3g): the estimates hold for the GNC law "
@@ -102,10 +103,9 @@ def case_statistics(ds: xr.Dataset, limits: Mapping[str, float], gnc: GncConfig 
     return {
         "case": ds.attrs.get("case_id", ""),
         "n_samples": int(ds.sizes["sample"]),
-        "status_counts": {"stable": int(np.sum(status == 0)), "unstable": int(np.sum(status == 1)),
-                          "failed": int(failed.sum())},
+        "status_counts": status_counts(ds),
         "failed_runs": settings.failed_runs,
-        "ess": float(np.sum(weights) ** 2 / np.sum(weights**2)) if np.any(weights > 0) else 0.0,
+        "ess": kish_ess(weights),
         "gnc_mass_in_sampled_range": mass,
         "confidence": settings.confidence,
         "modes": modes,

@@ -11,6 +11,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from landsafe.campaigns.shards import STATUS_FLAGS  # noqa: E402
 from landsafe.io import atomic_output  # noqa: E402
 from landsafe.stats.case_statistics import FAILURE_MODES, MEASURE_SUPPORT  # noqa: E402
 from landsafe.stats.distribution_identification import identify_distribution  # noqa: E402
@@ -34,7 +35,7 @@ def plot_case_ecdf(ds, weights, record: Mapping, path: str | Path) -> None:
     """Unweighted vs weighted ECDF and the identified CDF per measure, with the limit (Fig. 6-10)."""
     measures = _measures(ds)
     fig, axes = plt.subplots(1, max(1, len(measures)), figsize=(4 * max(1, len(measures)), 3.4), squeeze=False)
-    failed = ds["status"].values == 2
+    failed = ds["status"].values == STATUS_FLAGS["failed"]
     for ax, measure in zip(axes[0], measures):
         y = np.where(failed, np.nan, ds[measure].values.astype(float))
         if np.all(np.isnan(y)):
@@ -69,7 +70,7 @@ def plot_case_qq(ds, weights, record: Mapping, path: str | Path) -> None:
     measures = _measures(ds)
     cands = ("normal", "lognormal", "weibull")
     fig, axes = plt.subplots(max(1, len(measures)), 3, figsize=(10, 2.6 * max(1, len(measures))), squeeze=False)
-    failed = ds["status"].values == 2
+    failed = ds["status"].values == STATUS_FLAGS["failed"]
     for row, measure in zip(axes, measures):
         y = np.where(failed, np.nan, ds[measure].values.astype(float))
         ident = identify_distribution(y, weights, MEASURE_SUPPORT[measure], candidates=cands)

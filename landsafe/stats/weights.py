@@ -16,12 +16,11 @@ from collections.abc import Mapping
 import numpy as np
 from scipy import stats
 
+from landsafe.campaigns.sampling import CONDITIONS
 from landsafe.stats.config import GncConfig
 
 __all__ = ["CONDITIONS", "ANGLES", "gnc_distributions", "sampled_mass", "condition_weights", "sample_weights"]
 
-#: The touchdown conditions of Table 6-1, in its order (SI: m s-1, rad).
-CONDITIONS = ("v_vertical", "v_horizontal", "azimuth", "roll", "pitch", "yaw")
 #: Conditions given in deg at the config edge.
 ANGLES = frozenset({"azimuth", "roll", "pitch", "yaw"})
 
