@@ -1,4 +1,5 @@
-"""Benchmarks that print figures: ``python -m landsafe.bench {touchdown,terrain,dispersion,validation,engines} [options]``.
+"""Benchmarks that print figures: ``python -m landsafe.bench {touchdown,terrain,dispersion,validation,engines,
+campaigns,assessment} [options]``.
 
 Each stage's benchmark lives in ``landsafe/bench/<stage>.py`` as ``main(argv)``.
 """
@@ -8,7 +9,7 @@ from __future__ import annotations
 import importlib
 import sys
 
-STAGES = ("touchdown", "terrain", "dispersion", "validation", "engines")
+STAGES = ("touchdown", "terrain", "dispersion", "validation", "engines", "campaigns", "assessment")
 
 
 def main(argv: list[str] | None = None) -> int:

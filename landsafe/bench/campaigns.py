@@ -1,6 +1,6 @@
 """Benchmark of the sampling shell with the real simulator: prints wall time per touchdown.
 
-    python -m landsafe.campaigns.benchmark RLL-S20-C40-R-L --samples 6 --lander config/landers/rll.yaml
+    python -m landsafe.bench campaigns RLL-S20-C40-R-L --samples 6 --lander config/landers/rll.yaml
 
 Prints figures only (no assertion): samples, status counts, seconds per sample, and the
 projected single-core wall time of a 300-sample case.
@@ -13,7 +13,7 @@ import time
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m landsafe.campaigns.benchmark", description=__doc__)
+    parser = argparse.ArgumentParser(prog="python -m landsafe.bench campaigns", description=__doc__)
     parser.add_argument("case", help="case id, e.g. RLL-S20-C40-R-L")
     parser.add_argument("--samples", type=int, default=6)
     parser.add_argument("--lander", required=True, help="lander spec YAML")

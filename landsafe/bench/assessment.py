@@ -1,4 +1,4 @@
-"""Benchmark of the assessment stage: ``python -m landsafe.assessment.benchmark [--size 2500]``.
+"""Benchmark of the assessment stage: ``python -m landsafe.bench assessment [--size 2500]``.
 
 Times the per-pixel failure maps (all five modes, composite, classes) on a random terrain of
 ``size`` x ``size`` pixels (default: the 5 x 5 km site at 2 m/px) and eq. 1.3 on a 1 x 1 km
@@ -25,8 +25,8 @@ THESIS_MODELS = {  # Tables 8-4, 8-5, 8-6
 }
 
 
-def main(argv: list[str] | None = None) -> None:
-    ap = argparse.ArgumentParser(description=__doc__)
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m landsafe.bench assessment", description=__doc__)
     ap.add_argument("--size", type=int, default=2500, help="DTM edge in pixels (2 m/px)")
     ap.add_argument("--zone-cells", type=int, default=200, help="landing-zone edge in 5 m cells")
     args = ap.parse_args(argv)
@@ -54,7 +54,8 @@ def main(argv: list[str] | None = None) -> None:
     print(f"failure maps: {n}x{n} px = {n * n / 1e6:.2f} Mpx, 5 modes + composite + classes: "
           f"{t_maps:.2f} s ({n * n / 1e6 / t_maps:.2f} Mpx/s)")
     print(f"safety: 6 maps aggregated onto {m}x{m} cells, eq. 1.3 for P0 and P1: {t_safety:.2f} s")
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())
