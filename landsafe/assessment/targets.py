@@ -10,6 +10,8 @@ import os
 from typing import Any, Mapping
 
 from landsafe.assessment.failure_maps import MODES
+from landsafe.paths import results
+from landsafe.stats.targets import FAILURE_MODEL
 
 __all__ = ["assessment_sites", "failure_model_file", "assessment_targets", "SITE_OUTPUTS"]
 
@@ -36,7 +38,7 @@ def failure_model_file(config: Mapping[str, Any], mode: str) -> str:
     along); otherwise the error names the key.
     """
     group = config["assessment"]["failure_models"][mode]
-    path = f"results/failure_models/{group}.json"
+    path = results(FAILURE_MODEL, group=group)
     names = sorted(g["name"] for g in config.get("analysis_groups", []))
     if group not in names and not os.path.exists(path):
         raise ValueError(f"config key 'assessment.failure_models.{mode}': {group!r} is no analysis group "
@@ -48,7 +50,6 @@ def assessment_targets(config: Mapping[str, Any]) -> list[str]:
     """Every final output of the stage for the current config."""
     targets = []
     for site in assessment_sites(config):
-        base = f"results/assessment/{site}"
-        targets += [f"{base}/failure_{mode}.tif" for mode in MODES]
-        targets += [f"{base}/{name}" for name in SITE_OUTPUTS]
+        targets += [results("assessment/{site}/failure_{mode}.tif", site=site, mode=mode) for mode in MODES]
+        targets += [results("assessment/{site}/{name}", site=site, name=name) for name in SITE_OUTPUTS]
     return targets

@@ -6,19 +6,27 @@ import re
 from collections.abc import Mapping
 
 from landsafe.campaigns.cases import config_cases, group_cases
+from landsafe.paths import results
 from landsafe.stats.failure_models import clearance_case_of
 
-__all__ = ["statistics_targets", "analysis_group", "group_statistics_files", "group_pattern"]
+__all__ = ["statistics_targets", "analysis_group", "group_statistics_files", "group_pattern", "CASE_STATISTICS",
+           "CASE_ECDF", "CASE_QQ", "FAILURE_MODEL", "GROUP_PFAIL"]
+
+#: Result paths of the stage (``landsafe.paths.results`` patterns; the rules declare the same).
+CASE_STATISTICS = "statistics/{case}.json"
+CASE_ECDF = "statistics/plots/{case}_ecdf.png"
+CASE_QQ = "statistics/plots/{case}_qq.png"
+FAILURE_MODEL = "failure_models/{group}.json"
+GROUP_PFAIL = "statistics/plots/{group}_pfail.png"
 
 
 def statistics_targets(config: Mapping) -> list[str]:
     """Per-case JSON + plots and per-group failure models + plots of the config."""
     out = []
     for case in config_cases(config):
-        out += [f"results/statistics/{case}.json", f"results/statistics/plots/{case}_ecdf.png",
-                f"results/statistics/plots/{case}_qq.png"]
+        out += [results(p, case=case) for p in (CASE_STATISTICS, CASE_ECDF, CASE_QQ)]
     for group in config["analysis_groups"]:
-        out += [f"results/failure_models/{group['name']}.json", f"results/statistics/plots/{group['name']}_pfail.png"]
+        out += [results(p, group=group["name"]) for p in (FAILURE_MODEL, GROUP_PFAIL)]
     return out
 
 
@@ -33,10 +41,10 @@ def analysis_group(config: Mapping, name: str) -> dict:
 def group_statistics_files(config: Mapping, name: str) -> dict[str, list[str] | str]:
     """Inputs of a group's failure model: its cases' statistics and, if any, its clearance case's."""
     group = analysis_group(config, name)
-    files: dict[str, list[str] | str] = {"cases": [f"results/statistics/{c}.json" for c in group_cases(group)]}
+    files: dict[str, list[str] | str] = {"cases": [results(CASE_STATISTICS, case=c) for c in group_cases(group)]}
     clearance = clearance_case_of(group)
     if clearance:
-        files["clearance"] = f"results/statistics/{clearance}.json"
+        files["clearance"] = results(CASE_STATISTICS, case=clearance)
     return files
 
 

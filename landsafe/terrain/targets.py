@@ -7,20 +7,25 @@ from __future__ import annotations
 
 import re
 
-__all__ = ["TERRAIN_RASTERS", "terrain_targets", "site_params", "site_constraint", "user_site_files",
+from landsafe.paths import results
+
+__all__ = ["TERRAIN_RASTERS", "SITE_PATTERN", "SITE_FILES", "terrain_targets", "site_params", "site_constraint", "user_site_files",
            "user_illumination"]
 
 TERRAIN_RASTERS = ("slope", "slope_sigma", "roughness", "roughness_sigma", "n_inliers")
+#: Site names (the ``{site}`` wildcard of every rule; ``workflow/rules/common.smk``).
+SITE_PATTERN = r"[A-Za-z0-9][A-Za-z0-9_.-]*"
+#: The site's other final files under ``results/terrain/{site}/``.
+SITE_FILES = ("dem.tif", "quality.tif", "illumination.tif", "hillshade.tif", "statistics.csv", "plots/maps.png",
+              "plots/distributions.png")
 
 
 def terrain_targets(config: dict) -> list[str]:
     """Every final output of the terrain stage for every configured site."""
     out = []
     for site in config.get("sites", {}):
-        base = f"results/terrain/{site}"
-        out += [f"{base}/dem.tif", f"{base}/quality.tif", f"{base}/illumination.tif", f"{base}/hillshade.tif",
-                f"{base}/statistics.csv", f"{base}/plots/maps.png", f"{base}/plots/distributions.png"]
-        out += [f"{base}/{name}.tif" for name in TERRAIN_RASTERS]
+        names = (*SITE_FILES, *(f"{name}.tif" for name in TERRAIN_RASTERS))
+        out += [results("terrain/{site}/{name}", site=site, name=name) for name in names]
     return out
 
 

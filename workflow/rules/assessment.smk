@@ -13,28 +13,28 @@ assessment_targets = partial(assessment_files.assessment_targets, config)
 
 rule failure_maps:
     input:
-        slope="results/terrain/{site}/slope.tif",
-        slope_sigma="results/terrain/{site}/slope_sigma.tif",
-        roughness="results/terrain/{site}/roughness.tif",
-        roughness_sigma="results/terrain/{site}/roughness_sigma.tif",
-        n_inliers="results/terrain/{site}/n_inliers.tif",
-        hillshade="results/terrain/{site}/hillshade.tif",
+        slope=results("terrain/{site}/slope.tif"),
+        slope_sigma=results("terrain/{site}/slope_sigma.tif"),
+        roughness=results("terrain/{site}/roughness.tif"),
+        roughness_sigma=results("terrain/{site}/roughness_sigma.tif"),
+        n_inliers=results("terrain/{site}/n_inliers.tif"),
+        hillshade=results("terrain/{site}/hillshade.tif"),
         model_instability=assessment_files.failure_model_file(config, "instability"),
         model_ground_contact=assessment_files.failure_model_file(config, "ground_contact"),
         model_primary_stroke=assessment_files.failure_model_file(config, "primary_stroke"),
         model_secondary_compression=assessment_files.failure_model_file(config, "secondary_compression"),
         model_secondary_tension=assessment_files.failure_model_file(config, "secondary_tension"),
     output:
-        instability="results/assessment/{site}/failure_instability.tif",
-        ground_contact="results/assessment/{site}/failure_ground_contact.tif",
-        primary_stroke="results/assessment/{site}/failure_primary_stroke.tif",
-        secondary_compression="results/assessment/{site}/failure_secondary_compression.tif",
-        secondary_tension="results/assessment/{site}/failure_secondary_tension.tif",
-        composite="results/assessment/{site}/composite.tif",
-        classes="results/assessment/{site}/composite_classes.tif",
-        summary="results/assessment/{site}/failure_maps.json",
+        instability=results("assessment/{site}/failure_instability.tif"),
+        ground_contact=results("assessment/{site}/failure_ground_contact.tif"),
+        primary_stroke=results("assessment/{site}/failure_primary_stroke.tif"),
+        secondary_compression=results("assessment/{site}/failure_secondary_compression.tif"),
+        secondary_tension=results("assessment/{site}/failure_secondary_tension.tif"),
+        composite=results("assessment/{site}/composite.tif"),
+        classes=results("assessment/{site}/composite_classes.tif"),
+        summary=results("assessment/{site}/failure_maps.json"),
         png=report(
-            "results/assessment/{site}/failure_maps.png",
+            results("assessment/{site}/failure_maps.png"),
             caption="../report/failure_maps.rst",
             category="6 Assessment",
             subcategory="Failure maps (Fig. 8-9)",
@@ -47,8 +47,6 @@ rule failure_maps:
         class_thresholds=config["assessment"]["class_thresholds"],
         plot_dpi=config["assessment"]["plot_dpi"],
         landing_zone=lambda wildcards: config["sites"][wildcards.site]["landing_zone"],
-    wildcard_constraints:
-        site=r"[A-Za-z0-9_.-]+",
     log:
         "logs/failure_maps/{site}.log",
     benchmark:
@@ -64,27 +62,27 @@ rule failure_maps:
 
 rule safety:
     input:
-        instability="results/assessment/{site}/failure_instability.tif",
-        ground_contact="results/assessment/{site}/failure_ground_contact.tif",
-        primary_stroke="results/assessment/{site}/failure_primary_stroke.tif",
-        secondary_compression="results/assessment/{site}/failure_secondary_compression.tif",
-        secondary_tension="results/assessment/{site}/failure_secondary_tension.tif",
-        composite="results/assessment/{site}/composite.tif",
-        summary="results/assessment/{site}/failure_maps.json",
-        p0="results/dispersion/{site}/p0.tif",
-        p1="results/dispersion/{site}/p1.tif",
+        instability=results("assessment/{site}/failure_instability.tif"),
+        ground_contact=results("assessment/{site}/failure_ground_contact.tif"),
+        primary_stroke=results("assessment/{site}/failure_primary_stroke.tif"),
+        secondary_compression=results("assessment/{site}/failure_secondary_compression.tif"),
+        secondary_tension=results("assessment/{site}/failure_secondary_tension.tif"),
+        composite=results("assessment/{site}/composite.tif"),
+        summary=results("assessment/{site}/failure_maps.json"),
+        p0=results("dispersion/{site}/p0.tif"),
+        p1=results("dispersion/{site}/p1.tif"),
     output:
         csv=report(
-            "results/assessment/{site}/safety.csv",
+            results("assessment/{site}/safety.csv"),
             caption="../report/safety.rst",
             category="6 Assessment",
             subcategory="Safety (Table 8-8)",
             labels={"site": "{site}", "table": "P_safe per failure mode, without and with HDA"},
         ),
-        json="results/assessment/{site}/safety.json",
-        md="results/assessment/{site}/safety.md",
+        json=results("assessment/{site}/safety.json"),
+        md=results("assessment/{site}/safety.md"),
         png=report(
-            "results/assessment/{site}/contributions.png",
+            results("assessment/{site}/contributions.png"),
             caption="../report/contributions.rst",
             category="6 Assessment",
             subcategory="Safety (Table 8-8)",
@@ -93,8 +91,6 @@ rule safety:
     params:
         lander=config["assessment"]["lander"],
         plot_dpi=config["assessment"]["plot_dpi"],
-    wildcard_constraints:
-        site=r"[A-Za-z0-9_.-]+",
     log:
         "logs/safety/{site}.log",
     benchmark:

@@ -23,7 +23,7 @@ rule simulate_shard:
     input:
         lander=lambda wildcards: campaigns_files.case_lander_file(config, wildcards.case),
     output:
-        "results/campaigns/shards/{case}/{shard}.nc",
+        results("campaigns/shards/{case}/{shard}.nc"),
     params:
         seed=config["run"]["seed"],
         sampling=config["sampling"],
@@ -47,7 +47,7 @@ rule aggregate_case:
         shards=lambda wildcards: campaigns_files.case_shard_files(config, wildcards.case),
         lander=lambda wildcards: campaigns_files.case_lander_file(config, wildcards.case),
     output:
-        "results/campaigns/{case}.nc",
+        results("campaigns/{case}.nc"),
     params:
         seed=config["run"]["seed"],
         sampling=config["sampling"],

@@ -10,25 +10,23 @@ dispersion_targets = partial(dispersion_files.dispersion_targets, config)
 
 
 rule dispersion:
-    wildcard_constraints:
-        site="[A-Za-z0-9][A-Za-z0-9_.-]*",
     input:
-        slope="results/terrain/{site}/slope.tif",
-        roughness="results/terrain/{site}/roughness.tif",
-        illumination="results/terrain/{site}/illumination.tif",
-        hillshade="results/terrain/{site}/hillshade.tif",
+        slope=results("terrain/{site}/slope.tif"),
+        roughness=results("terrain/{site}/roughness.tif"),
+        illumination=results("terrain/{site}/illumination.tif"),
+        hillshade=results("terrain/{site}/hillshade.tif"),
     output:
-        p0="results/dispersion/{site}/p0.tif",
-        p1="results/dispersion/{site}/p1.tif",
-        encounter=report("results/dispersion/{site}/encounter.csv", caption="../report/encounter.rst",
+        p0=results("dispersion/{site}/p0.tif"),
+        p1=results("dispersion/{site}/p1.tif"),
+        encounter=report(results("dispersion/{site}/encounter.csv"), caption="../report/encounter.rst",
                          category="5 Dispersion", labels={"site": "{site}", "figure": "encounter table"}),
-        encounter_json="results/dispersion/{site}/encounter.json",
-        summary="results/dispersion/{site}/summary.json",
-        cells_png=report("results/dispersion/{site}/cells.png", caption="../report/dispersion_maps.rst",
+        encounter_json=results("dispersion/{site}/encounter.json"),
+        summary=results("dispersion/{site}/summary.json"),
+        cells_png=report(results("dispersion/{site}/cells.png"), caption="../report/dispersion_maps.rst",
                          category="5 Dispersion", labels={"site": "{site}", "figure": "P0 and P1 maps"}),
-        contours_png=report("results/dispersion/{site}/contours.png", caption="../report/dispersion_contours.rst",
+        contours_png=report(results("dispersion/{site}/contours.png"), caption="../report/dispersion_contours.rst",
                             category="5 Dispersion", labels={"site": "{site}", "figure": "contours"}),
-        encounter_png=report("results/dispersion/{site}/encounter.png", caption="../report/encounter.rst",
+        encounter_png=report(results("dispersion/{site}/encounter.png"), caption="../report/encounter.rst",
                              category="5 Dispersion", labels={"site": "{site}", "figure": "encounter curves"}),
     params:
         dispersion=config["dispersion"],

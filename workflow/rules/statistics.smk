@@ -16,13 +16,13 @@ statistics_targets = partial(statistics_files.statistics_targets, config)
 
 rule case_statistics:
     input:
-        campaign="results/campaigns/{case}.nc",
+        campaign=results("campaigns/{case}.nc"),
         lander=lambda wildcards: campaigns_files.case_lander_file(config, wildcards.case),
     output:
-        json="results/statistics/{case}.json",
-        ecdf=report("results/statistics/plots/{case}_ecdf.png", caption="../report/statistics_ecdf.rst",
+        json=results(statistics_files.CASE_STATISTICS),
+        ecdf=report(results(statistics_files.CASE_ECDF), caption="../report/statistics_ecdf.rst",
                     category="3 Statistics", subcategory="{case}", labels={"case": "{case}", "figure": "ECDF"}),
-        qq=report("results/statistics/plots/{case}_qq.png", caption="../report/statistics_qq.rst",
+        qq=report(results(statistics_files.CASE_QQ), caption="../report/statistics_qq.rst",
                   category="3 Statistics", subcategory="{case}", labels={"case": "{case}", "figure": "QQ"}),
     params:
         gnc=config["gnc"],
@@ -44,8 +44,8 @@ rule failure_models:
     input:
         unpack(lambda wildcards: statistics_files.group_statistics_files(config, wildcards.group)),
     output:
-        json="results/failure_models/{group}.json",
-        plot=report("results/statistics/plots/{group}_pfail.png", caption="../report/statistics_pfail.rst",
+        json=results(statistics_files.FAILURE_MODEL),
+        plot=report(results(statistics_files.GROUP_PFAIL), caption="../report/statistics_pfail.rst",
                     category="3 Statistics", subcategory="P_fail(slope)", labels={"group": "{group}"}),
     params:
         group=lambda wildcards: statistics_files.analysis_group(config, wildcards.group),

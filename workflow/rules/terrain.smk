@@ -13,14 +13,10 @@ TERRAIN_RASTERS = terrain_files.TERRAIN_RASTERS
 terrain_targets = partial(terrain_files.terrain_targets, config)
 
 
-wildcard_constraints:
-    site="[A-Za-z0-9][A-Za-z0-9_.-]*",
-
-
 rule synthetic_site:
     output:
-        dem="results/terrain/{site}/dem.tif",
-        quality="results/terrain/{site}/quality.tif",
+        dem=results("terrain/{site}/dem.tif"),
+        quality=results("terrain/{site}/quality.tif"),
     params:
         site=partial(terrain_files.site_params, config),
     log:
@@ -42,8 +38,8 @@ rule prepare_dtm:
     input:
         partial(terrain_files.user_site_files, config),
     output:
-        dem="results/terrain/{site}/dem.tif",
-        quality="results/terrain/{site}/quality.tif",
+        dem=results("terrain/{site}/dem.tif"),
+        quality=results("terrain/{site}/quality.tif"),
     params:
         site=partial(terrain_files.site_params, config),
     log:
@@ -63,10 +59,10 @@ rule prepare_dtm:
 
 rule characterize_site:
     input:
-        dem="results/terrain/{site}/dem.tif",
+        dem=results("terrain/{site}/dem.tif"),
         lander=lambda wildcards: lander_file(config["terrain"]["lander"]),
     output:
-        **{name: f"results/terrain/{{site}}/{name}.tif" for name in TERRAIN_RASTERS},
+        **{name: results(f"terrain/{{site}}/{name}.tif") for name in TERRAIN_RASTERS},
     params:
         terrain=config["terrain"],
     log:
@@ -85,14 +81,14 @@ rule characterize_site:
 
 rule terrain_statistics:
     input:
-        **{name: f"results/terrain/{{site}}/{name}.tif" for name in TERRAIN_RASTERS},
+        **{name: results(f"terrain/{{site}}/{name}.tif") for name in TERRAIN_RASTERS},
     output:
-        table=report("results/terrain/{site}/statistics.csv", caption="../report/terrain_statistics.rst",
+        table=report(results("terrain/{site}/statistics.csv"), caption="../report/terrain_statistics.rst",
                      category="4 Terrain", labels={"site": "{site}", "figure": "statistics table"}),
-        table_json="results/terrain/{site}/statistics.json",
-        maps=report("results/terrain/{site}/plots/maps.png", caption="../report/terrain_maps.rst",
+        table_json=results("terrain/{site}/statistics.json"),
+        maps=report(results("terrain/{site}/plots/maps.png"), caption="../report/terrain_maps.rst",
                     category="4 Terrain", labels={"site": "{site}", "figure": "maps"}),
-        distributions=report("results/terrain/{site}/plots/distributions.png",
+        distributions=report(results("terrain/{site}/plots/distributions.png"),
                              caption="../report/terrain_statistics.rst", category="4 Terrain",
                              labels={"site": "{site}", "figure": "distributions"}),
     params:
@@ -113,11 +109,11 @@ rule terrain_statistics:
 
 rule illumination:
     input:
-        dem="results/terrain/{site}/dem.tif",
+        dem=results("terrain/{site}/dem.tif"),
         image=partial(terrain_files.user_illumination, config),
     output:
-        illumination="results/terrain/{site}/illumination.tif",
-        hillshade="results/terrain/{site}/hillshade.tif",
+        illumination=results("terrain/{site}/illumination.tif"),
+        hillshade=results("terrain/{site}/hillshade.tif"),
     params:
         site=partial(terrain_files.site_params, config),
     log:

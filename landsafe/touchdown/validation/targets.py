@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-OUTDIR = "results/validation/lem4c"
+from landsafe.paths import results
+
+OUTDIR = results("validation/lem4c")
 
 
 def validation_files(config: dict) -> dict:
