@@ -14,10 +14,12 @@ if not workflow.overwrite_configfiles:
     configfile: "config/config.yaml"
 
 
-# Validate against the schema and fill every default before any job is scheduled.
-_validated = config_dict(load_config(config, base_dir=workflow.basedir))
+# Validate against the schema and fill every default before any job is scheduled: the only
+# validation. Rules hand the jobs CONFIG's typed sections (`Section(CONFIG.terrain)`, a dict that
+# carries its model: landsafe.schema.Section); `config` is its plain dict (provenance, targets).
+CONFIG = load_config(config, base_dir=workflow.basedir)
 config.clear()
-config.update(_validated)
+config.update(config_dict(CONFIG))
 
 
 include: "workflow/rules/common.smk"

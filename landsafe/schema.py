@@ -29,3 +29,26 @@ def field(default: Any = ..., *, unit: str, description: str, **constraints: Any
         return Field(default_factory=default, description=description,
                      json_schema_extra=extra, **constraints)
     return Field(default, description=description, json_schema_extra=extra, **constraints)
+
+
+class Section(dict):
+    """A validated config section handed to a Snakemake job (a rule's ``params``).
+
+    It is the section's plain dict, so Snakemake sees the same param (it reruns a job when a
+    param's repr changes) and the job's pickle stays a dict, and it carries the typed model
+    (``.model``) validated once in the Snakefile, so no job validates its config again.
+    """
+
+    def __init__(self, model: StrictModel):
+        super().__init__(model.model_dump(mode="json"))
+        self.model = model
+
+
+def typed(value: Any, model: type[StrictModel]) -> Any:
+    """``value`` as a ``model`` instance: a :class:`Section`'s model or an instance as it is; a
+    plain dict (a notebook, a test) is validated here, once."""
+    if isinstance(value, Section):
+        value = value.model
+    if isinstance(value, model):
+        return value
+    return model.model_validate(dict(value or {}))

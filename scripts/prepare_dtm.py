@@ -1,9 +1,5 @@
-"""Snakemake shim: ingest a user DTM (any GDAL raster) -> dem.tif (heights in m), quality.tif."""
+"""Snakemake shim of rule prepare_dtm: ingest a user DTM (any GDAL raster) -> dem.tif (heights in m), quality.tif."""
 
-from landsafe.logs import setup_logging
-from landsafe.terrain.pipeline import prepare_user_site
+from landsafe.terrain.stage import run_prepare_dtm
 
-log = setup_logging(snakemake.log[0])  # noqa: F821
-info = prepare_user_site(snakemake.params.site, snakemake.output.dem, snakemake.output.quality,  # noqa: F821
-                         snakemake.config, snakemake.wildcards.site)  # noqa: F821
-log.info("DTM of site %s ingested: %s", snakemake.wildcards.site, info)  # noqa: F821
+run_prepare_dtm(snakemake)  # noqa: F821 (injected by Snakemake)

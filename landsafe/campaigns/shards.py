@@ -129,9 +129,10 @@ def touchdown_simulator(case, spec, settings: Mapping | None = None) -> tuple[Si
     place the lander centre relative to it.
     """
     from landsafe.touchdown import MEASURES, TouchdownConditions, simulate_touchdown
+    from landsafe.schema import typed
     from landsafe.touchdown.config import TouchdownConfig
 
-    touchdown_settings = TouchdownConfig.model_validate(dict(settings or {}))
+    touchdown_settings = typed(settings, TouchdownConfig)
     terrain = case_terrain(case)
 
     def simulate(cond: Mapping[str, float]) -> SampleResult:
@@ -160,9 +161,10 @@ def run_case_shard(case_id: str, shard: int, seed: int, sampling: Mapping, lande
     from landsafe.campaigns.config import SamplingConfig
     from landsafe.campaigns.sampling import check_sample_count, n_dimensions, ranges_si, sample_conditions, shard_indices
     from landsafe.lander import load_lander_spec
+    from landsafe.schema import typed
 
     logger = logger or log
-    cfg = sampling if isinstance(sampling, SamplingConfig) else SamplingConfig.model_validate(dict(sampling))
+    cfg = typed(sampling, SamplingConfig)
     case = parse_case(case_id)
     spec = load_lander_spec(lander_file)
     radius = position_radius(case, spec)

@@ -1,4 +1,8 @@
-"""The dispersion stage on files: terrain rasters in, P0/P1 rasters, encounter table, plots out."""
+"""The dispersion stage on files: terrain rasters in, P0/P1 rasters, encounter table, plots out.
+
+Stage contract (docs/architecture.md): :func:`run_dispersion` is rule ``dispersion``'s one call
+(``scripts/dispersion.py``); :func:`build_dispersion` the step, with its typed section.
+"""
 
 from __future__ import annotations
 
@@ -14,7 +18,10 @@ from landsafe.dispersion.encounter import QUANTITIES
 from landsafe.dispersion.hazard_maps import cell_hazard_maps
 from landsafe.dispersion.site_dispersion import MAP_NAMES, encounter_rows, site_dispersion, summary, zone_grid
 from landsafe.io import write_json, write_table
+from landsafe.logs import setup_logging
+from landsafe.provenance import provenance as provenance_of
 from landsafe.raster import as_raster, open_raster, plot_extent, write_raster
+from landsafe.schema import typed
 
 ENCOUNTER_UNITS = {"quantity": "1", "direction": "1", "threshold": "see threshold_unit", "threshold_unit": "1",
                    "p_without_hda": "1", "p_with_hda": "1"}
@@ -62,3 +69,11 @@ def build_dispersion(inputs: Mapping[str, str], outputs: Mapping[str, str], cfg:
                         plot_extent(hill.rio.transform(), hill.shape), title)
     plots.plot_encounter(outputs["encounter_png"], rows, title)
     return info
+
+
+def run_dispersion(job) -> dict:
+    """Rule ``dispersion``: P0, the HDA gates, P1, encounter curves and plots of a site (8.3)."""
+    log = setup_logging(job.log[0])
+    site = job.wildcards.site
+    return build_dispersion(job.input, job.output, typed(job.params.dispersion, DispersionConfig),
+                            job.params.landing_zone, site, provenance_of(job.config, site=site, stage="dispersion"), log)

@@ -26,6 +26,7 @@ from collections.abc import Mapping
 import numpy as np
 import xarray as xr
 
+from landsafe.schema import typed
 from landsafe.stats.config import GncConfig, StatisticsConfig
 from landsafe.stats.distribution_identification import identify_distribution
 from landsafe.campaigns.aggregate import status_counts
@@ -79,7 +80,7 @@ def case_weights(ds: xr.Dataset, gnc: GncConfig | Mapping | None = None) -> tupl
 def case_statistics(ds: xr.Dataset, limits: Mapping[str, float], gnc: GncConfig | Mapping | None = None,
                     settings: StatisticsConfig | Mapping | None = None) -> dict:
     """The per-case statistics record (``results/statistics/{case}.json``)."""
-    settings = settings if isinstance(settings, StatisticsConfig) else StatisticsConfig.model_validate(settings or {})
+    settings = typed(settings, StatisticsConfig)
     weights, mass = case_weights(ds, gnc)
     status = ds["status"].values
     failed = status == STATUS_FLAGS["failed"]

@@ -31,6 +31,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 
 from landsafe.campaigns.cases import parse_case
+from landsafe.schema import typed
 from landsafe.stats.config import StatisticsConfig
 from landsafe.stats.probability_curve import FitError, fit_probability_curve
 from landsafe.stats.trend import fit_trend
@@ -150,10 +151,10 @@ def _clearance(record: Mapping | None, case_id: str | None) -> dict:
 def build_failure_model(group: Mapping, records: Sequence[Mapping], clearance_record: Mapping | None = None,
                         settings: StatisticsConfig | Mapping | None = None) -> dict:
     """The failure-model record of a group (``results/failure_models/{group}.json``)."""
-    settings = settings if isinstance(settings, StatisticsConfig) else StatisticsConfig.model_validate(settings or {})
     from landsafe.campaigns.config import AnalysisGroup
 
-    group = AnalysisGroup.model_validate(dict(group)).model_dump()
+    settings = typed(settings, StatisticsConfig)
+    group = typed(group, AnalysisGroup).model_dump()
     modes = {"instability": _instability(records, settings)}
     for mode in TREND_MODES:
         modes[mode] = _trend(records, mode, settings)

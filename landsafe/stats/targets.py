@@ -9,7 +9,7 @@ from landsafe.campaigns.cases import config_cases, group_cases
 from landsafe.paths import results
 from landsafe.stats.failure_models import clearance_case_of
 
-__all__ = ["statistics_targets", "analysis_group", "group_statistics_files", "group_pattern", "CASE_STATISTICS",
+__all__ = ["statistics_targets", "analysis_group", "group_section", "group_statistics_files", "group_pattern", "CASE_STATISTICS",
            "CASE_ECDF", "CASE_QQ", "FAILURE_MODEL", "GROUP_PFAIL"]
 
 #: Result paths of the stage (``landsafe.paths.results`` patterns; the rules declare the same).
@@ -36,6 +36,16 @@ def analysis_group(config: Mapping, name: str) -> dict:
         if group["name"] == name:
             return group
     raise KeyError(f"unknown analysis group {name!r}; known: {[g['name'] for g in config['analysis_groups']]}")
+
+
+def group_section(config, name: str):
+    """Rule param: the typed analysis group ``name`` of the validated ``Config`` (``landsafe.schema.Section``)."""
+    from landsafe.schema import Section
+
+    by_name = {group.name: group for group in config.analysis_groups}
+    if name not in by_name:
+        raise KeyError(f"unknown analysis group {name!r}; known: {sorted(by_name)}")
+    return Section(by_name[name])
 
 
 def group_statistics_files(config: Mapping, name: str) -> dict[str, list[str] | str]:

@@ -17,6 +17,7 @@ import numpy as np
 from scipy import stats
 
 from landsafe.campaigns.sampling import CONDITIONS
+from landsafe.schema import typed
 from landsafe.stats.config import GncConfig
 
 __all__ = ["CONDITIONS", "ANGLES", "gnc_distributions", "sampled_mass", "condition_weights", "sample_weights"]
@@ -39,10 +40,7 @@ def _frozen(dispersion, scale: float):
 
 def gnc_distributions(gnc: GncConfig | Mapping | None = None) -> dict[str, stats.rv_continuous]:
     """Frozen scipy distributions of the six touchdown conditions, in SI (m s-1, rad)."""
-    if gnc is None:
-        gnc = GncConfig()
-    elif not isinstance(gnc, GncConfig):
-        gnc = GncConfig.model_validate(gnc)
+    gnc = typed(gnc, GncConfig)
     return {name: _frozen(getattr(gnc, name), np.pi / 180.0 if name in ANGLES else 1.0) for name in CONDITIONS}
 
 

@@ -10,6 +10,6 @@ that ``landsafe.terrain.features`` stays fast to import in the touchdown simulat
 * ``synthetic``     -- the embedded synthetic lunar south-polar landing site
 * ``illumination``  -- shadow / incidence map and hillshade (9.3)
 * ``statistics``    -- statistics table, maps and distributions (Figs. 7-13..7-15)
-* ``pipeline``      -- the workflow steps called by ``scripts/`` (``targets``: the rule file's helpers)
+* ``stage``         -- the stage's steps, one ``run_<rule>`` per rule (``targets``: the rule file's helpers)
 * ``config``        -- ``SiteConfig``, ``SyntheticSiteConfig``, ``LandingZoneConfig``, ``TerrainConfig``
 """

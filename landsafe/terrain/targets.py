@@ -1,6 +1,7 @@
 """Target lists and input functions of ``workflow/rules/terrain.smk`` (kept here, not in the rule file).
 
-Each takes the validated config dict first; the rule file binds it with ``functools.partial``.
+Each takes the validated config first (the dict; ``site_params`` the typed ``Config``); the rule file binds it
+with ``functools.partial``.
 """
 
 from __future__ import annotations
@@ -29,9 +30,12 @@ def terrain_targets(config: dict) -> list[str]:
     return out
 
 
-def site_params(config: dict, wildcards) -> dict:
-    """The config section ``sites.{site}`` (a rule's params, so that editing it reruns the site)."""
-    return config["sites"][wildcards.site]
+def site_params(config, wildcards):
+    """The typed section ``sites.{site}`` of the validated ``Config`` (a rule's params, so that
+    editing it reruns the site; ``landsafe.schema.Section``)."""
+    from landsafe.schema import Section
+
+    return Section(config.sites[wildcards.site])
 
 
 def site_constraint(config: dict, kind: str) -> str:

@@ -42,6 +42,7 @@ def replay_sample(netcdf: str | Path, sample: int, html: str | Path, plot: str |
     from landsafe.campaigns.shards import CONDITION_ATTRS, STATUS_FLAGS, case_terrain
     from landsafe.lander import load_lander_spec
     from landsafe.touchdown import MEASURES, TouchdownConditions, simulate_touchdown
+    from landsafe.schema import typed
     from landsafe.touchdown.config import TouchdownConfig
     from landsafe.touchdown.validation.plots import plot_drop_test
 
@@ -63,7 +64,7 @@ def replay_sample(netcdf: str | Path, sample: int, html: str | Path, plot: str |
     case = parse_case(case_id)
     terrain = case_terrain(case)
     conditions = TouchdownConditions(**{k: float(row[k]) for k in CONDITION_ATTRS})
-    settings = TouchdownConfig.model_validate(dict(touchdown or {}))
+    settings = typed(touchdown, TouchdownConfig)
     result = simulate_touchdown(spec, terrain, conditions, soil=case.soil, gravity=case.gravity, settings=settings,
                                 record=True)
     stored_status = {v: k for k, v in STATUS_FLAGS.items()}[int(row["status"])]

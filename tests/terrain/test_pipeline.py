@@ -7,8 +7,8 @@ import rasterio
 from landsafe.io import read_table
 from landsafe.terrain.characterize import OUTPUTS, characterize
 from landsafe.terrain.dem import read_dem
-from landsafe.terrain.pipeline import (characterize_site, prepare_synthetic_site, prepare_user_site,
-                                       site_illumination, site_statistics)
+from landsafe.terrain.stage import (characterize_site, prepare_synthetic_site, prepare_user_site,
+                                    site_illumination, site_statistics)
 from landsafe.raster import zone_window
 
 CONFIG = {"run": {"case_study": "t", "seed": 1}}

@@ -26,8 +26,8 @@ rule simulate_shard:
         results("campaigns/shards/{case}/{shard}.nc"),
     params:
         seed=config["run"]["seed"],
-        sampling=config["sampling"],
-        touchdown=config["touchdown"],
+        sampling=Section(CONFIG.sampling),
+        touchdown=Section(CONFIG.touchdown),
     log:
         "logs/simulate_shard/{case}/{shard}.log",
     benchmark:
@@ -50,8 +50,8 @@ rule aggregate_case:
         results("campaigns/{case}.nc"),
     params:
         seed=config["run"]["seed"],
-        sampling=config["sampling"],
-        touchdown=config["touchdown"],
+        sampling=Section(CONFIG.sampling),
+        touchdown=Section(CONFIG.touchdown),
     log:
         "logs/aggregate_case/{case}.log",
     benchmark:

@@ -29,7 +29,7 @@ rule dispersion:
         encounter_png=report(results("dispersion/{site}/encounter.png"), caption="../report/encounter.rst",
                              category="5 Dispersion", labels={"site": "{site}", "figure": "encounter curves"}),
     params:
-        dispersion=config["dispersion"],
+        dispersion=Section(CONFIG.dispersion),
         landing_zone=lambda wildcards: config["sites"][wildcards.site]["landing_zone"],
     log:
         "logs/dispersion/{site}.log",

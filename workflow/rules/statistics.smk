@@ -25,8 +25,8 @@ rule case_statistics:
         qq=report(results(statistics_files.CASE_QQ), caption="../report/statistics_qq.rst",
                   category="3 Statistics", subcategory="{case}", labels={"case": "{case}", "figure": "QQ"}),
     params:
-        gnc=config["gnc"],
-        statistics=config["statistics"],
+        gnc=Section(CONFIG.gnc),
+        statistics=Section(CONFIG.statistics),
     log:
         "logs/case_statistics/{case}.log",
     benchmark:
@@ -48,8 +48,8 @@ rule failure_models:
         plot=report(results(statistics_files.GROUP_PFAIL), caption="../report/statistics_pfail.rst",
                     category="3 Statistics", subcategory="P_fail(slope)", labels={"group": "{group}"}),
     params:
-        group=lambda wildcards: statistics_files.analysis_group(config, wildcards.group),
-        statistics=config["statistics"],
+        group=lambda wildcards: statistics_files.group_section(CONFIG, wildcards.group),
+        statistics=Section(CONFIG.statistics),
     log:
         "logs/failure_models/{group}.log",
     benchmark:

@@ -18,7 +18,7 @@ rule synthetic_site:
         dem=results("terrain/{site}/dem.tif"),
         quality=results("terrain/{site}/quality.tif"),
     params:
-        site=partial(terrain_files.site_params, config),
+        site=partial(terrain_files.site_params, CONFIG),
     log:
         "logs/synthetic_site/{site}.log",
     benchmark:
@@ -41,7 +41,7 @@ rule prepare_dtm:
         dem=results("terrain/{site}/dem.tif"),
         quality=results("terrain/{site}/quality.tif"),
     params:
-        site=partial(terrain_files.site_params, config),
+        site=partial(terrain_files.site_params, CONFIG),
     log:
         "logs/prepare_dtm/{site}.log",
     benchmark:
@@ -64,7 +64,7 @@ rule characterize_site:
     output:
         **{name: results(f"terrain/{{site}}/{name}.tif") for name in TERRAIN_RASTERS},
     params:
-        terrain=config["terrain"],
+        terrain=Section(CONFIG.terrain),
     log:
         "logs/characterize_site/{site}.log",
     benchmark:
@@ -92,8 +92,8 @@ rule terrain_statistics:
                              caption="../report/terrain_statistics.rst", category="4 Terrain",
                              labels={"site": "{site}", "figure": "distributions"}),
     params:
-        site=partial(terrain_files.site_params, config),
-        terrain=config["terrain"],
+        site=partial(terrain_files.site_params, CONFIG),
+        terrain=Section(CONFIG.terrain),
     log:
         "logs/terrain_statistics/{site}.log",
     benchmark:
@@ -115,7 +115,7 @@ rule illumination:
         illumination=results("terrain/{site}/illumination.tif"),
         hillshade=results("terrain/{site}/hillshade.tif"),
     params:
-        site=partial(terrain_files.site_params, config),
+        site=partial(terrain_files.site_params, CONFIG),
     log:
         "logs/illumination/{site}.log",
     benchmark:

@@ -24,8 +24,8 @@ rule validate_lem4c:
         plots=[report(path, caption="../report/validation_timeseries.rst", category="1 Validation",
                       labels={"figure": Path(path).stem}) for path in VALIDATION_FILES["plots"]],
     params:
-        validation=config["validation"],
-        touchdown=config["touchdown"],
+        validation=Section(CONFIG.validation),
+        touchdown=Section(CONFIG.touchdown),
     log:
         "logs/validate_lem4c/validate_lem4c.log",
     benchmark:
@@ -45,8 +45,8 @@ rule animate_drop_tests:
     output:
         animations=VALIDATION_FILES["animations"],
     params:
-        validation=config["validation"],
-        touchdown=config["touchdown"],
+        validation=Section(CONFIG.validation),
+        touchdown=Section(CONFIG.touchdown),
     log:
         "logs/animate_drop_tests/animate_drop_tests.log",
     benchmark:

@@ -4,6 +4,10 @@ Writes per drop test ``test{n}.nc`` (time series) and ``test{n}.png`` (Figs. 5-4
 ``drop_tests.csv`` (ours vs the values reported in 5.2.2-5.2.5), ``consistency.csv`` (Table 5-1)
 and, when ``validation.measured_dir`` holds ``test{n}.csv`` files of measured channels,
 ``scores.csv`` with eq. 5.1 / 5.2 per channel.
+
+Stage contract (docs/architecture.md): one ``run_<rule>(job)`` per rule (``validate_lem4c``,
+``animate_drop_tests``), the one call of its ``scripts/`` shim, with the typed sections
+``validation`` and ``touchdown`` from the job's params; :func:`run_validation` is the step.
 """
 
 from __future__ import annotations
@@ -11,6 +15,9 @@ from __future__ import annotations
 from pathlib import Path
 
 from landsafe.io import write_netcdf, write_table
+from landsafe.logs import setup_logging
+from landsafe.provenance import provenance
+from landsafe.schema import typed
 from landsafe.lander.spec import LanderSpec
 from landsafe.touchdown.config import TouchdownConfig, ValidationConfig
 from landsafe.touchdown.validation.consistency import consistency_rows
@@ -54,3 +61,27 @@ def run_validation(spec: LanderSpec, cfg: ValidationConfig, settings: TouchdownC
         write_table(outdir / "scores.csv", scores, units=SCORE_UNITS, provenance=provenance,
                     descriptions={"rho": "eq. 5.1", "e_wa": "eq. 5.2, in the channel's unit"})
     return rows
+
+
+def run_validate_lem4c(job) -> list[dict]:
+    """Rule ``validate_lem4c``: the LEM-4C drop-test validation (5.2) -> results/validation/lem4c/."""
+    from landsafe.lander import load_lander_spec
+
+    log = setup_logging(job.log[0])
+    spec = load_lander_spec(job.input.lander)
+    return run_validation(spec, typed(job.params.validation, ValidationConfig), typed(job.params.touchdown, TouchdownConfig),
+                          Path(job.output.drop_tests).parent,
+                          provenance(job.config, lander=spec.name, stage="validation"), log=log)
+
+
+def run_animate_drop_tests(job) -> None:
+    """Rule ``animate_drop_tests``: Meshcat animations of the drop tests -> results/validation/lem4c/test{n}.html."""
+    from landsafe.lander import load_lander_spec
+    from landsafe.touchdown.replay import animate_drop_test
+
+    log = setup_logging(job.log[0])
+    cfg, settings = typed(job.params.validation, ValidationConfig), typed(job.params.touchdown, TouchdownConfig)
+    spec = load_lander_spec(job.input.lander)
+    for number, path in zip(cfg.tests, job.output.animations):
+        animate_drop_test(spec, number, cfg, settings, path)
+        log.info("drop test %d: wrote %s", number, path)

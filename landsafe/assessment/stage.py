@@ -1,0 +1,70 @@
+"""The assessment stage (thesis 8.2, 8.4): rules ``failure_maps`` and ``safety``.
+
+Stage contract (docs/architecture.md): one ``run_<rule>(job)`` per rule, the one call of its
+``scripts/`` shim; the file-level steps are :mod:`landsafe.assessment.run`'s.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from landsafe.assessment.failure_maps import MODES
+from landsafe.assessment.plots import plot_contributions, plot_failure_maps
+from landsafe.assessment.run import SAFETY_COLUMNS, TERRAIN_LAYERS, build_failure_maps, build_safety, safety_markdown
+from landsafe.io import atomic_output, write_json, write_table
+from landsafe.logs import setup_logging
+from landsafe.provenance import provenance
+from landsafe.raster import open_raster
+
+__all__ = ["run_failure_maps", "run_safety"]
+
+
+def run_failure_maps(job) -> None:
+    """Rule ``failure_maps``: terrain rasters + failure models -> maps, classes and Fig. 8-9."""
+    log = setup_logging(job.log[0])
+    site, params = job.wildcards.site, job.params
+    log.info("failure maps of %s: terrain rasters + failure models -> maps", site)
+    prov = provenance(job.config, stage="assessment", site=site, lander=params.lander,
+                      failure_models=dict(params.failure_models))
+    out_maps = {mode: job.output[mode] for mode in MODES}
+    out_maps["any"] = job.output.composite
+    thresholds = list(params.class_thresholds)
+    result = build_failure_maps(
+        {name: job.input[name] for name in TERRAIN_LAYERS}, {mode: job.input[f"model_{mode}"] for mode in MODES},
+        out_maps, job.output.classes, lander=params.lander, confidence=float(params.confidence),
+        thresholds=thresholds, provenance=prov, landing_zone=dict(params.landing_zone))
+    summary = result["summary"]
+    write_json(job.output.summary, {"site": site, "lander": params.lander, "confidence": params.confidence,
+                                    "class_thresholds": thresholds, **summary}, prov)
+    plot_failure_maps(result["maps"], result["grid"].rio.transform(), thresholds, job.output.png,
+                      hillshade=open_raster(job.input.hillshade).values, window=result["window"],
+                      title=f"{params.lander} at {site}, landing zone: zones of failure probability (Fig. 8-9)",
+                      dpi=int(params.plot_dpi), fits=summary["fits"],
+                      unassessed=list(summary["unfitted"]) + ([] if summary["composite_modes"] else ["any"]),
+                      bound_only=summary["bound_only"])
+    log.info("failure maps of %s written", site)
+
+
+def run_safety(job) -> None:
+    """Rule ``safety``: failure maps + P0/P1 -> the Table 8-8 safety table (eq. 1.3) and its plot."""
+    log = setup_logging(job.log[0])
+    site, lander = job.wildcards.site, job.params.lander
+    log.info("safety of %s: failure maps + P0/P1 -> Table 8-8", site)
+    summary = json.loads(Path(job.input.summary).read_text())
+    prov = provenance(job.config, stage="assessment", site=site, lander=lander,
+                      aggregation="mean of pixel P_fail with centres in the cell; nodata and outside-zone mass unassessed")
+    maps = {mode: job.input[mode] for mode in MODES}
+    maps["any"] = job.input.composite
+    rows, agg = build_safety(maps, {"p0": job.input.p0, "p1": job.input.p1})
+    write_table(job.output.csv, rows, units={c: "1" for c in SAFETY_COLUMNS}, provenance=prov,
+                descriptions=SAFETY_COLUMNS)
+    with atomic_output(job.output.md) as tmp:
+        tmp.write_text(safety_markdown(rows, site, lander, summary.get("unfitted"), summary.get("bound_only"),
+                                       summary.get("fits"))
+                       + f"\nProvenance: config_hash {prov['config_hash']}, landsafe {prov['landsafe_version']}.\n")
+    disp = agg["dispersion"]
+    plot_contributions(agg["cells"]["any"].p_fail, agg["cells"]["any"].assessed,
+                       {k: r.values for k, r in disp.items()}, disp["p0"].rio.transform(), job.output.png,
+                       title=f"{lander} at {site}: terms of eq. 1.3", dpi=int(job.params.plot_dpi))
+    log.info("safety of %s written", site)
