@@ -14,13 +14,12 @@ import sys
 from pathlib import Path
 from typing import Any
 
-import yaml
 from pydantic import ValidationError, model_validator
 
 from landsafe.assessment.config import AssessmentConfig
 from landsafe.campaigns.config import AnalysisGroup, SamplingConfig
 from landsafe.dispersion.config import DispersionConfig
-from landsafe.schema import StrictModel, field
+from landsafe.schema import StrictModel, field, read_yaml_mapping
 from landsafe.stats.config import GncConfig, StatisticsConfig
 from landsafe.terrain.config import SiteConfig, TerrainConfig
 from landsafe.touchdown.config import TouchdownConfig, ValidationConfig
@@ -97,11 +96,9 @@ def load_config(source: dict | str | Path, base_dir: str | Path | None = None,
     if not isinstance(source, dict):
         origin = str(source)
         try:
-            source = yaml.safe_load(Path(source).read_text()) or {}
-        except (OSError, yaml.YAMLError) as exc:
-            raise ConfigError(f"cannot read config file {origin}: {exc}") from exc
-        if not isinstance(source, dict):
-            raise ConfigError(f"config file {origin}: top level must be a mapping")
+            source = read_yaml_mapping(source, "config file", empty_ok=True)
+        except ValueError as exc:
+            raise ConfigError(str(exc)) from exc
     try:
         config = Config.model_validate(source)
     except ValidationError as exc:

@@ -7,6 +7,7 @@ these models (``python -m landsafe.config --schema``), so defaults live in one p
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
@@ -52,3 +53,21 @@ def typed(value: Any, model: type[StrictModel]) -> Any:
     if isinstance(value, model):
         return value
     return model.model_validate(dict(value or {}))
+
+
+def read_yaml_mapping(path: str | Path, what: str, *, empty_ok: bool = False) -> dict:
+    """The top-level mapping of a YAML file (a config, a lander spec); a ValueError naming ``what``
+    and the file when it cannot be read, is no YAML or holds no mapping (``empty_ok``: {})."""
+    import yaml
+
+    try:
+        data = yaml.safe_load(Path(path).read_text())
+    except OSError as exc:
+        raise ValueError(f"{what} {path}: cannot read file ({exc})") from exc
+    except yaml.YAMLError as exc:
+        raise ValueError(f"{what} {path}: invalid YAML ({exc})") from exc
+    if data is None and empty_ok:
+        return {}
+    if not isinstance(data, dict):
+        raise ValueError(f"{what} {path}: top level must be a mapping, got {type(data).__name__}")
+    return data

@@ -25,11 +25,10 @@ import math
 from pathlib import Path
 from typing import Literal
 
-import yaml
 from pydantic import ValidationError, model_validator
 
 from landsafe.numerics import left_sum
-from landsafe.schema import StrictModel, field
+from landsafe.schema import StrictModel, field, read_yaml_mapping
 
 
 class PlatformBody(StrictModel):
@@ -248,16 +247,7 @@ def load_lander_spec(path: str | Path) -> LanderSpec:
     the load-limiter design rule of ``landsafe.lander.leg_statics``.
     """
     path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise ValueError(f"lander spec {path}: cannot read file ({exc})") from exc
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise ValueError(f"lander spec {path}: invalid YAML ({exc})") from exc
-    if not isinstance(data, dict):
-        raise ValueError(f"lander spec {path}: top level must be a mapping, got {type(data).__name__}")
+    data = read_yaml_mapping(path, "lander spec")
     try:
         spec = LanderSpec.model_validate(data)
     except ValidationError as exc:

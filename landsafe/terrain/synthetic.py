@@ -109,34 +109,36 @@ def boulder_population(cfg, area: float, rng: np.random.Generator):
     return np.interp(rng.random(count) * cum[-1], cum, d)
 
 
+def _disc_window(shape, x0, y0, p, cx, cy, reach):
+    """The window of the grid (west edge ``x0``, north edge ``y0``, pixel ``p``) that a disc of
+    radius ``reach`` about (cx, cy) can touch, and the window's pixel-centre x and y; None off the grid."""
+    rows, cols = shape
+    j0, j1 = max(int((cx - reach - x0) / p), 0), min(int((cx + reach - x0) / p) + 2, cols)
+    i0, i1 = max(int((y0 - cy - reach) / p), 0), min(int((y0 - cy + reach) / p) + 2, rows)
+    if j1 <= j0 or i1 <= i0:
+        return None
+    return (slice(i0, i1), slice(j0, j1)), x0 + p * (np.arange(j0, j1) + 0.5), y0 - p * (np.arange(i0, i1) + 0.5)
+
+
 def _stamp_craters(z, x0, y0, p, centers, diameters, factors):
-    rows, cols = z.shape
     for (cx, cy), dia, f in zip(centers, diameters, factors):
         crater = PikeCrater(dia, (cx, cy), depth_ratio=0.2 * f, rim_ratio=0.04 * f,
                             inner_slope_deg=math.degrees(math.atan(f * math.tan(math.radians(30.0)))))
-        reach = crater.radius_of_influence
-        j0, j1 = max(int((cx - reach - x0) / p), 0), min(int((cx + reach - x0) / p) + 2, cols)
-        i0, i1 = max(int((y0 - cy - reach) / p), 0), min(int((y0 - cy + reach) / p) + 2, rows)
-        if j1 <= j0 or i1 <= i0:
-            continue
-        xs = x0 + p * (np.arange(j0, j1) + 0.5)
-        ys = y0 - p * (np.arange(i0, i1) + 0.5)
-        z[i0:i1, j0:j1] += crater.profile(np.hypot(xs[None, :] - cx, ys[:, None] - cy))
+        window = _disc_window(z.shape, x0, y0, p, cx, cy, crater.radius_of_influence)
+        if window is not None:
+            win, xs, ys = window
+            z[win] += crater.profile(np.hypot(xs[None, :] - cx, ys[:, None] - cy))
 
 
 def _stamp_boulders(z, x0, y0, p, centers, diameters):
-    rows, cols = z.shape
     for (cx, cy), dia in zip(centers, diameters):
         a = 0.5 * dia
-        j0, j1 = max(int((cx - a - x0) / p), 0), min(int((cx + a - x0) / p) + 2, cols)
-        i0, i1 = max(int((y0 - cy - a) / p), 0), min(int((y0 - cy + a) / p) + 2, rows)
-        if j1 <= j0 or i1 <= i0:
-            continue
-        xs = x0 + p * (np.arange(j0, j1) + 0.5)
-        ys = y0 - p * (np.arange(i0, i1) + 0.5)
-        r2 = (xs[None, :] - cx) ** 2 + (ys[:, None] - cy) ** 2
-        # the boulder rests on the local surface: its base sits at the surface height under its centre
-        z[i0:i1, j0:j1] = np.maximum(z[i0:i1, j0:j1], z[i0:i1, j0:j1].mean() + np.sqrt(np.maximum(a * a - r2, 0.0)))
+        window = _disc_window(z.shape, x0, y0, p, cx, cy, a)
+        if window is not None:
+            win, xs, ys = window
+            r2 = (xs[None, :] - cx) ** 2 + (ys[:, None] - cy) ** 2
+            # the boulder rests on the local surface: its base sits at the surface height under its centre
+            z[win] = np.maximum(z[win], z[win].mean() + np.sqrt(np.maximum(a * a - r2, 0.0)))
 
 
 def permanent_shadow(z: np.ndarray, pixel_size: float, sun_elevation_deg: float, n_azimuths: int) -> np.ndarray:
