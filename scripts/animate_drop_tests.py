@@ -1,4 +1,5 @@
-"""Snakemake shim of rule animate_drop_tests: Meshcat animations of the LEM-4C drop tests -> results/validation/lem4c/test{n}.html."""
+"""Snakemake shim of rule animate_drop_tests:
+Meshcat animations of the LEM-4C drop tests -> results/validation/lem4c/test{n}.html."""
 
 from landsafe.touchdown.validation.stage import run_animate_drop_tests
 

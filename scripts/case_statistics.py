@@ -1,4 +1,5 @@
-"""Snakemake shim of rule case_statistics: a campaign -> results/statistics/{case}.json + ECDF and QQ plots (thesis 6.3.1)."""
+"""Snakemake shim of rule case_statistics:
+a campaign -> results/statistics/{case}.json + ECDF and QQ plots (thesis 6.3.1)."""
 
 from landsafe.stats.stage import run_case_statistics
 

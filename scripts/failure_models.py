@@ -1,4 +1,5 @@
-"""Snakemake shim of rule failure_models: per-case statistics of a group -> results/failure_models/{group}.json + plot (6.3.2, 8.2)."""
+"""Snakemake shim of rule failure_models:
+per-case statistics of a group -> results/failure_models/{group}.json + plot (6.3.2, 8.2)."""
 
 from landsafe.stats.stage import run_failure_models
 

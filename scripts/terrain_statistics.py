@@ -1,4 +1,5 @@
-"""Snakemake shim of rule terrain_statistics: statistics.csv and plots of a site's slope/roughness rasters (Figs. 7-13..7-15)."""
+"""Snakemake shim of rule terrain_statistics:
+statistics.csv and plots of a site's slope/roughness rasters (Figs. 7-13..7-15)."""
 
 from landsafe.terrain.stage import run_terrain_statistics
 

@@ -53,7 +53,8 @@ def run_safety(job) -> None:
     log.info("safety of %s: failure maps + P0/P1 -> Table 8-8", site)
     summary = json.loads(Path(job.input.summary).read_text())
     prov = provenance(job.config, stage="assessment", site=site, lander=lander,
-                      aggregation="mean of pixel P_fail with centres in the cell; nodata and outside-zone mass unassessed")
+                      aggregation="mean of pixel P_fail with centres in the cell; "
+                                  "nodata and outside-zone mass unassessed")
     maps = {mode: job.input[mode] for mode in MODES}
     maps["any"] = job.input.composite
     rows, agg = build_safety(maps, {"p0": job.input.p0, "p1": job.input.p1})

@@ -37,7 +37,8 @@ def plot_cell_probabilities(path: str | Path, grid: CellGrid, p0: np.ndarray, p1
     norm = LogNorm(vmin=top * 1e-6, vmax=top)
     fig, axes = plt.subplots(1, 2, figsize=(11, 5), constrained_layout=True)
     for ax, p, label in zip(axes, (p0, p1), ("initial (pre-HDA), eq. 8.8", "post-HDA, eq. 8.9")):
-        im = ax.imshow(np.where(p > 0, p, np.nan), extent=plot_extent(grid.transform, grid.shape), norm=norm, cmap="viridis")
+        im = ax.imshow(np.where(p > 0, p, np.nan), extent=plot_extent(grid.transform, grid.shape), norm=norm,
+                       cmap="viridis")
         ax.set_title(label)
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")

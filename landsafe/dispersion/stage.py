@@ -75,5 +75,6 @@ def run_dispersion(job) -> dict:
     """Rule ``dispersion``: P0, the HDA gates, P1, encounter curves and plots of a site (8.3)."""
     log = setup_logging(job.log[0])
     site = job.wildcards.site
+    prov = provenance_of(job.config, site=site, stage="dispersion")
     return build_dispersion(job.input, job.output, typed(job.params.dispersion, DispersionConfig),
-                            job.params.landing_zone, site, provenance_of(job.config, site=site, stage="dispersion"), log)
+                            job.params.landing_zone, site, prov, log)

@@ -9,8 +9,8 @@ from landsafe.campaigns.cases import config_cases, group_cases
 from landsafe.paths import results
 from landsafe.stats.failure_models import clearance_case_of
 
-__all__ = ["statistics_targets", "analysis_group", "group_section", "group_statistics_files", "group_pattern", "CASE_STATISTICS",
-           "CASE_ECDF", "CASE_QQ", "FAILURE_MODEL", "GROUP_PFAIL"]
+__all__ = ["statistics_targets", "analysis_group", "group_section", "group_statistics_files", "group_pattern",
+           "CASE_STATISTICS", "CASE_ECDF", "CASE_QQ", "FAILURE_MODEL", "GROUP_PFAIL"]
 
 #: Result paths of the stage (``landsafe.paths.results`` patterns; the rules declare the same).
 CASE_STATISTICS = "statistics/{case}.json"

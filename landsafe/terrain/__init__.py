@@ -4,7 +4,8 @@ Sub-modules, each with one job (import them directly; this package imports nothi
 that ``landsafe.terrain.features`` stays fast to import in the touchdown simulator):
 
 * ``features``      -- Pike crater and half-sphere boulder height fields (7.3, Fig. 7-9)
-* ``dem``           -- user DTMs (GeoTIFF, PDS3, ISIS) with their DN -> height rule (``read_dem``; the raster layer is ``landsafe.raster``)
+* ``dem``           -- user DTMs (GeoTIFF, PDS3, ISIS) with their DN -> height rule (``read_dem``; every
+                       other raster goes through ``landsafe.raster``)
 * ``robust_plane``  -- deterministic-consensus robust plane fit, eq. 7.1-7.6, 7.12
 * ``characterize``  -- slope, roughness and their sigmas on a moving window, eq. 7.7-7.13
 * ``synthetic``     -- the embedded synthetic lunar south-polar landing site

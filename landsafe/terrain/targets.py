@@ -10,7 +10,8 @@ import re
 
 from landsafe.paths import results
 
-__all__ = ["TERRAIN_RASTERS", "SITE_PATTERN", "SITE_FILES", "terrain_targets", "site_params", "site_constraint", "user_site_files",
+__all__ = ["TERRAIN_RASTERS", "SITE_PATTERN", "SITE_FILES", "terrain_targets", "site_params", "site_constraint",
+           "user_site_files",
            "user_illumination"]
 
 TERRAIN_RASTERS = ("slope", "slope_sigma", "roughness", "roughness_sigma", "n_inliers")

@@ -69,8 +69,8 @@ def run_validate_lem4c(job) -> list[dict]:
 
     log = setup_logging(job.log[0])
     spec = load_lander_spec(job.input.lander)
-    return run_validation(spec, typed(job.params.validation, ValidationConfig), typed(job.params.touchdown, TouchdownConfig),
-                          Path(job.output.drop_tests).parent,
+    cfg, settings = typed(job.params.validation, ValidationConfig), typed(job.params.touchdown, TouchdownConfig)
+    return run_validation(spec, cfg, settings, Path(job.output.drop_tests).parent,
                           provenance(job.config, lander=spec.name, stage="validation"), log=log)
 
 
