@@ -3,7 +3,8 @@
 Equations on their own: :func:`instability_probability` (eq. 8.1 at S_ub of eq. 8.2, and the
 Weibull variant), :func:`stroke_exceedance_probability` (eq. 8.3), :func:`contact_probability`
 (eq. 8.4-8.7). Maps: :mod:`landsafe.assessment.failure_maps`; eq. 1.3 on the dispersion grid:
-:mod:`landsafe.assessment.safety`; the rule-level file steps: :mod:`landsafe.assessment.run`.
+:mod:`landsafe.assessment.safety`; the rule-level file steps: :mod:`landsafe.assessment.run`; the rules'
+entry points: :mod:`landsafe.assessment.stage`.
 docs/assessment.md describes the readings made.
 """
 
