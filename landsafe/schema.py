@@ -7,6 +7,7 @@ these models (``python -m landsafe.config --schema``), so defaults live in one p
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
@@ -29,3 +30,44 @@ def field(default: Any = ..., *, unit: str, description: str, **constraints: Any
         return Field(default_factory=default, description=description,
                      json_schema_extra=extra, **constraints)
     return Field(default, description=description, json_schema_extra=extra, **constraints)
+
+
+class Section(dict):
+    """A validated config section handed to a Snakemake job (a rule's ``params``).
+
+    It is the section's plain dict, so Snakemake sees the same param (it reruns a job when a
+    param's repr changes) and the job's pickle stays a dict, and it carries the typed model
+    (``.model``) validated once in the Snakefile, so no job validates its config again.
+    """
+
+    def __init__(self, model: StrictModel):
+        super().__init__(model.model_dump(mode="json"))
+        self.model = model
+
+
+def typed(value: Any, model: type[StrictModel]) -> Any:
+    """``value`` as a ``model`` instance: a :class:`Section`'s model or an instance as it is; a
+    plain dict (a notebook, a test) is validated here, once."""
+    if isinstance(value, Section):
+        value = value.model
+    if isinstance(value, model):
+        return value
+    return model.model_validate(dict(value or {}))
+
+
+def read_yaml_mapping(path: str | Path, what: str, *, empty_ok: bool = False) -> dict:
+    """The top-level mapping of a YAML file (a config, a lander spec); a ValueError naming ``what``
+    and the file when it cannot be read, is no YAML or holds no mapping (``empty_ok``: {})."""
+    import yaml
+
+    try:
+        data = yaml.safe_load(Path(path).read_text())
+    except OSError as exc:
+        raise ValueError(f"{what} {path}: cannot read file ({exc})") from exc
+    except yaml.YAMLError as exc:
+        raise ValueError(f"{what} {path}: invalid YAML ({exc})") from exc
+    if data is None and empty_ok:
+        return {}
+    if not isinstance(data, dict):
+        raise ValueError(f"{what} {path}: top level must be a mapping, got {type(data).__name__}")
+    return data

@@ -23,11 +23,11 @@ rule simulate_shard:
     input:
         lander=lambda wildcards: campaigns_files.case_lander_file(config, wildcards.case),
     output:
-        "results/campaigns/shards/{case}/{shard}.nc",
+        results("campaigns/shards/{case}/{shard}.nc"),
     params:
         seed=config["run"]["seed"],
-        sampling=config["sampling"],
-        touchdown=config["touchdown"],
+        sampling=Section(CONFIG.sampling),
+        touchdown=Section(CONFIG.touchdown),
     log:
         "logs/simulate_shard/{case}/{shard}.log",
     benchmark:
@@ -47,11 +47,11 @@ rule aggregate_case:
         shards=lambda wildcards: campaigns_files.case_shard_files(config, wildcards.case),
         lander=lambda wildcards: campaigns_files.case_lander_file(config, wildcards.case),
     output:
-        "results/campaigns/{case}.nc",
+        results("campaigns/{case}.nc"),
     params:
         seed=config["run"]["seed"],
-        sampling=config["sampling"],
-        touchdown=config["touchdown"],
+        sampling=Section(CONFIG.sampling),
+        touchdown=Section(CONFIG.touchdown),
     log:
         "logs/aggregate_case/{case}.log",
     benchmark:
