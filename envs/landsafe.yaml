@@ -15,6 +15,8 @@ dependencies:
       - xarray==2026.9.0
       - netcdf4==1.7.5.1.post1
       - rasterio==1.4.4
+      - rioxarray==0.19.0
+      - pyproj==3.7.2
       - numba==0.68.1
       - matplotlib==3.11.2
       - pandas==3.1.2
