@@ -207,42 +207,50 @@ def _least_squares(w, x, y, use, inv):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _lmeds_row3(zpad, i, mats, tri, others, x, y, inv_p2, best, bgx, bgy, bb):
-    """LMedS reference planes of every 3 x 3 window of output row ``i`` (the hot n = 3 case).
+def _lmeds_row3(zpad, i, j0, mats, tri, others, x, y, inv_p2, best, bgx, bgy, bb):
+    """LMedS reference planes of the 3 x 3 windows j0 .. j0 + best.size - 1 of output row ``i``
+    (the hot n = 3 case).
 
-    The same arithmetic as the general per-window loop of :func:`robust_filter`, reordered to run
-    the triplets in the outer loop and the pixels of the row in a branch-free inner loop (the
-    compiler vectorises it); first minimum wins, as there.
+    The same arithmetic as the general :func:`_consensus`, reordered to run the triplets in the
+    outer loop and the pixels in a branch-free inner loop over contiguous row views (the compiler
+    vectorises it); first minimum wins, as there.
     """
-    cols = best.size
-    for j in range(cols):
+    m = best.size
+    for j in range(m):
         best[j] = math.inf
         bgx[j] = bgy[j] = bb[j] = 0.0
+    vc = zpad[i + 1, j0 + 1:j0 + 1 + m]
     for t in range(tri.shape[0]):
         m00, m01, m02 = mats[t, 0, 0], mats[t, 0, 1], mats[t, 0, 2]
         m10, m11, m12 = mats[t, 1, 0], mats[t, 1, 1], mats[t, 1, 2]
         m20, m21, m22 = mats[t, 2, 0], mats[t, 2, 1], mats[t, 2, 2]
         ka, kb, kc = tri[t, 0], tri[t, 1], tri[t, 2]
-        ra, ca, rb, cb, rc, cc = ka // 3, ka % 3, kb // 3, kb % 3, kc // 3, kc % 3
+        va = zpad[i + ka // 3, j0 + ka % 3:j0 + ka % 3 + m]
+        vb = zpad[i + kb // 3, j0 + kb % 3:j0 + kb % 3 + m]
+        vt = zpad[i + kc // 3, j0 + kc % 3:j0 + kc % 3 + m]
         o0, o1, o2, o3, o4, o5 = others[t, 0], others[t, 1], others[t, 2], others[t, 3], others[t, 4], others[t, 5]
         x0, x1, x2, x3, x4, x5 = x[o0], x[o1], x[o2], x[o3], x[o4], x[o5]
         y0, y1, y2, y3, y4, y5 = y[o0], y[o1], y[o2], y[o3], y[o4], y[o5]
-        p0, p1, p2, p3, p4, p5 = o0 // 3, o1 // 3, o2 // 3, o3 // 3, o4 // 3, o5 // 3
-        q0, q1, q2, q3, q4, q5 = o0 % 3, o1 % 3, o2 % 3, o3 % 3, o4 % 3, o5 % 3
-        for j in range(cols):
-            zc = zpad[i + 1, j + 1]
-            za = zpad[i + ra, j + ca] - zc
-            zb = zpad[i + rb, j + cb] - zc
-            zt = zpad[i + rc, j + cc] - zc
+        v0 = zpad[i + o0 // 3, j0 + o0 % 3:j0 + o0 % 3 + m]
+        v1 = zpad[i + o1 // 3, j0 + o1 % 3:j0 + o1 % 3 + m]
+        v2 = zpad[i + o2 // 3, j0 + o2 % 3:j0 + o2 % 3 + m]
+        v3 = zpad[i + o3 // 3, j0 + o3 % 3:j0 + o3 % 3 + m]
+        v4 = zpad[i + o4 // 3, j0 + o4 % 3:j0 + o4 % 3 + m]
+        v5 = zpad[i + o5 // 3, j0 + o5 % 3:j0 + o5 % 3 + m]
+        for j in range(m):
+            zc = vc[j]
+            za = va[j] - zc
+            zb = vb[j] - zc
+            zt = vt[j] - zc
             gx = m00 * za + m01 * zb + m02 * zt
             gy = m10 * za + m11 * zb + m12 * zt
             b0 = m20 * za + m21 * zb + m22 * zt
-            r0 = (zpad[i + p0, j + q0] - zc) - (gx * x0 + gy * y0 + b0)
-            r1 = (zpad[i + p1, j + q1] - zc) - (gx * x1 + gy * y1 + b0)
-            r2 = (zpad[i + p2, j + q2] - zc) - (gx * x2 + gy * y2 + b0)
-            r3 = (zpad[i + p3, j + q3] - zc) - (gx * x3 + gy * y3 + b0)
-            r4 = (zpad[i + p4, j + q4] - zc) - (gx * x4 + gy * y4 + b0)
-            r5 = (zpad[i + p5, j + q5] - zc) - (gx * x5 + gy * y5 + b0)
+            r0 = (v0[j] - zc) - (gx * x0 + gy * y0 + b0)
+            r1 = (v1[j] - zc) - (gx * x1 + gy * y1 + b0)
+            r2 = (v2[j] - zc) - (gx * x2 + gy * y2 + b0)
+            r3 = (v3[j] - zc) - (gx * x3 + gy * y3 + b0)
+            r4 = (v4[j] - zc) - (gx * x4 + gy * y4 + b0)
+            r5 = (v5[j] - zc) - (gx * x5 + gy * y5 + b0)
             med = _median6_values(r0 * r0, r1 * r1, r2 * r2, r3 * r3, r4 * r4, r5 * r5) / (
                 1.0 + (gx * gx + gy * gy) * inv_p2)
             better = med < best[j]
@@ -418,6 +426,209 @@ def _consensus(w, x, y, mats, tri, others, inv_p2, k_lo, buf, small, planes, ali
     return planes[bt, 0], planes[bt, 1], planes[bt, 2], best
 
 
+# Rows of the per-pixel state of one chunk of windows (see :func:`robust_filter`).
+(_ZC, _BAD, _BEST, _GXR, _GYR, _BR, _SIGW, _MEAN, _VAR, _SXX, _SXY, _SX, _SYY, _SY, _S1, _SXZ, _SYZ, _SZ,
+ _GX, _GY, _B0, _I00, _I01, _I02, _I11, _I12, _I22, _ETA, _RSS, _PBEST, _RBEST, _KBEST) = range(32)
+_N_STATE = 32
+_CHUNK = 128    # windows of a row processed together: their state rows stay in the L1 cache
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _window_nodes(zpad, i, j0, n, st, m):
+    """Centre heights and nodata test of windows j0 .. j0 + m - 1 of output row i: st[_BAD] stays
+    0 unless a height of the window (or its centre) is NaN or infinite (branch-free)."""
+    h = (n - 1) // 2
+    zc, bad = st[_ZC, :m], st[_BAD, :m]
+    vc = zpad[i + h, j0 + h:j0 + h + m]
+    for j in range(m):
+        zc[j] = vc[j]
+        bad[j] = 0.0
+    for a in range(n):
+        for c in range(n):
+            v = zpad[i + a, j0 + c:j0 + c + m]
+            for j in range(m):
+                d = v[j] - zc[j]
+                bad[j] += d - d
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _consensus_chunk(zpad, i, j0, n, mats, tri, others, x, y, inv_p2, k_lo, w, buf, small, planes, alive, st, m,
+                     guess):
+    """Reference planes (n >= 5) of windows j0 .. j0 + m - 1 of row i by :func:`_consensus`, one window
+    at a time; ``guess`` (the previous window's least median) carries the bound along the row."""
+    nn = n * n
+    zc, bad = st[_ZC, :m], st[_BAD, :m]
+    for j in range(m):
+        if not (bad[j] == 0.0):
+            guess = math.inf
+            st[_GXR, j] = st[_GYR, j] = st[_BR, j] = 0.0
+            continue
+        for k in range(nn):
+            w[k] = zpad[i + k // n, j0 + j + k % n] - zc[j]
+        st[_GXR, j], st[_GYR, j], st[_BR, j], guess = _consensus(w, x, y, mats, tri, others, inv_p2, k_lo, buf, small,
+                                                                 planes, alive, 1.5 * guess)
+    return guess
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _outlier_bound(zpad, i, j0, n, x, y, k_sigma, st, m):
+    """Outlier threshold k sigma_w of each window: sigma_w = standard deviation of the deviations e
+    of all n^2 nodes from the reference plane (7.2). Each window's sums run over its nodes in
+    order, as in a per-window loop; the windows are the vectorised inner loop."""
+    nn = n * n
+    zc, gxr, gyr, br = st[_ZC, :m], st[_GXR, :m], st[_GYR, :m], st[_BR, :m]
+    mean, var, sigw = st[_MEAN, :m], st[_VAR, :m], st[_SIGW, :m]
+    for j in range(m):
+        mean[j] = var[j] = 0.0
+    for k in range(nn):
+        v = zpad[i + k // n, j0 + k % n:j0 + k % n + m]
+        xk, yk = x[k], y[k]
+        for j in range(m):
+            mean[j] += (v[j] - zc[j]) - (gxr[j] * xk + gyr[j] * yk + br[j])
+    for j in range(m):
+        mean[j] /= nn
+    for k in range(nn):
+        v = zpad[i + k // n, j0 + k % n:j0 + k % n + m]
+        xk, yk = x[k], y[k]
+        for j in range(m):
+            d = ((v[j] - zc[j]) - (gxr[j] * xk + gyr[j] * yk + br[j])) - mean[j]
+            var[j] += d * d
+    for j in range(m):
+        # the comparison |e_i| <= sigma_w is the same for vertical and normal distances
+        sigw[j] = max(k_sigma * math.sqrt(var[j] / nn), PLANAR_TOLERANCE)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _inlier_sums(zpad, i, j0, n, x, y, st, use, m):
+    """Sums of X^T X and X^T z over the inliers |e_i| <= k sigma_w (eq. 7.4) and the inlier mask
+    ``use`` (n^2 x m, 1.0 / 0.0), windows vectorised. Branch-free: an outlier adds exact zeros."""
+    nn = n * n
+    zc, gxr, gyr, br, sigw = st[_ZC, :m], st[_GXR, :m], st[_GYR, :m], st[_BR, :m], st[_SIGW, :m]
+    sxx, sxy, sx, syy, sy, s1 = st[_SXX, :m], st[_SXY, :m], st[_SX, :m], st[_SYY, :m], st[_SY, :m], st[_S1, :m]
+    sxz, syz, sz = st[_SXZ, :m], st[_SYZ, :m], st[_SZ, :m]
+    for j in range(m):
+        sxx[j] = sxy[j] = sx[j] = syy[j] = sy[j] = s1[j] = sxz[j] = syz[j] = sz[j] = 0.0
+    for k in range(nn):
+        v = zpad[i + k // n, j0 + k % n:j0 + k % n + m]
+        xk, yk = x[k], y[k]
+        uk = use[k, :m]
+        for j in range(m):
+            d = v[j] - zc[j]
+            u = 1.0 if abs(d - (gxr[j] * xk + gyr[j] * yk + br[j])) <= sigw[j] else 0.0
+            uk[j] = u
+            xu, yu = xk * u, yk * u
+            sxx[j] += xu * xk
+            sxy[j] += xu * yk
+            sx[j] += xu
+            syy[j] += yu * yk
+            sy[j] += yu
+            s1[j] += u
+            sxz[j] += xu * d
+            syz[j] += yu * d
+            sz[j] += d * u
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _solve_chunk(zpad, i, j0, n, x, y, w, use_all, inv, st, use, m):
+    """Mean plane k = (g_x, g_y, b) and (X^T X)^-1 of each window (eq. 7.2-7.4). With fewer than
+    phi + 1 inliers, or collinear ones, the window is fitted on all n^2 nodes (``use`` set to 1)."""
+    nn = n * n
+    for j in range(m):
+        if not (st[_BAD, j] == 0.0):
+            continue
+        eta = st[_S1, j]
+        gx, gy, b0 = math.nan, math.nan, math.nan
+        if eta > N_PLANE_PARAMETERS:
+            gx, gy, b0 = _solve_normal(st[_SXX, j], st[_SXY, j], st[_SX, j], st[_SYY, j], st[_SY, j], eta,
+                                       st[_SXZ, j], st[_SYZ, j], st[_SZ, j], inv)
+        if not math.isfinite(gx):
+            for k in range(nn):
+                w[k] = zpad[i + k // n, j0 + j + k % n] - st[_ZC, j]
+                use_all[k] = True
+            gx, gy, b0 = _least_squares(w, x, y, use_all, inv)
+            eta = nn
+            for k in range(nn):
+                use[k, j] = 1.0
+        st[_GX, j], st[_GY, j], st[_B0, j], st[_ETA, j] = gx, gy, b0, eta
+        st[_I00, j], st[_I01, j], st[_I02, j] = inv[0, 0], inv[0, 1], inv[0, 2]
+        st[_I11, j], st[_I12, j], st[_I22, j] = inv[1, 1], inv[1, 2], inv[2, 2]
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _residuals(zpad, i, j0, n, x, y, foot, st, use, m):
+    """Residual sum of squares of the fitted nodes (eq. 7.6) and the footprint node p* of largest
+    |z - z0| (eq. 7.9-7.11, first one on ties), windows vectorised."""
+    nn = n * n
+    h = (n - 1) // 2
+    zc, gx, gy, b0 = st[_ZC, :m], st[_GX, :m], st[_GY, :m], st[_B0, :m]
+    rss, pbest, rbest, kbest = st[_RSS, :m], st[_PBEST, :m], st[_RBEST, :m], st[_KBEST, :m]
+    for j in range(m):
+        rss[j] = 0.0
+        pbest[j] = -1.0
+        rbest[j] = 0.0
+        kbest[j] = float(h * n + h)
+    for k in range(nn):
+        v = zpad[i + k // n, j0 + k % n:j0 + k % n + m]
+        xk, yk, kf = x[k], y[k], float(k)
+        uk = use[k, :m]
+        if foot[k]:
+            for j in range(m):
+                r = (v[j] - zc[j]) - (gx[j] * xk + gy[j] * yk + b0[j])
+                rss[j] += r * r * uk[j]
+                better = abs(r) > pbest[j]
+                pbest[j] = max(abs(r), pbest[j])
+                rbest[j] = r if better else rbest[j]
+                kbest[j] = kf if better else kbest[j]
+        else:
+            for j in range(m):
+                r = (v[j] - zc[j]) - (gx[j] * xk + gy[j] * yk + b0[j])
+                rss[j] += r * r * uk[j]
+
+
+@numba.njit(cache=True, nogil=True, inline="always", error_model="numpy")
+def _residual_variance(rss, eta):
+    """sigma^2 of eq. 7.6 (SPEC-INDEX reading: divided by eta - phi); the one place where the
+    residual variance behind sigma_S and sigma_R is estimated."""
+    return rss / (eta - N_PLANE_PARAMETERS)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _write_outputs(i, j0, pixel_size, x, y, st, m, slope, slope_sigma, rough, rough_sigma, n_inliers):
+    """Slope and sigma_S (eq. 7.5, 7.7, 7.8), roughness and sigma_R (eq. 7.10-7.13) and eta of the
+    windows j0 .. j0 + m - 1 of row i; NaN where the window touches nodata."""
+    for j in range(m):
+        jj = j0 + j
+        if not (st[_BAD, j] == 0.0):
+            slope[i, jj] = math.nan
+            slope_sigma[i, jj] = math.nan
+            rough[i, jj] = math.nan
+            rough_sigma[i, jj] = math.nan
+            n_inliers[i, jj] = math.nan
+            continue
+        i00, i01, i02, i11, i12, i22 = st[_I00, j], st[_I01, j], st[_I02, j], st[_I11, j], st[_I12, j], st[_I22, j]
+        s2 = _residual_variance(st[_RSS, j], st[_ETA, j])
+        mx, my = st[_GX, j] / pixel_size, st[_GY, j] / pixel_size     # m/m
+        g = math.sqrt(mx * mx + my * my)
+        s = math.atan(g)                                              # eq. 7.7
+        if g > 0.0:
+            ux, uy = mx / g, my / g
+            qg = ux * ux * i00 + 2.0 * ux * uy * i01 + uy * uy * i11
+        else:
+            qg = 0.5 * (i00 + i11)
+        var_g = s2 * qg / (pixel_size * pixel_size)                  # eq. 7.5 along the fall line
+        cs = math.cos(s)
+        slope[i, jj] = s
+        slope_sigma[i, jj] = math.sqrt(var_g) * cs * cs                # eq. 7.8
+        kb = int(st[_KBEST, j])
+        xs, ys = x[kb], y[kb]
+        quad = (xs * (i00 * xs + i01 * ys + i02)
+                + ys * (i01 * xs + i11 * ys + i12)
+                + (i02 * xs + i12 * ys + i22))                        # eq. 7.12, row (x, y, 1)
+        rough[i, jj] = st[_RBEST, j]
+        rough_sigma[i, jj] = math.sqrt((1.0 + quad) * s2)              # eq. 7.13
+        n_inliers[i, jj] = st[_ETA, j]
+
+
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_sigma, slope, slope_sigma,
                   rough, rough_sigma, n_inliers):
@@ -427,110 +638,47 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_
     slope and slope_sigma in rad, rough and rough_sigma in m, n_inliers (eta). ``reject=False``
     skips the outlier detection (ordinary least squares on all nodes, the "w/o" of Table 7-1);
     ``k_sigma`` is the outlier threshold in units of sigma_w (the thesis: 1).
+
+    A row is done in chunks of windows, step by step over all windows of the chunk (consensus,
+    outlier threshold, inlier sums, solve, residuals, outputs), so that every sum over a window's
+    nodes runs in node order, as in a per-window loop, while the windows form the vectorised
+    inner loop.
     """
-    h = (n - 1) // 2
     nn = n * n
     rows, cols = slope.shape
+    ch = max(min(cols, _CHUNK), 1)
+    st = np.empty((_N_STATE, ch))
+    use = np.empty((nn, ch))
     w = np.empty(nn)
-    e = np.empty(nn)
     buf = np.empty(nn)
-    use = np.empty(nn, dtype=np.bool_)
-    inv = np.empty((3, 3))
-    m_other = nn - 3
-    k_lo = (m_other - 1) // 2
-    inv_p2 = 1.0 / (pixel_size * pixel_size)
-    row3 = reject and n == 3
-    planes = np.empty((tri.shape[0], 4))
     small = np.empty(nn)
+    use_all = np.empty(nn, dtype=np.bool_)
+    inv = np.empty((3, 3))
+    planes = np.empty((tri.shape[0], 4))
     alive = np.empty(tri.shape[0], dtype=np.bool_)
-    best_row, bgx_row, bgy_row, bb_row = np.empty(cols), np.empty(cols), np.empty(cols), np.empty(cols)
+    k_lo = (nn - 4) // 2      # the lower middle of the n^2 - 3 other nodes' distances is the (k_lo+1)-th
+    inv_p2 = 1.0 / (pixel_size * pixel_size)
     for i in range(rows):
         guess = math.inf
-        if row3:
-            _lmeds_row3(zpad, i, mats, tri, others, x, y, inv_p2, best_row, bgx_row, bgy_row, bb_row)
-        for j in range(cols):
-            zc = zpad[i + h, j + h]
-            finite = 0.0  # stays 0 unless a height (or zc) is NaN or infinite: branch-free test
-            k = 0
-            for a in range(n):
-                for c in range(n):
-                    v = zpad[i + a, j + c] - zc
-                    finite += v - v
-                    w[k] = v
-                    k += 1
-            if not (finite == 0.0):
-                guess = math.inf
-                slope[i, j] = math.nan
-                slope_sigma[i, j] = math.nan
-                rough[i, j] = math.nan
-                rough_sigma[i, j] = math.nan
-                n_inliers[i, j] = math.nan
-                continue
-            for k in range(nn):
-                use[k] = True
-            if reject:
-                # LMedS over the predefined triplets; distances are vertical residuals scaled by
-                # cos(slope of the candidate plane), i.e. point-to-plane distances (in m).
-                if row3:
-                    bgx, bgy, bb = bgx_row[j], bgy_row[j], bb_row[j]
-                else:
-                    bgx, bgy, bb, guess = _consensus(w, x, y, mats, tri, others, inv_p2, k_lo, buf, small, planes, alive,
-                                                   1.5 * guess)
-                mean = 0.0
-                for k in range(nn):
-                    e[k] = w[k] - (bgx * x[k] + bgy * y[k] + bb)
-                    mean += e[k]
-                mean /= nn
-                var = 0.0
-                for k in range(nn):
-                    var += (e[k] - mean) ** 2
-                # the comparison |e_i| <= sigma_w is the same for vertical and normal distances
-                sigma_w = max(k_sigma * math.sqrt(var / nn), PLANAR_TOLERANCE)
-                for k in range(nn):
-                    use[k] = abs(e[k]) <= sigma_w
-            eta = 0
-            for k in range(nn):
-                eta += use[k]
-            gx, gy, b0 = math.nan, math.nan, math.nan
-            if eta > N_PLANE_PARAMETERS:
-                gx, gy, b0 = _least_squares(w, x, y, use, inv)
-            if not math.isfinite(gx):
-                for k in range(nn):
-                    use[k] = True
-                eta = nn
-                gx, gy, b0 = _least_squares(w, x, y, use, inv)
-            rss = 0.0
-            for k in range(nn):
-                r = w[k] - (gx * x[k] + gy * y[k] + b0)
-                rss += r * r * (1.0 if use[k] else 0.0)
-            s2 = rss / (eta - N_PLANE_PARAMETERS)                 # eq. 7.6 (reading: eta - phi)
-            mx, my = gx / pixel_size, gy / pixel_size             # m/m
-            g = math.sqrt(mx * mx + my * my)
-            s = math.atan(g)                                      # eq. 7.7
-            if g > 0.0:
-                ux, uy = mx / g, my / g
-                qg = ux * ux * inv[0, 0] + 2.0 * ux * uy * inv[0, 1] + uy * uy * inv[1, 1]
+        for j0 in range(0, cols, ch):
+            m = min(ch, cols - j0)
+            _window_nodes(zpad, i, j0, n, st, m)
+            if not reject:
+                for j in range(m):
+                    st[_GXR, j] = st[_GYR, j] = st[_BR, j] = 0.0
+                    st[_SIGW, j] = math.inf
             else:
-                qg = 0.5 * (inv[0, 0] + inv[1, 1])
-            var_g = s2 * qg / (pixel_size * pixel_size)          # eq. 7.5 along the fall line
-            cs = math.cos(s)
-            slope[i, j] = s
-            slope_sigma[i, j] = math.sqrt(var_g) * cs * cs        # eq. 7.8
-            pbest = -1.0
-            rbest = 0.0
-            kbest = h * n + h
-            for k in range(nn):                                   # eq. 7.9-7.11
-                if foot[k]:
-                    r = w[k] - (gx * x[k] + gy * y[k] + b0)
-                    if abs(r) > pbest:
-                        pbest, rbest, kbest = abs(r), r, k
-            xs, ys = x[kbest], y[kbest]
-            quad = (xs * (inv[0, 0] * xs + inv[0, 1] * ys + inv[0, 2])
-                    + ys * (inv[1, 0] * xs + inv[1, 1] * ys + inv[1, 2])
-                    + (inv[2, 0] * xs + inv[2, 1] * ys + inv[2, 2]))  # eq. 7.12, row (x, y, 1)
-            rough[i, j] = rbest
-            rough_sigma[i, j] = math.sqrt((1.0 + quad) * s2)      # eq. 7.13
-            n_inliers[i, j] = eta
+                if n == 3:
+                    _lmeds_row3(zpad, i, j0, mats, tri, others, x, y, inv_p2, st[_BEST, :m], st[_GXR, :m],
+                                st[_GYR, :m], st[_BR, :m])
+                else:
+                    guess = _consensus_chunk(zpad, i, j0, n, mats, tri, others, x, y, inv_p2, k_lo, w, buf, small,
+                                             planes, alive, st, m, guess)
+                _outlier_bound(zpad, i, j0, n, x, y, k_sigma, st, m)
+            _inlier_sums(zpad, i, j0, n, x, y, st, use, m)
+            _solve_chunk(zpad, i, j0, n, x, y, w, use_all, inv, st, use, m)
+            _residuals(zpad, i, j0, n, x, y, foot, st, use, m)
+            _write_outputs(i, j0, pixel_size, x, y, st, m, slope, slope_sigma, rough, rough_sigma, n_inliers)
 
 
 @dataclass(frozen=True)
