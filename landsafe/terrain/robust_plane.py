@@ -427,9 +427,9 @@ def _consensus(w, x, y, mats, tri, others, inv_p2, k_lo, buf, small, planes, ali
 
 
 # Rows of the per-pixel state of one chunk of windows (see :func:`robust_filter`).
-(_ZC, _BAD, _BEST, _GXR, _GYR, _BR, _SIGW, _MEAN, _VAR, _SXX, _SXY, _SX, _SYY, _SY, _S1, _SXZ, _SYZ, _SZ,
- _GX, _GY, _B0, _I00, _I01, _I02, _I11, _I12, _I22, _ETA, _RSS, _PBEST, _RBEST, _KBEST) = range(32)
-_N_STATE = 32
+(_ZC, _BAD, _BEST, _GXR, _GYR, _BR, _SIGW, _MEAN, _VAR, _S1, _SXX, _SXZ, _SYZ, _SZ,
+ _GX, _GY, _B0, _I00, _I01, _I02, _I11, _I12, _I22, _ETA, _RSS, _PBEST, _RBEST, _KBEST) = range(28)
+_N_STATE = 28
 _CHUNK = 128    # windows of a row processed together: their state rows stay in the L1 cache
 
 
@@ -501,31 +501,54 @@ def _outlier_bound(zpad, i, j0, n, x, y, k_sigma, st, m):
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _inlier_sums(zpad, i, j0, n, x, y, st, use, m):
     """Sums of X^T X and X^T z over the inliers |e_i| <= k sigma_w (eq. 7.4) and the inlier mask
-    ``use`` (n^2 x m, 1.0 / 0.0), windows vectorised. Branch-free: an outlier adds exact zeros."""
+    ``use`` (n^2 x m, 1.0 / 0.0), windows vectorised. Branch-free: an outlier adds exact zeros.
+
+    The six sums of X^T X are integers (x, y are node offsets), so their order does not matter:
+    they are carried packed in two exact float64 sums of the shifted coordinates X = x + h,
+    Y = y + h (st[_S1] = S1 + 2^8 SX + 2^20 SY, st[_SXX] = SXX + 2^16 SXY + 2^32 SYY; all below
+    2^53 for n <= 15) and unpacked by :func:`_unpack_moments`. X^T z is summed in node order.
+    """
     nn = n * n
+    h = (n - 1) // 2
     zc, gxr, gyr, br, sigw = st[_ZC, :m], st[_GXR, :m], st[_GYR, :m], st[_BR, :m], st[_SIGW, :m]
-    sxx, sxy, sx, syy, sy, s1 = st[_SXX, :m], st[_SXY, :m], st[_SX, :m], st[_SYY, :m], st[_SY, :m], st[_S1, :m]
-    sxz, syz, sz = st[_SXZ, :m], st[_SYZ, :m], st[_SZ, :m]
+    pa, pb, sxz, syz, sz = st[_S1, :m], st[_SXX, :m], st[_SXZ, :m], st[_SYZ, :m], st[_SZ, :m]
     for j in range(m):
-        sxx[j] = sxy[j] = sx[j] = syy[j] = sy[j] = s1[j] = sxz[j] = syz[j] = sz[j] = 0.0
+        pa[j] = pb[j] = sxz[j] = syz[j] = sz[j] = 0.0
     for k in range(nn):
         v = zpad[i + k // n, j0 + k % n:j0 + k % n + m]
         xk, yk = x[k], y[k]
+        xs, ys = xk + h, yk + h
+        ak = 1.0 + xs * 256.0 + ys * 1048576.0
+        bk = xs * xs + xs * ys * 65536.0 + ys * ys * 4294967296.0
         uk = use[k, :m]
         for j in range(m):
             d = v[j] - zc[j]
             u = 1.0 if abs(d - (gxr[j] * xk + gyr[j] * yk + br[j])) <= sigw[j] else 0.0
             uk[j] = u
-            xu, yu = xk * u, yk * u
-            sxx[j] += xu * xk
-            sxy[j] += xu * yk
-            sx[j] += xu
-            syy[j] += yu * yk
-            sy[j] += yu
-            s1[j] += u
-            sxz[j] += xu * d
-            syz[j] += yu * d
+            pa[j] += ak * u
+            pb[j] += bk * u
+            sxz[j] += (xk * u) * d
+            syz[j] += (yk * u) * d
             sz[j] += d * u
+
+
+@numba.njit(cache=True, nogil=True, inline="always", error_model="numpy")
+def _unpack_moments(pa, pb, h):
+    """(sxx, sxy, sx, syy, sy, s1) of the inliers from the packed sums of :func:`_inlier_sums`
+    (exact integer arithmetic)."""
+    sy_ = math.floor(pa / 1048576.0)
+    rest = pa - sy_ * 1048576.0
+    sx_ = math.floor(rest / 256.0)
+    s1 = rest - sx_ * 256.0
+    syy_ = math.floor(pb / 4294967296.0)
+    rest = pb - syy_ * 4294967296.0
+    sxy_ = math.floor(rest / 65536.0)
+    sxx_ = rest - sxy_ * 65536.0
+    sx, sy = sx_ - h * s1, sy_ - h * s1
+    sxx = sxx_ - 2.0 * h * sx_ + h * h * s1
+    sxy = sxy_ - h * sx_ - h * sy_ + h * h * s1
+    syy = syy_ - 2.0 * h * sy_ + h * h * s1
+    return sxx, sxy, sx, syy, sy, s1
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -533,14 +556,14 @@ def _solve_chunk(zpad, i, j0, n, x, y, w, use_all, inv, st, use, m):
     """Mean plane k = (g_x, g_y, b) and (X^T X)^-1 of each window (eq. 7.2-7.4). With fewer than
     phi + 1 inliers, or collinear ones, the window is fitted on all n^2 nodes (``use`` set to 1)."""
     nn = n * n
+    h = (n - 1) // 2
     for j in range(m):
         if not (st[_BAD, j] == 0.0):
             continue
-        eta = st[_S1, j]
+        sxx, sxy, sx, syy, sy, eta = _unpack_moments(st[_S1, j], st[_SXX, j], float(h))
         gx, gy, b0 = math.nan, math.nan, math.nan
         if eta > N_PLANE_PARAMETERS:
-            gx, gy, b0 = _solve_normal(st[_SXX, j], st[_SXY, j], st[_SX, j], st[_SYY, j], st[_SY, j], eta,
-                                       st[_SXZ, j], st[_SYZ, j], st[_SZ, j], inv)
+            gx, gy, b0 = _solve_normal(sxx, sxy, sx, syy, sy, eta, st[_SXZ, j], st[_SYZ, j], st[_SZ, j], inv)
         if not math.isfinite(gx):
             for k in range(nn):
                 w[k] = zpad[i + k // n, j0 + j + k % n] - st[_ZC, j]
