@@ -310,31 +310,60 @@ def _median_near(w, x, y, others, t, gx, gy, b0, thr, or_equal, below, k_lo, buf
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
+def _two_smallest_from(buf, m, r):
+    """Sum of the r-th and (r + 1)-th smallest (0-based) of buf[:m], r + 1 < m: the values whose
+    rank (number below, ties broken by position) is r and r + 1; branch-free, O(m^2) for the few
+    values of a narrowed bracket."""
+    total = 0.0
+    for a in range(m):
+        va = buf[a]
+        rank = 0
+        for b in range(m):
+            vb = buf[b]
+            rank += (vb < va) | ((vb == va) & (b < a))
+        total += va if (rank == r) | (rank == r + 1) else 0.0
+    return total
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def _median_by_counts(w, x, y, tri, t, gx, gy, b0, thr, k_lo, sq, small):
     """Median of the squared vertical residuals of the other nodes of triplet t: the value of
     :func:`_median` on them, found by vectorised counts instead of a selection.
 
     All n^2 squared residuals go to ``sq`` with the triplet's own three set to -1 (below every
     square), so the two middle values of the others are the (k_lo + 3)-th and (k_lo + 4)-th
-    smallest (0-based). A bracket [lo, hi) known to hold both (hi starts at thr, the bound, if
-    at least k_lo + 2 others lie below it) is narrowed by counting below an interpolated pivot
-    until it holds at most 16 values; those are gathered into ``small`` and selected.
+    smallest (0-based). A bracket [lo, hi) known to hold both is narrowed by counting below a
+    pivot (first thr, the bound, else 0.45 of the mean square; then interpolated in |r|) until
+    either a pivot falls between the two (they are the largest value below it and the least at
+    or above it) or the bracket holds just the two (its least and largest value): one more
+    vectorised pass, no selection. Only ties the counts cannot split (equal values across the
+    middle) are gathered into ``small`` and selected.
     """
     nn = w.size
     top = 0.0
+    total = 0.0
     for k in range(nn):
         r = w[k] - (gx * x[k] + gy * y[k] + b0)
         sq[k] = r * r
         top = max(top, sq[k])
+        total += sq[k]
     for q in range(3):
         sq[tri[t, q]] = -1.0
     rank = k_lo + 3
     lo, c_lo = -0.5, 3
     hi, c_hi = 2.0 * top + 1e-300, nn
-    pivot = thr
+    # no usable bound: the median of a squared normal sample is about 0.45 of its mean
+    pivot = thr if thr < hi else 0.45 * total / (nn - 3)
     for _ in range(40):
-        if c_hi - c_lo <= 16:
-            break
+        if c_lo == rank and c_hi == rank + 2:
+            # [lo, hi) holds exactly the two middle values: its least and its largest
+            a, b = math.inf, -math.inf
+            for k in range(nn):
+                v = sq[k]
+                inside = (lo <= v) & (v < hi)
+                a = min(a, v if inside else math.inf)
+                b = max(b, v if inside else -math.inf)
+            return 0.5 * (a + b)
         if not (lo < pivot < hi):
             pivot = 0.5 * (lo + hi)
             if not (lo < pivot < hi):
@@ -347,23 +376,25 @@ def _median_by_counts(w, x, y, tri, t, gx, gy, b0, thr, k_lo, sq, small):
         elif below >= rank + 2:
             hi, c_hi = pivot, below
         else:
-            break  # the lower middle value is below the pivot, the upper one is not: rare; select
-        # linear interpolation of the rank between the bracket ends, kept off the ends
+            # the lower middle value is the largest below the pivot, the upper one the least above
+            a, b = -math.inf, math.inf
+            for k in range(nn):
+                v = sq[k]
+                a = max(a, v if v < pivot else -math.inf)
+                b = min(b, v if v >= pivot else math.inf)
+            return 0.5 * (a + b)
+        # linear interpolation of the rank in |r| between the bracket ends, kept off the ends
         f = (rank + 1.0 - c_lo) / (c_hi - c_lo)
         f = min(max(f, 0.05), 0.95)
-        pivot = lo + f * (hi - lo)
+        a = math.sqrt(max(lo, 0.0))
+        pivot = (a + f * (math.sqrt(hi) - a)) ** 2
+    # ties the counts cannot split: select among the values of the bracket
     m = 0
-    for k in range(nn):
+    for k in range(nn):     # branch-free gather: every value is written, the kept ones advance m
         v = sq[k]
-        if lo <= v and v < hi:
-            small[m] = v
-            m += 1
-    lower = _kth_smallest(small, m, rank - c_lo)
-    upper = hi
-    for q in range(rank - c_lo + 1, m):  # after selection small[k + 1:m] holds the larger values
-        if small[q] < upper:
-            upper = small[q]
-    return 0.5 * (lower + upper)
+        small[m] = v
+        m += (lo <= v) & (v < hi)
+    return 0.5 * _two_smallest_from(small, m, rank - c_lo)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
