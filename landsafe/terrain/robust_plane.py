@@ -48,7 +48,6 @@ __all__ = ["triplets", "triplet_spacings", "footprint_mask", "outlier_free_proba
 
 N_PLANE_PARAMETERS = 3      # phi of eq. 7.6: g_x, g_y, b
 PLANAR_TOLERANCE = 1e-9     # m; deviations from the reference plane below this are rounding noise
-_NEAR = 6                   # a median with at most this many values between it and the bound: by selection passes
 
 # The 12 triplets of Fig. 7-6 on the 3 x 3 lattice, as (row, column) offsets in units of s.
 _CORNERS = [(-1, -1), (-1, 1), (1, 1), (1, -1)]
@@ -282,34 +281,6 @@ def _count_below(w, x, y, tri, t, gx, gy, b0, thr, or_equal):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _median_near(w, x, y, others, t, gx, gy, b0, thr, or_equal, below, k_lo, buf):
-    """Median of the squared vertical residuals of the other nodes of triplet t (the value of
-    :func:`_median`) when few, d = ``below`` - k_lo, more than k_lo of them lie below thr
-    (``or_equal``: at or below): the lower middle value is the d-th largest of those below,
-    the upper one the (d - 1)-th (for d = 1: the smallest value above); d passes of a selection
-    of the largest."""
-    m = 0
-    above = math.inf
-    for q in range(others.shape[1]):
-        k = others[t, q]
-        r = w[k] - (gx * x[k] + gy * y[k] + b0)
-        sq = r * r
-        if (sq <= thr) if or_equal else (sq < thr):
-            buf[m] = sq
-            m += 1
-        elif sq < above:
-            above = sq
-    d = below - k_lo
-    for i in range(d):
-        top = i
-        for q in range(i + 1, m):
-            if buf[q] > buf[top]:
-                top = q
-        buf[i], buf[top] = buf[top], buf[i]
-    return 0.5 * (buf[d - 1] + (buf[d - 2] if d >= 2 else above))
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
 def _two_smallest_from(buf, m, r):
     """Sum of the r-th and (r + 1)-th smallest (0-based) of buf[:m], r + 1 < m: the values whose
     rank (number below, ties broken by position) is r and r + 1; branch-free, O(m^2) for the few
@@ -398,7 +369,7 @@ def _median_by_counts(w, x, y, tri, t, gx, gy, b0, thr, k_lo, sq, small):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _consensus(w, x, y, mats, tri, others, inv_p2, k_lo, buf, small, planes, alive, bound):
+def _consensus(w, x, y, mats, tri, inv_p2, k_lo, buf, small, planes, alive, bound):
     """LMedS reference plane of one window: the first triplet (in table order) of least median.
 
     Distances are vertical residuals scaled by cos(slope of the candidate plane), i.e.
@@ -408,8 +379,7 @@ def _consensus(w, x, y, mats, tri, others, inv_p2, k_lo, buf, small, planes, ali
     while no median has been reached: at or below it). With at most k_lo below, its median
     exceeds the bound (strictly where an equal one would win) and it is dropped for good, as the
     bound only falls. Of the others, the one with the most below (the likeliest winner) gets its
-    median (:func:`_median_near` when few more than k_lo lie below the bound, else
-    :func:`_median_by_counts`), and becomes the bound if it
+    median (:func:`_median_by_counts`), and becomes the bound if it
     wins; the survivors are counted again. If no median lies at or below the first bound, the
     search starts again from inf. The winner is the triplet the plain loop "first minimum
     wins" finds, up to rounding of the bound times the norm.
@@ -446,10 +416,7 @@ def _consensus(w, x, y, mats, tri, others, inv_p2, k_lo, buf, small, planes, ali
                 alive[t] = True
             continue
         gx, gy, b0, norm = planes[pick, 0], planes[pick, 1], planes[pick, 2], planes[pick, 3]
-        if most - k_lo <= _NEAR:
-            med = _median_near(w, x, y, others, pick, gx, gy, b0, best * norm, pick < bt, most, k_lo, buf)
-        else:
-            med = _median_by_counts(w, x, y, tri, pick, gx, gy, b0, best * norm, k_lo, buf, small)
+        med = _median_by_counts(w, x, y, tri, pick, gx, gy, b0, best * norm, k_lo, buf, small)
         med /= norm
         alive[pick] = False
         if med < best or (med == best and pick < bt):
@@ -483,7 +450,7 @@ def _window_nodes(zpad, i, j0, n, st, m):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _consensus_chunk(zpad, i, j0, n, mats, tri, others, x, y, inv_p2, k_lo, w, buf, small, planes, alive, st, m,
+def _consensus_chunk(zpad, i, j0, n, mats, tri, x, y, inv_p2, k_lo, w, buf, small, planes, alive, st, m,
                      guess):
     """Reference planes (n >= 5) of windows j0 .. j0 + m - 1 of row i by :func:`_consensus`, one window
     at a time; ``guess`` (the previous window's least median) carries the bound along the row."""
@@ -496,7 +463,7 @@ def _consensus_chunk(zpad, i, j0, n, mats, tri, others, x, y, inv_p2, k_lo, w, b
             continue
         for k in range(nn):
             w[k] = zpad[i + k // n, j0 + j + k % n] - zc[j]
-        st[_GXR, j], st[_GYR, j], st[_BR, j], guess = _consensus(w, x, y, mats, tri, others, inv_p2, k_lo, buf, small,
+        st[_GXR, j], st[_GYR, j], st[_BR, j], guess = _consensus(w, x, y, mats, tri, inv_p2, k_lo, buf, small,
                                                                  planes, alive, 1.5 * guess)
     return guess
 
@@ -726,7 +693,7 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_
                     _lmeds_row3(zpad, i, j0, mats, tri, others, x, y, inv_p2, st[_BEST, :m], st[_GXR, :m],
                                 st[_GYR, :m], st[_BR, :m])
                 else:
-                    guess = _consensus_chunk(zpad, i, j0, n, mats, tri, others, x, y, inv_p2, k_lo, w, buf, small,
+                    guess = _consensus_chunk(zpad, i, j0, n, mats, tri, x, y, inv_p2, k_lo, w, buf, small,
                                              planes, alive, st, m, guess)
                 _outlier_bound(zpad, i, j0, n, x, y, k_sigma, st, m)
             _inlier_sums(zpad, i, j0, n, x, y, st, use, m)

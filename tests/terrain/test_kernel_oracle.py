@@ -67,24 +67,22 @@ def test_real_dtm_matches_oracle(shared_data, name, n):
 
 
 @pytest.mark.parametrize("n", [5, 7, 15])
-def test_medians_of_a_triplet_against_numpy(n):
-    """Both median shortcuts give np.median of the other nodes' squared residuals, with ties."""
-    from landsafe.terrain.robust_plane import _median_by_counts, _median_near
+def test_median_by_counts_against_numpy(n):
+    """The median by counts is np.median of the other nodes' squared residuals, with ties (integer
+    heights: the selection fallback) and without, whatever the first pivot (none, just above the
+    lower middle value, far below it)."""
+    from landsafe.terrain.robust_plane import _median_by_counts
 
     mats, tri, others, x, y, _ = kernel_tables(n, 2.0, 2.0 * n)
     nn = n * n
     k_lo = (nn - 4) // 2
     rng = np.random.default_rng(n)
     buf, small = np.empty(nn), np.empty(nn)
-    for trial in range(200):
+    for trial in range(300):
         w = rng.integers(-3, 4, nn) * 0.1 if trial % 3 == 0 else rng.normal(0, 1, nn)   # ties / none
         t = trial % tri.shape[0]
         gx, gy, b0 = mats[t] @ w[tri[t]]
         sq = (w[others[t]] - (gx * x[others[t]] + gy * y[others[t]] + b0)) ** 2
         want = np.median(sq)
-        for thr in (np.inf, np.sort(sq)[k_lo + 1 + trial % 5] * (1 + 1e-12)):
+        for thr in (np.inf, np.sort(sq)[k_lo + 1 + trial % 5] * (1 + 1e-12), 1e-3 * want):
             assert _median_by_counts(w, x, y, tri, t, gx, gy, b0, thr, k_lo, buf, small) == want
-        for d in range(1, 6):
-            thr = np.sort(sq)[k_lo + d - 1]
-            if np.sum(sq <= thr) == k_lo + d:                               # exactly d above the lower middle
-                assert _median_near(w, x, y, others, t, gx, gy, b0, thr, True, k_lo + d, k_lo, buf) == want
