@@ -432,11 +432,10 @@ _CHUNK = 128    # windows of a row processed together: their state rows stay in 
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _window_nodes(zpad, i, j0, n, st, m):
-    """Centre heights and nodata test of windows j0 .. j0 + m - 1 of output row i: st[_BAD] stays
+def _window_nodes(zpad, i, j0, n, zc, bad, m):
+    """Centre heights and nodata test of windows j0 .. j0 + m - 1 of output row i: ``bad`` stays
     0 unless a height of the window (or its centre) is NaN or infinite (branch-free)."""
     h = (n - 1) // 2
-    zc, bad = st[_ZC, :m], st[_BAD, :m]
     vc = zpad[i + h, j0 + h:j0 + h + m]
     for j in range(m):
         zc[j] = vc[j]
@@ -469,13 +468,11 @@ def _consensus_chunk(zpad, i, j0, n, mats, tri, x, y, inv_p2, k_lo, w, buf, smal
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _outlier_bound(zpad, i, j0, n, x, y, k_sigma, st, m):
+def _outlier_bound(zpad, i, j0, n, x, y, k_sigma, zc, gxr, gyr, br, mean, var, sigw, m):
     """Outlier threshold k sigma_w of each window: sigma_w = standard deviation of the deviations e
     of all n^2 nodes from the reference plane (7.2). Each window's sums run over its nodes in
     order, as in a per-window loop; the windows are the vectorised inner loop."""
     nn = n * n
-    zc, gxr, gyr, br = st[_ZC, :m], st[_GXR, :m], st[_GYR, :m], st[_BR, :m]
-    mean, var, sigw = st[_MEAN, :m], st[_VAR, :m], st[_SIGW, :m]
     for j in range(m):
         mean[j] = var[j] = 0.0
     for k in range(nn):
@@ -497,19 +494,17 @@ def _outlier_bound(zpad, i, j0, n, x, y, k_sigma, st, m):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _inlier_sums(zpad, i, j0, n, x, y, st, use, m):
+def _inlier_sums(zpad, i, j0, n, x, y, zc, gxr, gyr, br, sigw, pa, pb, sxz, syz, sz, use, m):
     """Sums of X^T X and X^T z over the inliers |e_i| <= k sigma_w (eq. 7.4) and the inlier mask
     ``use`` (n^2 x m, 1.0 / 0.0), windows vectorised. Branch-free: an outlier adds exact zeros.
 
     The six sums of X^T X are integers (x, y are node offsets), so their order does not matter:
     they are carried packed in two exact float64 sums of the shifted coordinates X = x + h,
-    Y = y + h (st[_S1] = S1 + 2^8 SX + 2^20 SY, st[_SXX] = SXX + 2^16 SXY + 2^32 SYY; all below
+    Y = y + h (pa = S1 + 2^8 SX + 2^20 SY, pb = SXX + 2^16 SXY + 2^32 SYY; all below
     2^53 for n <= 15) and unpacked by :func:`_unpack_moments`. X^T z is summed in node order.
     """
     nn = n * n
     h = (n - 1) // 2
-    zc, gxr, gyr, br, sigw = st[_ZC, :m], st[_GXR, :m], st[_GYR, :m], st[_BR, :m], st[_SIGW, :m]
-    pa, pb, sxz, syz, sz = st[_S1, :m], st[_SXX, :m], st[_SXZ, :m], st[_SYZ, :m], st[_SZ, :m]
     for j in range(m):
         pa[j] = pb[j] = sxz[j] = syz[j] = sz[j] = 0.0
     for k in range(nn):
@@ -576,13 +571,11 @@ def _solve_chunk(zpad, i, j0, n, x, y, w, use_all, inv, st, use, m):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _residuals(zpad, i, j0, n, x, y, foot, st, use, m):
+def _residuals(zpad, i, j0, n, x, y, foot, zc, gx, gy, b0, rss, pbest, rbest, kbest, use, m):
     """Residual sum of squares of the fitted nodes (eq. 7.6) and the footprint node p* of largest
     |z - z0| (eq. 7.9-7.11, first one on ties), windows vectorised."""
     nn = n * n
     h = (n - 1) // 2
-    zc, gx, gy, b0 = st[_ZC, :m], st[_GX, :m], st[_GY, :m], st[_B0, :m]
-    rss, pbest, rbest, kbest = st[_RSS, :m], st[_PBEST, :m], st[_RBEST, :m], st[_KBEST, :m]
     for j in range(m):
         rss[j] = 0.0
         pbest[j] = -1.0
@@ -683,7 +676,7 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_
         guess = math.inf
         for j0 in range(0, cols, ch):
             m = min(ch, cols - j0)
-            _window_nodes(zpad, i, j0, n, st, m)
+            _window_nodes(zpad, i, j0, n, st[_ZC, :m], st[_BAD, :m], m)
             if not reject:
                 for j in range(m):
                     st[_GXR, j] = st[_GYR, j] = st[_BR, j] = 0.0
@@ -695,10 +688,13 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_
                 else:
                     guess = _consensus_chunk(zpad, i, j0, n, mats, tri, x, y, inv_p2, k_lo, w, buf, small,
                                              planes, alive, st, m, guess)
-                _outlier_bound(zpad, i, j0, n, x, y, k_sigma, st, m)
-            _inlier_sums(zpad, i, j0, n, x, y, st, use, m)
+                _outlier_bound(zpad, i, j0, n, x, y, k_sigma, st[_ZC, :m], st[_GXR, :m], st[_GYR, :m], st[_BR, :m],
+                               st[_MEAN, :m], st[_VAR, :m], st[_SIGW, :m], m)
+            _inlier_sums(zpad, i, j0, n, x, y, st[_ZC, :m], st[_GXR, :m], st[_GYR, :m], st[_BR, :m], st[_SIGW, :m],
+                         st[_S1, :m], st[_SXX, :m], st[_SXZ, :m], st[_SYZ, :m], st[_SZ, :m], use, m)
             _solve_chunk(zpad, i, j0, n, x, y, w, use_all, inv, st, use, m)
-            _residuals(zpad, i, j0, n, x, y, foot, st, use, m)
+            _residuals(zpad, i, j0, n, x, y, foot, st[_ZC, :m], st[_GX, :m], st[_GY, :m], st[_B0, :m], st[_RSS, :m],
+                       st[_PBEST, :m], st[_RBEST, :m], st[_KBEST, :m], use, m)
             _write_outputs(i, j0, pixel_size, x, y, st, m, slope, slope_sigma, rough, rough_sigma, n_inliers)
 
 
