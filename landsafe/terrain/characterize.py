@@ -119,7 +119,7 @@ def characterize(dem, footprint_m: float, reject_outliers: bool = True, outlier_
     for name, (units, long_name) in OUTPUTS.items():
         values = outs[name]
         if units == "deg":
-            values = np.degrees(values)
+            np.degrees(values, out=values)      # the kernel's own output array: converted in place
         data[name] = xr.DataArray(values, dims=dem.dims, coords={d: dem.coords[d] for d in dem.dims},
                                   attrs={"units": units, "long_name": long_name})
     attrs = {k: dem.attrs[k] for k in ("crs_wkt", "transform") if k in dem.attrs}

@@ -630,9 +630,8 @@ def _write_outputs(i, j0, pixel_size, x, y, st, m, slope, slope_sigma, rough, ro
         else:
             qg = 0.5 * (i00 + i11)
         var_g = s2 * qg / (pixel_size * pixel_size)                  # eq. 7.5 along the fall line
-        cs = math.cos(s)
         slope[i, jj] = s
-        slope_sigma[i, jj] = math.sqrt(var_g) * cs * cs                # eq. 7.8
+        slope_sigma[i, jj] = math.sqrt(var_g) / (1.0 + g * g)          # eq. 7.8: cos^2(arctan g) = 1 / (1 + g^2)
         kb = int(st[_KBEST, j])
         xs, ys = x[kb], y[kb]
         quad = (xs * (i00 * xs + i01 * ys + i02)
