@@ -5,15 +5,15 @@ and times ``characterize`` (all five outputs, eq. 7.1-7.13), numba compilation e
 up on a small raster first); prints Mpx/s per footprint and thread count. The default footprints
 give n = 3 (the RLL's 5.6 m at 2 m/px, on the whole site), n = 7 and n = 15 (on a crop of the
 site). One thread: the CPU-time figure is the single-core speed (the honest figure on a shared
-machine). Several threads: the wall-time figure and its ratio to one thread's wall time (CPU
-time sums over the threads), so it needs free cores to mean anything.
+machine). Several threads: the CPU time sums over the threads, so its figure shows the overhead
+of the split (equal to one thread's when there is none); the speed-up is the ratio of wall
+times, which needs free cores to mean anything.
 It also prints the slope/roughness statistics of the site (Fig. 7-15 style quantiles).
 """
 
 from __future__ import annotations
 
 import argparse
-import math
 import time
 
 import numpy as np
@@ -63,7 +63,7 @@ def main(argv: list[str] | None = None) -> int:
             wall, cpu = _timed(lambda: characterize(z, d_fp, threads=threads), args.repeat)
             one_wall = wall if one_wall is None else one_wall
             print(f"{d_fp:9.2f} {n:3d} {threads:7d} {z.size:10d} {wall:9.3f} {cpu:8.3f} {z.size / wall / 1e6:7.2f} "
-                  f"{z.size / cpu / 1e6 if threads == 1 else math.nan:9.2f} {one_wall / wall:8.2f}", flush=True)
+                  f"{z.size / cpu / 1e6:9.2f} {one_wall / wall:8.2f}", flush=True)
         if k == 0:
             result = characterize(dem, d_fp)
     print(f"statistics of the site at d_FP = {args.footprints[0]} m (all valid nodes):")

@@ -25,6 +25,8 @@ from landsafe.terrain.robust_plane import kernel_tables, robust_filter
 
 __all__ = ["window_size", "characterize", "characterize_array", "characterize_file", "OUTPUTS"]
 
+_BANDS_PER_THREAD = 8   # row bands per thread of characterize_array (load balance vs. per-band set-up)
+
 # name -> (units, long_name); slope outputs in degrees at the edge (SPEC-INDEX, 7.8).
 OUTPUTS = {
     "slope": ("deg", "terrain slope of the robust mean plane (eq. 7.7)"),
@@ -73,11 +75,13 @@ def characterize_array(z: np.ndarray, pixel_size: float, footprint_m: float, rej
         robust_filter(zpad[r0:r1 + 2 * h], float(pixel_size), n, *tables, bool(reject_outliers),
                       float(outlier_threshold), *(o[r0:r1] for o in outs.values()))
 
-    bands = np.linspace(0, shape[0], min(int(threads), max(shape[0], 1)) + 1).round().astype(int)
-    if bands.size <= 2:
+    if int(threads) == 1 or shape[0] < 2:
         band(0, shape[0])
     else:
-        with ThreadPoolExecutor(max_workers=bands.size - 1) as pool:
+        # more bands than threads, taken as threads come free: nodata and flat areas cost less, so
+        # equal static shares would leave a thread idle
+        bands = np.linspace(0, shape[0], min(_BANDS_PER_THREAD * int(threads), shape[0]) + 1).round().astype(int)
+        with ThreadPoolExecutor(max_workers=int(threads)) as pool:
             list(pool.map(band, bands[:-1], bands[1:]))
     return outs
 
