@@ -7,7 +7,9 @@ give n = 3 (the RLL's 5.6 m at 2 m/px, on the whole site), n = 7 and n = 15 (on 
 site). One thread: the CPU-time figure is the single-core speed (the honest figure on a shared
 machine). Several threads: the CPU time sums over the threads, so its figure shows the overhead
 of the split (equal to one thread's when there is none); the speed-up is the ratio of wall
-times, which needs free cores to mean anything.
+times, which needs free cores to mean anything; "cpu path" is the CPU time along the critical
+path (the busiest thread's kernel time plus the serial rest) and "speed-up cpu" its ratio to one
+thread's: the speed-up that two free cores would give, measurable on a shared machine.
 It also prints the slope/roughness statistics of the site (Fig. 7-15 style quantiles).
 """
 
@@ -28,6 +30,33 @@ def _timed(fn, repeat: int) -> tuple[float, float]:
         fn()
         wall, cpu = min(wall, time.perf_counter() - w0), min(cpu, time.process_time() - c0)
     return wall, cpu
+
+
+def _critical_path_cpu(fn) -> float:
+    """CPU time (s) of one run of ``fn`` along its critical path: the kernel's CPU time in the
+    busiest thread plus the CPU time spent outside the kernel (padding, conversion: serial). On a
+    shared machine this estimates the wall time on free cores, where a wall clock cannot."""
+    import threading
+
+    from landsafe.terrain import characterize as ch
+
+    kernel, per_thread, lock = ch.robust_filter, {}, threading.Lock()
+
+    def timed(*args):
+        c0 = time.thread_time()
+        kernel(*args)
+        dt = time.thread_time() - c0
+        with lock:
+            per_thread[threading.get_ident()] = per_thread.get(threading.get_ident(), 0.0) + dt
+
+    ch.robust_filter = timed
+    try:
+        c0 = time.process_time()
+        fn()
+        total = time.process_time() - c0
+    finally:
+        ch.robust_filter = kernel
+    return max(per_thread.values()) + max(total - sum(per_thread.values()), 0.0)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -53,17 +82,19 @@ def main(argv: list[str] | None = None) -> int:
           f"boulders, {100 * dem.attrs['nodata_fraction']:.1f} % nodata")
     p = args.pixel_size
     print(f"{'d_FP [m]':>9} {'n':>3} {'threads':>7} {'pixels':>10} {'wall [s]':>9} {'cpu [s]':>8} {'Mpx/s':>7} "
-          f"{'Mpx/s cpu':>9} {'speed-up':>8}")
+          f"{'Mpx/s cpu':>9} {'speed-up':>8} {'cpu path':>8} {'speed-up cpu':>12}")
     for k, d_fp in enumerate(args.footprints):
         n = window_size(d_fp, p)
         characterize_array(np.zeros((2 * n, 2 * n)), p, d_fp)          # compile / load the cache
         z = dem if k == 0 else dem[:args.crop, :args.crop]
-        one_wall = None
+        one_wall = one_path = None
         for threads in args.threads:
             wall, cpu = _timed(lambda: characterize(z, d_fp, threads=threads), args.repeat)
+            path = min(_critical_path_cpu(lambda: characterize(z, d_fp, threads=threads)) for _ in range(args.repeat))
             one_wall = wall if one_wall is None else one_wall
+            one_path = path if one_path is None else one_path
             print(f"{d_fp:9.2f} {n:3d} {threads:7d} {z.size:10d} {wall:9.3f} {cpu:8.3f} {z.size / wall / 1e6:7.2f} "
-                  f"{z.size / cpu / 1e6:9.2f} {one_wall / wall:8.2f}", flush=True)
+                  f"{z.size / cpu / 1e6:9.2f} {one_wall / wall:8.2f} {path:8.3f} {one_path / path:12.2f}", flush=True)
         if k == 0:
             result = characterize(dem, d_fp)
     print(f"statistics of the site at d_FP = {args.footprints[0]} m (all valid nodes):")
