@@ -449,19 +449,28 @@ def _window_nodes(zpad, i, j0, n, zc, bad, m):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
+def _gather(zpad, i, j, n, zc, w):
+    """Heights of window (i, j), row-major, relative to its centre height zc, into w."""
+    k = 0
+    for a in range(n):
+        row = zpad[i + a, j:j + n]
+        for c in range(n):
+            w[k] = row[c] - zc
+            k += 1
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def _consensus_chunk(zpad, i, j0, n, mats, tri, x, y, inv_p2, k_lo, w, buf, small, planes, alive, st, m,
                      guess):
     """Reference planes (n >= 5) of windows j0 .. j0 + m - 1 of row i by :func:`_consensus`, one window
     at a time; ``guess`` (the previous window's least median) carries the bound along the row."""
-    nn = n * n
     zc, bad = st[_ZC, :m], st[_BAD, :m]
     for j in range(m):
         if not (bad[j] == 0.0):
             guess = math.inf
             st[_GXR, j] = st[_GYR, j] = st[_BR, j] = 0.0
             continue
-        for k in range(nn):
-            w[k] = zpad[i + k // n, j0 + j + k % n] - zc[j]
+        _gather(zpad, i, j0 + j, n, zc[j], w)
         st[_GXR, j], st[_GYR, j], st[_BR, j], guess = _consensus(w, x, y, mats, tri, inv_p2, k_lo, buf, small,
                                                                  planes, alive, 1.5 * guess)
     return guess
@@ -558,8 +567,8 @@ def _solve_chunk(zpad, i, j0, n, x, y, w, use_all, inv, st, use, m):
         if eta > N_PLANE_PARAMETERS:
             gx, gy, b0 = _solve_normal(sxx, sxy, sx, syy, sy, eta, st[_SXZ, j], st[_SYZ, j], st[_SZ, j], inv)
         if not math.isfinite(gx):
+            _gather(zpad, i, j0 + j, n, st[_ZC, j], w)
             for k in range(nn):
-                w[k] = zpad[i + k // n, j0 + j + k % n] - st[_ZC, j]
                 use_all[k] = True
             gx, gy, b0 = _least_squares(w, x, y, use_all, inv)
             eta = nn
