@@ -109,34 +109,9 @@ def _triplet_tables(n: int):
     return idx, mats, others, x, y
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _kth_smallest(buf, m, k):
-    """k-th smallest (0-based) of buf[:m], partially reordering buf (Hoare quickselect)."""
-    lo, hi = 0, m - 1
-    while lo < hi:
-        pivot = buf[(lo + hi) // 2]
-        i, j = lo, hi
-        while i <= j:
-            while buf[i] < pivot:
-                i += 1
-            while buf[j] > pivot:
-                j -= 1
-            if i <= j:
-                buf[i], buf[j] = buf[j], buf[i]
-                i += 1
-                j -= 1
-        if k <= j:
-            hi = j
-        elif k >= i:
-            lo = i
-        else:
-            return buf[k]
-    return buf[k]
-
-
 @numba.njit(cache=True, nogil=True, inline="always", error_model="numpy")
 def _median6_values(a0, a1, a2, a3, a4, a5):
-    """Median of six values by a 12-comparator sorting network (the n = 3 case; branch-free)."""
+    """Median of six values by a 12-comparator sorting network (the n = 3 consensus; branch-free)."""
     a0, a5 = min(a0, a5), max(a0, a5)
     a1, a3 = min(a1, a3), max(a1, a3)
     a2, a4 = min(a2, a4), max(a2, a4)
@@ -148,19 +123,6 @@ def _median6_values(a0, a1, a2, a3, a4, a5):
     lo = max(max(a0, a1), min(a2, a3))
     hi = min(max(a2, a3), min(a4, a5))
     return 0.5 * (lo + hi)
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _median(buf, m):
-    """Median of buf[:m] (general n; the n = 3 consensus uses :func:`_median6_values`)."""
-    upper = _kth_smallest(buf, m, m // 2)
-    if m % 2 == 1:
-        return upper
-    lower = buf[0]
-    for q in range(1, m // 2):  # after selection buf[:m//2] holds the m//2 smallest values
-        if buf[q] > lower:
-            lower = buf[q]
-    return 0.5 * (lower + upper)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -298,8 +260,8 @@ def _two_smallest_from(buf, m, r):
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _median_by_counts(w, x, y, tri, t, gx, gy, b0, thr, k_lo, sq, small):
-    """Median of the squared vertical residuals of the other nodes of triplet t: the value of
-    :func:`_median` on them, found by vectorised counts instead of a selection.
+    """Median of the squared vertical residuals of the other nodes of triplet t (the value of
+    np.median of them), found by vectorised counts instead of a selection.
 
     All n^2 squared residuals go to ``sq`` with the triplet's own three set to -1 (below every
     square), so the two middle values of the others are the (k_lo + 3)-th and (k_lo + 4)-th

@@ -163,13 +163,10 @@ def test_window_touching_nodata_is_nodata():
         assert np.array_equal(np.isnan(v), expect), name
 
 
-def test_medians_against_numpy():
-    from landsafe.terrain.robust_plane import _median, _median6_values
+def test_median6_against_numpy():
+    from landsafe.terrain.robust_plane import _median6_values
 
     rng = np.random.default_rng(4)
-    for m in (6, 7, 22, 46, 118):
-        for _ in range(50):
-            v = rng.integers(0, 5, m).astype(float) if rng.random() < 0.3 else rng.random(m)  # with ties
-            assert _median(v.copy(), m) == np.median(v)
-            if m == 6:
-                assert _median6_values(*v) == np.median(v)
+    for _ in range(300):
+        v = rng.integers(0, 5, 6).astype(float) if rng.random() < 0.3 else rng.random(6)  # with ties
+        assert _median6_values(*v) == np.median(v)
