@@ -54,10 +54,12 @@ def window_size(footprint_m: float, pixel_size: float) -> int:
 
 def characterize_array(z: np.ndarray, pixel_size: float, footprint_m: float, reject_outliers: bool = True,
                        outlier_threshold: float = 1.0, halo_padded: bool = False,
-                       threads: int = 1) -> dict[str, np.ndarray]:
+                       threads: int = 1, degrees: bool = False) -> dict[str, np.ndarray]:
     """The five outputs (SI: slope in rad, roughness in m) of a 2-D height array in m.
 
     ``halo_padded``: ``z`` already carries (n - 1) / 2 extra rows/columns on each side (block path).
+    ``degrees``: slope and slope_sigma in degrees, the edge unit of :data:`OUTPUTS` (the kernel
+    scales them as it writes them, the same product as ``np.degrees``, without another pass).
     ``threads``: bands of rows run concurrently (the kernel releases the GIL); every window sees
     the same nodes whatever the split, so the outputs do not depend on it.
     """
@@ -70,10 +72,11 @@ def characterize_array(z: np.ndarray, pixel_size: float, footprint_m: float, rej
     shape = (zpad.shape[0] - 2 * h, zpad.shape[1] - 2 * h)
     outs = {name: np.empty(shape) for name in OUTPUTS}
     tables = kernel_tables(n, pixel_size, footprint_m)
+    angle_scale = 180.0 / math.pi if degrees else 1.0
 
     def band(r0: int, r1: int) -> None:
         robust_filter(zpad[r0:r1 + 2 * h], float(pixel_size), n, *tables, bool(reject_outliers),
-                      float(outlier_threshold), *(o[r0:r1] for o in outs.values()))
+                      float(outlier_threshold), angle_scale, *(o[r0:r1] for o in outs.values()))
 
     if int(threads) == 1 or shape[0] < 2:
         band(0, shape[0])
@@ -116,15 +119,13 @@ def characterize(dem, footprint_m: float, reject_outliers: bool = True, outlier_
     n = window_size(footprint_m, p)
     if min(dem.shape) < n:
         raise ValueError(f"DTM of {dem.shape[0]} x {dem.shape[1]} px is smaller than the {n} x {n} footprint window")
-    outs = characterize_array(dem.values, p, footprint_m, reject_outliers, outlier_threshold, threads=threads)
+    outs = characterize_array(dem.values, p, footprint_m, reject_outliers, outlier_threshold, threads=threads,
+                              degrees=True)
     if not np.isfinite(outs["slope"]).any():
         warnings.warn(f"no window of {n} x {n} nodes is free of nodata: every output is NaN", stacklevel=2)
     data = {}
     for name, (units, long_name) in OUTPUTS.items():
-        values = outs[name]
-        if units == "deg":
-            np.degrees(values, out=values)      # the kernel's own output array: converted in place
-        data[name] = xr.DataArray(values, dims=dem.dims, coords={d: dem.coords[d] for d in dem.dims},
+        data[name] = xr.DataArray(outs[name], dims=dem.dims, coords={d: dem.coords[d] for d in dem.dims},
                                   attrs={"units": units, "long_name": long_name})
     attrs = {k: dem.attrs[k] for k in ("crs_wkt", "transform") if k in dem.attrs}
     attrs.update(footprint_m=float(footprint_m), window_size=n, pixel_size=p, outlier_rejection=int(reject_outliers),
@@ -171,7 +172,8 @@ def characterize_file(dem_path: str | Path, out_paths: dict[str, str | Path], fo
             dst.update_tags(**{k: str(v) for k, v in {**provenance, "footprint_m": footprint_m, "window_size": n}.items()})
             dsts[name] = dst
         def run(zpad):
-            return characterize_array(zpad, p, footprint_m, reject_outliers, outlier_threshold, halo_padded=True)
+            return characterize_array(zpad, p, footprint_m, reject_outliers, outlier_threshold, halo_padded=True,
+                                      degrees=True)
 
         any_valid = False
         starts = list(range(0, src.height, block_rows))
@@ -183,9 +185,8 @@ def characterize_file(dem_path: str | Path, out_paths: dict[str, str | Path], fo
                 pads = [src.read_rows(r0, r1, halo=h) for r0, r1 in batch]
                 any_valid = any_valid or any(bool(np.isfinite(zp).any()) for zp in pads)
                 for (row0, row1), outs in zip(batch, pool.map(run, pads)):
-                    for name, (units, _) in OUTPUTS.items():
-                        values = np.degrees(outs[name]) if units == "deg" else outs[name]
-                        dsts[name].write(values.astype("float32"), 1, window=Window(0, row0, src.width, row1 - row0))
+                    for name in OUTPUTS:
+                        dsts[name].write(outs[name].astype("float32"), 1, window=Window(0, row0, src.width, row1 - row0))
                     if progress is not None:
                         progress.update(row1 - row0)
         if not any_valid:

@@ -578,7 +578,7 @@ def _residual_variance(rss, eta):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _write_outputs(i, j0, pixel_size, x, y, st, m, slope, slope_sigma, rough, rough_sigma, n_inliers):
+def _write_outputs(i, j0, pixel_size, angle_scale, x, y, st, m, slope, slope_sigma, rough, rough_sigma, n_inliers):
     """Slope and sigma_S (eq. 7.5, 7.7, 7.8), roughness and sigma_R (eq. 7.10-7.13) and eta of the
     windows j0 .. j0 + m - 1 of row i; NaN where the window touches nodata."""
     for j in range(m):
@@ -601,8 +601,8 @@ def _write_outputs(i, j0, pixel_size, x, y, st, m, slope, slope_sigma, rough, ro
         else:
             qg = 0.5 * (i00 + i11)
         var_g = s2 * qg / (pixel_size * pixel_size)                  # eq. 7.5 along the fall line
-        slope[i, jj] = s
-        slope_sigma[i, jj] = math.sqrt(var_g) / (1.0 + g * g)          # eq. 7.8: cos^2(arctan g) = 1 / (1 + g^2)
+        slope[i, jj] = s * angle_scale
+        slope_sigma[i, jj] = math.sqrt(var_g) / (1.0 + g * g) * angle_scale   # eq. 7.8: cos^2(arctan g) = 1 / (1 + g^2)
         kb = int(st[_KBEST, j])
         xs, ys = x[kb], y[kb]
         quad = (xs * (i00 * xs + i01 * ys + i02)
@@ -614,12 +614,13 @@ def _write_outputs(i, j0, pixel_size, x, y, st, m, slope, slope_sigma, rough, ro
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_sigma, slope, slope_sigma,
-                  rough, rough_sigma, n_inliers):
+def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_sigma, angle_scale, slope,
+                  slope_sigma, rough, rough_sigma, n_inliers):
     """Eq. 7.1-7.13 on every window of ``zpad`` (the output grid padded by h = (n-1)/2 nodes).
 
     Outputs (shape of ``zpad`` minus 2h per axis, float64, NaN where the window touches NaN):
-    slope and slope_sigma in rad, rough and rough_sigma in m, n_inliers (eta). ``reject=False``
+    slope and slope_sigma in rad times ``angle_scale`` (1; 180 / pi for degrees), rough and
+    rough_sigma in m, n_inliers (eta). ``reject=False``
     skips the outlier detection (ordinary least squares on all nodes, the "w/o" of Table 7-1);
     ``k_sigma`` is the outlier threshold in units of sigma_w (the thesis: 1).
 
@@ -665,7 +666,7 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_
             _solve_chunk(zpad, i, j0, n, x, y, w, use_all, inv, st, use, m)
             _residuals(zpad, i, j0, n, x, y, foot, st[_ZC, :m], st[_GX, :m], st[_GY, :m], st[_B0, :m], st[_RSS, :m],
                        st[_PBEST, :m], st[_RBEST, :m], st[_KBEST, :m], use, m)
-            _write_outputs(i, j0, pixel_size, x, y, st, m, slope, slope_sigma, rough, rough_sigma, n_inliers)
+            _write_outputs(i, j0, pixel_size, angle_scale, x, y, st, m, slope, slope_sigma, rough, rough_sigma, n_inliers)
 
 
 @dataclass(frozen=True)
@@ -695,6 +696,6 @@ def fit_window(window, pixel_size: float, footprint_m: float | None = None, reje
     d_fp = n * float(pixel_size) if footprint_m is None else float(footprint_m)
     outs = [np.empty((1, 1)) for _ in range(5)]
     robust_filter(z, float(pixel_size), n, *kernel_tables(n, pixel_size, d_fp), bool(reject_outliers),
-                  float(outlier_threshold), *outs)
+                  float(outlier_threshold), 1.0, *outs)
     s, ss, r, rs, eta = (float(o[0, 0]) for o in outs)
     return WindowFit(s, ss, r, rs, int(eta) if math.isfinite(eta) else 0)
