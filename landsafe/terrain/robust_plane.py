@@ -25,7 +25,10 @@ for the spacings s = h and s = ceil(h / 2) (24 triplets for n >= 5). N stays bou
 consensus costs O(N n^2) = O(n^2) per window, as does the least-squares step; eq. 7.1 gives the
 probability that at least one triplet is outlier-free. For n >= 5 most triplets are ruled out
 by a vectorised count against a bound instead of their median (:func:`_consensus`); the winner
-is the same as that of a median per triplet.
+is the same as that of a median per triplet. Steps 2-4 run over chunks of windows of a row with
+the windows as the vectorised inner loop, each window's sums still in node order (see
+:func:`robust_filter`); the residual variance of eq. 7.6 is estimated in one place,
+:func:`_residual_variance`.
 
 Numerical conventions: heights are taken relative to the window's centre node (so a constant
 offset cancels and a flat window gives exactly zero), node coordinates are in pixels inside the
