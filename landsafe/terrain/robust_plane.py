@@ -25,7 +25,10 @@ for the spacings s = h and s = ceil(h / 2) (24 triplets for n >= 5). N stays bou
 consensus costs O(N n^2) = O(n^2) per window, as does the least-squares step; eq. 7.1 gives the
 probability that at least one triplet is outlier-free. For n >= 5 most triplets are ruled out
 by a vectorised count against a bound instead of their median (:func:`_consensus`); the winner
-is the same as that of a median per triplet.
+is the same as that of a median per triplet. Steps 2-4 run over chunks of windows of a row with
+the windows as the vectorised inner loop, each window's sums still in node order (see
+:func:`robust_filter`); the residual variance of eq. 7.6 is estimated in one place,
+:func:`_residual_variance`.
 
 Numerical conventions: heights are taken relative to the window's centre node (so a constant
 offset cancels and a flat window gives exactly zero), node coordinates are in pixels inside the
@@ -48,7 +51,6 @@ __all__ = ["triplets", "triplet_spacings", "footprint_mask", "outlier_free_proba
 
 N_PLANE_PARAMETERS = 3      # phi of eq. 7.6: g_x, g_y, b
 PLANAR_TOLERANCE = 1e-9     # m; deviations from the reference plane below this are rounding noise
-_NEAR = 6                   # a median with at most this many values between it and the bound: by selection passes
 
 # The 12 triplets of Fig. 7-6 on the 3 x 3 lattice, as (row, column) offsets in units of s.
 _CORNERS = [(-1, -1), (-1, 1), (1, 1), (1, -1)]
@@ -110,34 +112,9 @@ def _triplet_tables(n: int):
     return idx, mats, others, x, y
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _kth_smallest(buf, m, k):
-    """k-th smallest (0-based) of buf[:m], partially reordering buf (Hoare quickselect)."""
-    lo, hi = 0, m - 1
-    while lo < hi:
-        pivot = buf[(lo + hi) // 2]
-        i, j = lo, hi
-        while i <= j:
-            while buf[i] < pivot:
-                i += 1
-            while buf[j] > pivot:
-                j -= 1
-            if i <= j:
-                buf[i], buf[j] = buf[j], buf[i]
-                i += 1
-                j -= 1
-        if k <= j:
-            hi = j
-        elif k >= i:
-            lo = i
-        else:
-            return buf[k]
-    return buf[k]
-
-
 @numba.njit(cache=True, nogil=True, inline="always", error_model="numpy")
 def _median6_values(a0, a1, a2, a3, a4, a5):
-    """Median of six values by a 12-comparator sorting network (the n = 3 case; branch-free)."""
+    """Median of six values by a 12-comparator sorting network (the n = 3 consensus; branch-free)."""
     a0, a5 = min(a0, a5), max(a0, a5)
     a1, a3 = min(a1, a3), max(a1, a3)
     a2, a4 = min(a2, a4), max(a2, a4)
@@ -149,19 +126,6 @@ def _median6_values(a0, a1, a2, a3, a4, a5):
     lo = max(max(a0, a1), min(a2, a3))
     hi = min(max(a2, a3), min(a4, a5))
     return 0.5 * (lo + hi)
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _median(buf, m):
-    """Median of buf[:m] (general n; the n = 3 consensus uses :func:`_median6_values`)."""
-    upper = _kth_smallest(buf, m, m // 2)
-    if m % 2 == 1:
-        return upper
-    lower = buf[0]
-    for q in range(1, m // 2):  # after selection buf[:m//2] holds the m//2 smallest values
-        if buf[q] > lower:
-            lower = buf[q]
-    return 0.5 * (lower + upper)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -207,42 +171,50 @@ def _least_squares(w, x, y, use, inv):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _lmeds_row3(zpad, i, mats, tri, others, x, y, inv_p2, best, bgx, bgy, bb):
-    """LMedS reference planes of every 3 x 3 window of output row ``i`` (the hot n = 3 case).
+def _lmeds_row3(zpad, i, j0, mats, tri, others, x, y, inv_p2, best, bgx, bgy, bb):
+    """LMedS reference planes of the 3 x 3 windows j0 .. j0 + best.size - 1 of output row ``i``
+    (the hot n = 3 case).
 
-    The same arithmetic as the general per-window loop of :func:`robust_filter`, reordered to run
-    the triplets in the outer loop and the pixels of the row in a branch-free inner loop (the
-    compiler vectorises it); first minimum wins, as there.
+    The same arithmetic as the general :func:`_consensus`, reordered to run the triplets in the
+    outer loop and the pixels in a branch-free inner loop over contiguous row views (the compiler
+    vectorises it); first minimum wins, as there.
     """
-    cols = best.size
-    for j in range(cols):
+    m = best.size
+    for j in range(m):
         best[j] = math.inf
         bgx[j] = bgy[j] = bb[j] = 0.0
+    vc = zpad[i + 1, j0 + 1:j0 + 1 + m]
     for t in range(tri.shape[0]):
         m00, m01, m02 = mats[t, 0, 0], mats[t, 0, 1], mats[t, 0, 2]
         m10, m11, m12 = mats[t, 1, 0], mats[t, 1, 1], mats[t, 1, 2]
         m20, m21, m22 = mats[t, 2, 0], mats[t, 2, 1], mats[t, 2, 2]
         ka, kb, kc = tri[t, 0], tri[t, 1], tri[t, 2]
-        ra, ca, rb, cb, rc, cc = ka // 3, ka % 3, kb // 3, kb % 3, kc // 3, kc % 3
+        va = zpad[i + ka // 3, j0 + ka % 3:j0 + ka % 3 + m]
+        vb = zpad[i + kb // 3, j0 + kb % 3:j0 + kb % 3 + m]
+        vt = zpad[i + kc // 3, j0 + kc % 3:j0 + kc % 3 + m]
         o0, o1, o2, o3, o4, o5 = others[t, 0], others[t, 1], others[t, 2], others[t, 3], others[t, 4], others[t, 5]
         x0, x1, x2, x3, x4, x5 = x[o0], x[o1], x[o2], x[o3], x[o4], x[o5]
         y0, y1, y2, y3, y4, y5 = y[o0], y[o1], y[o2], y[o3], y[o4], y[o5]
-        p0, p1, p2, p3, p4, p5 = o0 // 3, o1 // 3, o2 // 3, o3 // 3, o4 // 3, o5 // 3
-        q0, q1, q2, q3, q4, q5 = o0 % 3, o1 % 3, o2 % 3, o3 % 3, o4 % 3, o5 % 3
-        for j in range(cols):
-            zc = zpad[i + 1, j + 1]
-            za = zpad[i + ra, j + ca] - zc
-            zb = zpad[i + rb, j + cb] - zc
-            zt = zpad[i + rc, j + cc] - zc
+        v0 = zpad[i + o0 // 3, j0 + o0 % 3:j0 + o0 % 3 + m]
+        v1 = zpad[i + o1 // 3, j0 + o1 % 3:j0 + o1 % 3 + m]
+        v2 = zpad[i + o2 // 3, j0 + o2 % 3:j0 + o2 % 3 + m]
+        v3 = zpad[i + o3 // 3, j0 + o3 % 3:j0 + o3 % 3 + m]
+        v4 = zpad[i + o4 // 3, j0 + o4 % 3:j0 + o4 % 3 + m]
+        v5 = zpad[i + o5 // 3, j0 + o5 % 3:j0 + o5 % 3 + m]
+        for j in range(m):
+            zc = vc[j]
+            za = va[j] - zc
+            zb = vb[j] - zc
+            zt = vt[j] - zc
             gx = m00 * za + m01 * zb + m02 * zt
             gy = m10 * za + m11 * zb + m12 * zt
             b0 = m20 * za + m21 * zb + m22 * zt
-            r0 = (zpad[i + p0, j + q0] - zc) - (gx * x0 + gy * y0 + b0)
-            r1 = (zpad[i + p1, j + q1] - zc) - (gx * x1 + gy * y1 + b0)
-            r2 = (zpad[i + p2, j + q2] - zc) - (gx * x2 + gy * y2 + b0)
-            r3 = (zpad[i + p3, j + q3] - zc) - (gx * x3 + gy * y3 + b0)
-            r4 = (zpad[i + p4, j + q4] - zc) - (gx * x4 + gy * y4 + b0)
-            r5 = (zpad[i + p5, j + q5] - zc) - (gx * x5 + gy * y5 + b0)
+            r0 = (v0[j] - zc) - (gx * x0 + gy * y0 + b0)
+            r1 = (v1[j] - zc) - (gx * x1 + gy * y1 + b0)
+            r2 = (v2[j] - zc) - (gx * x2 + gy * y2 + b0)
+            r3 = (v3[j] - zc) - (gx * x3 + gy * y3 + b0)
+            r4 = (v4[j] - zc) - (gx * x4 + gy * y4 + b0)
+            r5 = (v5[j] - zc) - (gx * x5 + gy * y5 + b0)
             med = _median6_values(r0 * r0, r1 * r1, r2 * r2, r3 * r3, r4 * r4, r5 * r5) / (
                 1.0 + (gx * gx + gy * gy) * inv_p2)
             better = med < best[j]
@@ -274,59 +246,60 @@ def _count_below(w, x, y, tri, t, gx, gy, b0, thr, or_equal):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _median_near(w, x, y, others, t, gx, gy, b0, thr, or_equal, below, k_lo, buf):
-    """Median of the squared vertical residuals of the other nodes of triplet t (the value of
-    :func:`_median`) when few, d = ``below`` - k_lo, more than k_lo of them lie below thr
-    (``or_equal``: at or below): the lower middle value is the d-th largest of those below,
-    the upper one the (d - 1)-th (for d = 1: the smallest value above); d passes of a selection
-    of the largest."""
-    m = 0
-    above = math.inf
-    for q in range(others.shape[1]):
-        k = others[t, q]
-        r = w[k] - (gx * x[k] + gy * y[k] + b0)
-        sq = r * r
-        if (sq <= thr) if or_equal else (sq < thr):
-            buf[m] = sq
-            m += 1
-        elif sq < above:
-            above = sq
-    d = below - k_lo
-    for i in range(d):
-        top = i
-        for q in range(i + 1, m):
-            if buf[q] > buf[top]:
-                top = q
-        buf[i], buf[top] = buf[top], buf[i]
-    return 0.5 * (buf[d - 1] + (buf[d - 2] if d >= 2 else above))
+def _two_smallest_from(buf, m, r):
+    """Sum of the r-th and (r + 1)-th smallest (0-based) of buf[:m], r + 1 < m: the values whose
+    rank (number below, ties broken by position) is r and r + 1; branch-free, O(m^2) for the few
+    values of a narrowed bracket."""
+    total = 0.0
+    for a in range(m):
+        va = buf[a]
+        rank = 0
+        for b in range(m):
+            vb = buf[b]
+            rank += (vb < va) | ((vb == va) & (b < a))
+        total += va if (rank == r) | (rank == r + 1) else 0.0
+    return total
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _median_by_counts(w, x, y, tri, t, gx, gy, b0, thr, k_lo, sq, small):
-    """Median of the squared vertical residuals of the other nodes of triplet t: the value of
-    :func:`_median` on them, found by vectorised counts instead of a selection.
+    """Median of the squared vertical residuals of the other nodes of triplet t (the value of
+    np.median of them), found by vectorised counts instead of a selection.
 
     All n^2 squared residuals go to ``sq`` with the triplet's own three set to -1 (below every
     square), so the two middle values of the others are the (k_lo + 3)-th and (k_lo + 4)-th
-    smallest (0-based). A bracket [lo, hi) known to hold both (hi starts at thr, the bound, if
-    at least k_lo + 2 others lie below it) is narrowed by counting below an interpolated pivot
-    until it holds at most 16 values; those are gathered into ``small`` and selected.
+    smallest (0-based). A bracket [lo, hi) known to hold both is narrowed by counting below a
+    pivot (first thr, the bound, else 0.45 of the mean square; then interpolated in |r|) until
+    either a pivot falls between the two (they are the largest value below it and the least at
+    or above it) or the bracket holds just the two (its least and largest value): one more
+    vectorised pass, no selection. Only ties the counts cannot split (equal values across the
+    middle) are gathered into ``small`` and selected.
     """
     nn = w.size
     top = 0.0
+    total = 0.0
     for k in range(nn):
         r = w[k] - (gx * x[k] + gy * y[k] + b0)
         sq[k] = r * r
         top = max(top, sq[k])
+        total += sq[k]
     for q in range(3):
         sq[tri[t, q]] = -1.0
     rank = k_lo + 3
     lo, c_lo = -0.5, 3
     hi, c_hi = 2.0 * top + 1e-300, nn
-    pivot = thr
+    # no usable bound: the median of a squared normal sample is about 0.45 of its mean
+    pivot = thr if thr < hi else 0.45 * total / (nn - 3)
     for _ in range(40):
-        if c_hi - c_lo <= 16:
-            break
+        if c_lo == rank and c_hi == rank + 2:
+            # [lo, hi) holds exactly the two middle values: its least and its largest
+            a, b = math.inf, -math.inf
+            for k in range(nn):
+                v = sq[k]
+                inside = (lo <= v) & (v < hi)
+                a = min(a, v if inside else math.inf)
+                b = max(b, v if inside else -math.inf)
+            return 0.5 * (a + b)
         if not (lo < pivot < hi):
             pivot = 0.5 * (lo + hi)
             if not (lo < pivot < hi):
@@ -339,27 +312,29 @@ def _median_by_counts(w, x, y, tri, t, gx, gy, b0, thr, k_lo, sq, small):
         elif below >= rank + 2:
             hi, c_hi = pivot, below
         else:
-            break  # the lower middle value is below the pivot, the upper one is not: rare; select
-        # linear interpolation of the rank between the bracket ends, kept off the ends
+            # the lower middle value is the largest below the pivot, the upper one the least above
+            a, b = -math.inf, math.inf
+            for k in range(nn):
+                v = sq[k]
+                a = max(a, v if v < pivot else -math.inf)
+                b = min(b, v if v >= pivot else math.inf)
+            return 0.5 * (a + b)
+        # linear interpolation of the rank in |r| between the bracket ends, kept off the ends
         f = (rank + 1.0 - c_lo) / (c_hi - c_lo)
         f = min(max(f, 0.05), 0.95)
-        pivot = lo + f * (hi - lo)
+        a = math.sqrt(max(lo, 0.0))
+        pivot = (a + f * (math.sqrt(hi) - a)) ** 2
+    # ties the counts cannot split: select among the values of the bracket
     m = 0
-    for k in range(nn):
+    for k in range(nn):     # branch-free gather: every value is written, the kept ones advance m
         v = sq[k]
-        if lo <= v and v < hi:
-            small[m] = v
-            m += 1
-    lower = _kth_smallest(small, m, rank - c_lo)
-    upper = hi
-    for q in range(rank - c_lo + 1, m):  # after selection small[k + 1:m] holds the larger values
-        if small[q] < upper:
-            upper = small[q]
-    return 0.5 * (lower + upper)
+        small[m] = v
+        m += (lo <= v) & (v < hi)
+    return 0.5 * _two_smallest_from(small, m, rank - c_lo)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _consensus(w, x, y, mats, tri, others, inv_p2, k_lo, buf, small, planes, alive, bound):
+def _consensus(w, x, y, mats, tri, inv_p2, k_lo, buf, small, planes, alive, bound):
     """LMedS reference plane of one window: the first triplet (in table order) of least median.
 
     Distances are vertical residuals scaled by cos(slope of the candidate plane), i.e.
@@ -369,8 +344,7 @@ def _consensus(w, x, y, mats, tri, others, inv_p2, k_lo, buf, small, planes, ali
     while no median has been reached: at or below it). With at most k_lo below, its median
     exceeds the bound (strictly where an equal one would win) and it is dropped for good, as the
     bound only falls. Of the others, the one with the most below (the likeliest winner) gets its
-    median (:func:`_median_near` when few more than k_lo lie below the bound, else
-    :func:`_median_by_counts`), and becomes the bound if it
+    median (:func:`_median_by_counts`), and becomes the bound if it
     wins; the survivors are counted again. If no median lies at or below the first bound, the
     search starts again from inf. The winner is the triplet the plain loop "first minimum
     wins" finds, up to rounding of the bound times the norm.
@@ -407,10 +381,7 @@ def _consensus(w, x, y, mats, tri, others, inv_p2, k_lo, buf, small, planes, ali
                 alive[t] = True
             continue
         gx, gy, b0, norm = planes[pick, 0], planes[pick, 1], planes[pick, 2], planes[pick, 3]
-        if most - k_lo <= _NEAR:
-            med = _median_near(w, x, y, others, pick, gx, gy, b0, best * norm, pick < bt, most, k_lo, buf)
-        else:
-            med = _median_by_counts(w, x, y, tri, pick, gx, gy, b0, best * norm, k_lo, buf, small)
+        med = _median_by_counts(w, x, y, tri, pick, gx, gy, b0, best * norm, k_lo, buf, small)
         med /= norm
         alive[pick] = False
         if med < best or (med == best and pick < bt):
@@ -418,119 +389,287 @@ def _consensus(w, x, y, mats, tri, others, inv_p2, k_lo, buf, small, planes, ali
     return planes[bt, 0], planes[bt, 1], planes[bt, 2], best
 
 
+# Rows of the per-pixel state of one chunk of windows (see :func:`robust_filter`).
+(_ZC, _BAD, _BEST, _GXR, _GYR, _BR, _SIGW, _MEAN, _VAR, _S1, _SXX, _SXZ, _SYZ, _SZ,
+ _GX, _GY, _B0, _I00, _I01, _I02, _I11, _I12, _I22, _ETA, _RSS, _PBEST, _RBEST, _KBEST) = range(28)
+_N_STATE = 28
+_CHUNK = 128    # windows of a row processed together: their state rows stay in the L1 cache
+
+
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_sigma, slope, slope_sigma,
-                  rough, rough_sigma, n_inliers):
+def _window_nodes(zpad, i, j0, n, zc, bad, m):
+    """Centre heights and nodata test of windows j0 .. j0 + m - 1 of output row i: ``bad`` stays
+    0 unless a height of the window (or its centre) is NaN or infinite (branch-free)."""
+    h = (n - 1) // 2
+    vc = zpad[i + h, j0 + h:j0 + h + m]
+    for j in range(m):
+        zc[j] = vc[j]
+        bad[j] = 0.0
+    for a in range(n):
+        for c in range(n):
+            v = zpad[i + a, j0 + c:j0 + c + m]
+            for j in range(m):
+                d = v[j] - zc[j]
+                bad[j] += d - d
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _gather(zpad, i, j, n, zc, w):
+    """Heights of window (i, j), row-major, relative to its centre height zc, into w."""
+    k = 0
+    for a in range(n):
+        row = zpad[i + a, j:j + n]
+        for c in range(n):
+            w[k] = row[c] - zc
+            k += 1
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _consensus_chunk(zpad, i, j0, n, mats, tri, x, y, inv_p2, k_lo, w, buf, small, planes, alive, st, m,
+                     guess):
+    """Reference planes (n >= 5) of windows j0 .. j0 + m - 1 of row i by :func:`_consensus`, one window
+    at a time; ``guess`` (the previous window's least median) carries the bound along the row."""
+    zc, bad = st[_ZC, :m], st[_BAD, :m]
+    for j in range(m):
+        if not (bad[j] == 0.0):
+            guess = math.inf
+            st[_GXR, j] = st[_GYR, j] = st[_BR, j] = 0.0
+            continue
+        _gather(zpad, i, j0 + j, n, zc[j], w)
+        st[_GXR, j], st[_GYR, j], st[_BR, j], guess = _consensus(w, x, y, mats, tri, inv_p2, k_lo, buf, small,
+                                                                 planes, alive, 1.5 * guess)
+    return guess
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _outlier_bound(zpad, i, j0, n, x, y, k_sigma, zc, gxr, gyr, br, mean, var, sigw, m):
+    """Outlier threshold k sigma_w of each window: sigma_w = standard deviation of the deviations e
+    of all n^2 nodes from the reference plane (7.2). Each window's sums run over its nodes in
+    order, as in a per-window loop; the windows are the vectorised inner loop."""
+    nn = n * n
+    for j in range(m):
+        mean[j] = var[j] = 0.0
+    for k in range(nn):
+        v = zpad[i + k // n, j0 + k % n:j0 + k % n + m]
+        xk, yk = x[k], y[k]
+        for j in range(m):
+            mean[j] += (v[j] - zc[j]) - (gxr[j] * xk + gyr[j] * yk + br[j])
+    for j in range(m):
+        mean[j] /= nn
+    for k in range(nn):
+        v = zpad[i + k // n, j0 + k % n:j0 + k % n + m]
+        xk, yk = x[k], y[k]
+        for j in range(m):
+            d = ((v[j] - zc[j]) - (gxr[j] * xk + gyr[j] * yk + br[j])) - mean[j]
+            var[j] += d * d
+    for j in range(m):
+        # the comparison |e_i| <= sigma_w is the same for vertical and normal distances
+        sigw[j] = max(k_sigma * math.sqrt(var[j] / nn), PLANAR_TOLERANCE)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _inlier_sums(zpad, i, j0, n, x, y, zc, gxr, gyr, br, sigw, pa, pb, sxz, syz, sz, use, m):
+    """Sums of X^T X and X^T z over the inliers |e_i| <= k sigma_w (eq. 7.4) and the inlier mask
+    ``use`` (n^2 x m, 1.0 / 0.0), windows vectorised. Branch-free: an outlier adds exact zeros.
+
+    The six sums of X^T X are integers (x, y are node offsets), so their order does not matter:
+    they are carried packed in two exact float64 sums of the shifted coordinates X = x + h,
+    Y = y + h (pa = S1 + 2^8 SX + 2^20 SY, pb = SXX + 2^16 SXY + 2^32 SYY; all below
+    2^53 for n <= 15) and unpacked by :func:`_unpack_moments`. X^T z is summed in node order.
+    """
+    nn = n * n
+    h = (n - 1) // 2
+    for j in range(m):
+        pa[j] = pb[j] = sxz[j] = syz[j] = sz[j] = 0.0
+    for k in range(nn):
+        v = zpad[i + k // n, j0 + k % n:j0 + k % n + m]
+        xk, yk = x[k], y[k]
+        xs, ys = xk + h, yk + h
+        ak = 1.0 + xs * 256.0 + ys * 1048576.0
+        bk = xs * xs + xs * ys * 65536.0 + ys * ys * 4294967296.0
+        uk = use[k, :m]
+        for j in range(m):
+            d = v[j] - zc[j]
+            u = 1.0 if abs(d - (gxr[j] * xk + gyr[j] * yk + br[j])) <= sigw[j] else 0.0
+            uk[j] = u
+            pa[j] += ak * u
+            pb[j] += bk * u
+            sxz[j] += (xk * u) * d
+            syz[j] += (yk * u) * d
+            sz[j] += d * u
+
+
+@numba.njit(cache=True, nogil=True, inline="always", error_model="numpy")
+def _unpack_moments(pa, pb, h):
+    """(sxx, sxy, sx, syy, sy, s1) of the inliers from the packed sums of :func:`_inlier_sums`
+    (exact integer arithmetic)."""
+    sy_ = math.floor(pa / 1048576.0)
+    rest = pa - sy_ * 1048576.0
+    sx_ = math.floor(rest / 256.0)
+    s1 = rest - sx_ * 256.0
+    syy_ = math.floor(pb / 4294967296.0)
+    rest = pb - syy_ * 4294967296.0
+    sxy_ = math.floor(rest / 65536.0)
+    sxx_ = rest - sxy_ * 65536.0
+    sx, sy = sx_ - h * s1, sy_ - h * s1
+    sxx = sxx_ - 2.0 * h * sx_ + h * h * s1
+    sxy = sxy_ - h * sx_ - h * sy_ + h * h * s1
+    syy = syy_ - 2.0 * h * sy_ + h * h * s1
+    return sxx, sxy, sx, syy, sy, s1
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _solve_chunk(zpad, i, j0, n, x, y, w, use_all, inv, st, use, m):
+    """Mean plane k = (g_x, g_y, b) and (X^T X)^-1 of each window (eq. 7.2-7.4). With fewer than
+    phi + 1 inliers, or collinear ones, the window is fitted on all n^2 nodes (``use`` set to 1)."""
+    nn = n * n
+    h = (n - 1) // 2
+    for j in range(m):
+        if not (st[_BAD, j] == 0.0):
+            continue
+        sxx, sxy, sx, syy, sy, eta = _unpack_moments(st[_S1, j], st[_SXX, j], float(h))
+        gx, gy, b0 = math.nan, math.nan, math.nan
+        if eta > N_PLANE_PARAMETERS:
+            gx, gy, b0 = _solve_normal(sxx, sxy, sx, syy, sy, eta, st[_SXZ, j], st[_SYZ, j], st[_SZ, j], inv)
+        if not math.isfinite(gx):
+            _gather(zpad, i, j0 + j, n, st[_ZC, j], w)
+            for k in range(nn):
+                use_all[k] = True
+            gx, gy, b0 = _least_squares(w, x, y, use_all, inv)
+            eta = nn
+            for k in range(nn):
+                use[k, j] = 1.0
+        st[_GX, j], st[_GY, j], st[_B0, j], st[_ETA, j] = gx, gy, b0, eta
+        st[_I00, j], st[_I01, j], st[_I02, j] = inv[0, 0], inv[0, 1], inv[0, 2]
+        st[_I11, j], st[_I12, j], st[_I22, j] = inv[1, 1], inv[1, 2], inv[2, 2]
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _residuals(zpad, i, j0, n, x, y, foot, zc, gx, gy, b0, rss, pbest, rbest, kbest, use, m):
+    """Residual sum of squares of the fitted nodes (eq. 7.6) and the footprint node p* of largest
+    |z - z0| (eq. 7.9-7.11, first one on ties), windows vectorised."""
+    nn = n * n
+    h = (n - 1) // 2
+    for j in range(m):
+        rss[j] = 0.0
+        pbest[j] = -1.0
+        rbest[j] = 0.0
+        kbest[j] = float(h * n + h)
+    for k in range(nn):
+        v = zpad[i + k // n, j0 + k % n:j0 + k % n + m]
+        xk, yk, kf = x[k], y[k], float(k)
+        uk = use[k, :m]
+        if foot[k]:
+            for j in range(m):
+                r = (v[j] - zc[j]) - (gx[j] * xk + gy[j] * yk + b0[j])
+                rss[j] += r * r * uk[j]
+                better = abs(r) > pbest[j]
+                pbest[j] = max(abs(r), pbest[j])
+                rbest[j] = r if better else rbest[j]
+                kbest[j] = kf if better else kbest[j]
+        else:
+            for j in range(m):
+                r = (v[j] - zc[j]) - (gx[j] * xk + gy[j] * yk + b0[j])
+                rss[j] += r * r * uk[j]
+
+
+@numba.njit(cache=True, nogil=True, inline="always", error_model="numpy")
+def _residual_variance(rss, eta):
+    """sigma^2 of eq. 7.6 (SPEC-INDEX reading: divided by eta - phi); the one place where the
+    residual variance behind sigma_S and sigma_R is estimated."""
+    return rss / (eta - N_PLANE_PARAMETERS)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _write_outputs(i, j0, pixel_size, angle_scale, x, y, st, m, slope, slope_sigma, rough, rough_sigma, n_inliers):
+    """Slope and sigma_S (eq. 7.5, 7.7, 7.8), roughness and sigma_R (eq. 7.10-7.13) and eta of the
+    windows j0 .. j0 + m - 1 of row i; NaN where the window touches nodata."""
+    for j in range(m):
+        jj = j0 + j
+        if not (st[_BAD, j] == 0.0):
+            slope[i, jj] = math.nan
+            slope_sigma[i, jj] = math.nan
+            rough[i, jj] = math.nan
+            rough_sigma[i, jj] = math.nan
+            n_inliers[i, jj] = math.nan
+            continue
+        i00, i01, i02, i11, i12, i22 = st[_I00, j], st[_I01, j], st[_I02, j], st[_I11, j], st[_I12, j], st[_I22, j]
+        s2 = _residual_variance(st[_RSS, j], st[_ETA, j])
+        mx, my = st[_GX, j] / pixel_size, st[_GY, j] / pixel_size     # m/m
+        g = math.sqrt(mx * mx + my * my)
+        s = math.atan(g)                                              # eq. 7.7
+        if g > 0.0:
+            ux, uy = mx / g, my / g
+            qg = ux * ux * i00 + 2.0 * ux * uy * i01 + uy * uy * i11
+        else:
+            qg = 0.5 * (i00 + i11)
+        var_g = s2 * qg / (pixel_size * pixel_size)                  # eq. 7.5 along the fall line
+        slope[i, jj] = s * angle_scale
+        slope_sigma[i, jj] = math.sqrt(var_g) / (1.0 + g * g) * angle_scale   # eq. 7.8: cos^2(arctan g) = 1 / (1 + g^2)
+        kb = int(st[_KBEST, j])
+        xs, ys = x[kb], y[kb]
+        quad = (xs * (i00 * xs + i01 * ys + i02)
+                + ys * (i01 * xs + i11 * ys + i12)
+                + (i02 * xs + i12 * ys + i22))                        # eq. 7.12, row (x, y, 1)
+        rough[i, jj] = st[_RBEST, j]
+        rough_sigma[i, jj] = math.sqrt((1.0 + quad) * s2)              # eq. 7.13
+        n_inliers[i, jj] = st[_ETA, j]
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_sigma, angle_scale, slope,
+                  slope_sigma, rough, rough_sigma, n_inliers):
     """Eq. 7.1-7.13 on every window of ``zpad`` (the output grid padded by h = (n-1)/2 nodes).
 
     Outputs (shape of ``zpad`` minus 2h per axis, float64, NaN where the window touches NaN):
-    slope and slope_sigma in rad, rough and rough_sigma in m, n_inliers (eta). ``reject=False``
+    slope and slope_sigma in rad times ``angle_scale`` (1; 180 / pi for degrees), rough and
+    rough_sigma in m, n_inliers (eta). ``reject=False``
     skips the outlier detection (ordinary least squares on all nodes, the "w/o" of Table 7-1);
     ``k_sigma`` is the outlier threshold in units of sigma_w (the thesis: 1).
+
+    A row is done in chunks of windows, step by step over all windows of the chunk (consensus,
+    outlier threshold, inlier sums, solve, residuals, outputs), so that every sum over a window's
+    nodes runs in node order, as in a per-window loop, while the windows form the vectorised
+    inner loop.
     """
-    h = (n - 1) // 2
     nn = n * n
     rows, cols = slope.shape
+    ch = max(min(cols, _CHUNK), 1)
+    st = np.empty((_N_STATE, ch))
+    use = np.empty((nn, ch))
     w = np.empty(nn)
-    e = np.empty(nn)
     buf = np.empty(nn)
-    use = np.empty(nn, dtype=np.bool_)
-    inv = np.empty((3, 3))
-    m_other = nn - 3
-    k_lo = (m_other - 1) // 2
-    inv_p2 = 1.0 / (pixel_size * pixel_size)
-    row3 = reject and n == 3
-    planes = np.empty((tri.shape[0], 4))
     small = np.empty(nn)
+    use_all = np.empty(nn, dtype=np.bool_)
+    inv = np.empty((3, 3))
+    planes = np.empty((tri.shape[0], 4))
     alive = np.empty(tri.shape[0], dtype=np.bool_)
-    best_row, bgx_row, bgy_row, bb_row = np.empty(cols), np.empty(cols), np.empty(cols), np.empty(cols)
+    k_lo = (nn - 4) // 2      # the lower middle of the n^2 - 3 other nodes' distances is the (k_lo+1)-th
+    inv_p2 = 1.0 / (pixel_size * pixel_size)
     for i in range(rows):
         guess = math.inf
-        if row3:
-            _lmeds_row3(zpad, i, mats, tri, others, x, y, inv_p2, best_row, bgx_row, bgy_row, bb_row)
-        for j in range(cols):
-            zc = zpad[i + h, j + h]
-            finite = 0.0  # stays 0 unless a height (or zc) is NaN or infinite: branch-free test
-            k = 0
-            for a in range(n):
-                for c in range(n):
-                    v = zpad[i + a, j + c] - zc
-                    finite += v - v
-                    w[k] = v
-                    k += 1
-            if not (finite == 0.0):
-                guess = math.inf
-                slope[i, j] = math.nan
-                slope_sigma[i, j] = math.nan
-                rough[i, j] = math.nan
-                rough_sigma[i, j] = math.nan
-                n_inliers[i, j] = math.nan
-                continue
-            for k in range(nn):
-                use[k] = True
-            if reject:
-                # LMedS over the predefined triplets; distances are vertical residuals scaled by
-                # cos(slope of the candidate plane), i.e. point-to-plane distances (in m).
-                if row3:
-                    bgx, bgy, bb = bgx_row[j], bgy_row[j], bb_row[j]
-                else:
-                    bgx, bgy, bb, guess = _consensus(w, x, y, mats, tri, others, inv_p2, k_lo, buf, small, planes, alive,
-                                                   1.5 * guess)
-                mean = 0.0
-                for k in range(nn):
-                    e[k] = w[k] - (bgx * x[k] + bgy * y[k] + bb)
-                    mean += e[k]
-                mean /= nn
-                var = 0.0
-                for k in range(nn):
-                    var += (e[k] - mean) ** 2
-                # the comparison |e_i| <= sigma_w is the same for vertical and normal distances
-                sigma_w = max(k_sigma * math.sqrt(var / nn), PLANAR_TOLERANCE)
-                for k in range(nn):
-                    use[k] = abs(e[k]) <= sigma_w
-            eta = 0
-            for k in range(nn):
-                eta += use[k]
-            gx, gy, b0 = math.nan, math.nan, math.nan
-            if eta > N_PLANE_PARAMETERS:
-                gx, gy, b0 = _least_squares(w, x, y, use, inv)
-            if not math.isfinite(gx):
-                for k in range(nn):
-                    use[k] = True
-                eta = nn
-                gx, gy, b0 = _least_squares(w, x, y, use, inv)
-            rss = 0.0
-            for k in range(nn):
-                r = w[k] - (gx * x[k] + gy * y[k] + b0)
-                rss += r * r * (1.0 if use[k] else 0.0)
-            s2 = rss / (eta - N_PLANE_PARAMETERS)                 # eq. 7.6 (reading: eta - phi)
-            mx, my = gx / pixel_size, gy / pixel_size             # m/m
-            g = math.sqrt(mx * mx + my * my)
-            s = math.atan(g)                                      # eq. 7.7
-            if g > 0.0:
-                ux, uy = mx / g, my / g
-                qg = ux * ux * inv[0, 0] + 2.0 * ux * uy * inv[0, 1] + uy * uy * inv[1, 1]
+        for j0 in range(0, cols, ch):
+            m = min(ch, cols - j0)
+            _window_nodes(zpad, i, j0, n, st[_ZC, :m], st[_BAD, :m], m)
+            if not reject:
+                for j in range(m):
+                    st[_GXR, j] = st[_GYR, j] = st[_BR, j] = 0.0
+                    st[_SIGW, j] = math.inf
             else:
-                qg = 0.5 * (inv[0, 0] + inv[1, 1])
-            var_g = s2 * qg / (pixel_size * pixel_size)          # eq. 7.5 along the fall line
-            cs = math.cos(s)
-            slope[i, j] = s
-            slope_sigma[i, j] = math.sqrt(var_g) * cs * cs        # eq. 7.8
-            pbest = -1.0
-            rbest = 0.0
-            kbest = h * n + h
-            for k in range(nn):                                   # eq. 7.9-7.11
-                if foot[k]:
-                    r = w[k] - (gx * x[k] + gy * y[k] + b0)
-                    if abs(r) > pbest:
-                        pbest, rbest, kbest = abs(r), r, k
-            xs, ys = x[kbest], y[kbest]
-            quad = (xs * (inv[0, 0] * xs + inv[0, 1] * ys + inv[0, 2])
-                    + ys * (inv[1, 0] * xs + inv[1, 1] * ys + inv[1, 2])
-                    + (inv[2, 0] * xs + inv[2, 1] * ys + inv[2, 2]))  # eq. 7.12, row (x, y, 1)
-            rough[i, j] = rbest
-            rough_sigma[i, j] = math.sqrt((1.0 + quad) * s2)      # eq. 7.13
-            n_inliers[i, j] = eta
+                if n == 3:
+                    _lmeds_row3(zpad, i, j0, mats, tri, others, x, y, inv_p2, st[_BEST, :m], st[_GXR, :m],
+                                st[_GYR, :m], st[_BR, :m])
+                else:
+                    guess = _consensus_chunk(zpad, i, j0, n, mats, tri, x, y, inv_p2, k_lo, w, buf, small,
+                                             planes, alive, st, m, guess)
+                _outlier_bound(zpad, i, j0, n, x, y, k_sigma, st[_ZC, :m], st[_GXR, :m], st[_GYR, :m], st[_BR, :m],
+                               st[_MEAN, :m], st[_VAR, :m], st[_SIGW, :m], m)
+            _inlier_sums(zpad, i, j0, n, x, y, st[_ZC, :m], st[_GXR, :m], st[_GYR, :m], st[_BR, :m], st[_SIGW, :m],
+                         st[_S1, :m], st[_SXX, :m], st[_SXZ, :m], st[_SYZ, :m], st[_SZ, :m], use, m)
+            _solve_chunk(zpad, i, j0, n, x, y, w, use_all, inv, st, use, m)
+            _residuals(zpad, i, j0, n, x, y, foot, st[_ZC, :m], st[_GX, :m], st[_GY, :m], st[_B0, :m], st[_RSS, :m],
+                       st[_PBEST, :m], st[_RBEST, :m], st[_KBEST, :m], use, m)
+            _write_outputs(i, j0, pixel_size, angle_scale, x, y, st, m, slope, slope_sigma, rough, rough_sigma, n_inliers)
 
 
 @dataclass(frozen=True)
@@ -560,6 +699,6 @@ def fit_window(window, pixel_size: float, footprint_m: float | None = None, reje
     d_fp = n * float(pixel_size) if footprint_m is None else float(footprint_m)
     outs = [np.empty((1, 1)) for _ in range(5)]
     robust_filter(z, float(pixel_size), n, *kernel_tables(n, pixel_size, d_fp), bool(reject_outliers),
-                  float(outlier_threshold), *outs)
+                  float(outlier_threshold), 1.0, *outs)
     s, ss, r, rs, eta = (float(o[0, 0]) for o in outs)
     return WindowFit(s, ss, r, rs, int(eta) if math.isfinite(eta) else 0)
