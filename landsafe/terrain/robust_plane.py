@@ -43,6 +43,8 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
+from landsafe.terrain.plane_sigma import calibrated_sigmas
+
 __all__ = ["triplets", "triplet_spacings", "footprint_mask", "outlier_free_probability", "robust_filter",
            "fit_window", "kernel_tables", "WindowFit", "PLANAR_TOLERANCE", "N_PLANE_PARAMETERS"]
 
@@ -419,14 +421,16 @@ def _consensus(w, x, y, mats, tri, others, inv_p2, k_lo, buf, small, planes, ali
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_sigma, slope, slope_sigma,
+def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, cal, reject, k_sigma, slope, slope_sigma,
                   rough, rough_sigma, n_inliers):
     """Eq. 7.1-7.13 on every window of ``zpad`` (the output grid padded by h = (n-1)/2 nodes).
 
     Outputs (shape of ``zpad`` minus 2h per axis, float64, NaN where the window touches NaN):
     slope and slope_sigma in rad, rough and rough_sigma in m, n_inliers (eta). ``reject=False``
     skips the outlier detection (ordinary least squares on all nodes, the "w/o" of Table 7-1);
-    ``k_sigma`` is the outlier threshold in units of sigma_w (the thesis: 1).
+    ``k_sigma`` is the outlier threshold in units of sigma_w (the thesis: 1). With outlier
+    detection the sigmas are those of :mod:`landsafe.terrain.plane_sigma` (table ``cal``), consistent
+    with the truncation; without it, eq. 7.5 / 7.13 as they stand (plain least squares).
     """
     h = (n - 1) // 2
     nn = n * n
@@ -468,6 +472,7 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_
                 continue
             for k in range(nn):
                 use[k] = True
+            thr = math.inf
             if reject:
                 # LMedS over the predefined triplets; distances are vertical residuals scaled by
                 # cos(slope of the candidate plane), i.e. point-to-plane distances (in m).
@@ -488,6 +493,7 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_
                 sigma_w = max(k_sigma * math.sqrt(var / nn), PLANAR_TOLERANCE)
                 for k in range(nn):
                     use[k] = abs(e[k]) <= sigma_w
+                thr = sigma_w
             eta = 0
             for k in range(nn):
                 eta += use[k]
@@ -498,6 +504,7 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_
                 for k in range(nn):
                     use[k] = True
                 eta = nn
+                thr = math.inf
                 gx, gy, b0 = _least_squares(w, x, y, use, inv)
             rss = 0.0
             for k in range(nn):
@@ -512,10 +519,8 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_
                 qg = ux * ux * inv[0, 0] + 2.0 * ux * uy * inv[0, 1] + uy * uy * inv[1, 1]
             else:
                 qg = 0.5 * (inv[0, 0] + inv[1, 1])
-            var_g = s2 * qg / (pixel_size * pixel_size)          # eq. 7.5 along the fall line
             cs = math.cos(s)
             slope[i, j] = s
-            slope_sigma[i, j] = math.sqrt(var_g) * cs * cs        # eq. 7.8
             pbest = -1.0
             rbest = 0.0
             kbest = h * n + h
@@ -528,8 +533,12 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_
             quad = (xs * (inv[0, 0] * xs + inv[0, 1] * ys + inv[0, 2])
                     + ys * (inv[1, 0] * xs + inv[1, 1] * ys + inv[1, 2])
                     + (inv[2, 0] * xs + inv[2, 1] * ys + inv[2, 2]))  # eq. 7.12, row (x, y, 1)
+            var_g, var_r = s2 * qg, (1.0 + quad) * s2              # eq. 7.5 along the fall line, 7.13
+            if reject:
+                _, var_g, var_r = calibrated_sigmas(s2, thr, qg, quad, pbest, cal)
+            slope_sigma[i, j] = math.sqrt(var_g) / pixel_size * cs * cs   # eq. 7.8
             rough[i, j] = rbest
-            rough_sigma[i, j] = math.sqrt((1.0 + quad) * s2)      # eq. 7.13
+            rough_sigma[i, j] = math.sqrt(var_r)
             n_inliers[i, j] = eta
 
 
@@ -545,9 +554,12 @@ class WindowFit:
 
 
 def kernel_tables(n: int, pixel_size: float, footprint_m: float):
-    """Constant inputs of :func:`robust_filter` for window size n: (mats, tri, others, x, y, foot)."""
+    """Constant inputs of :func:`robust_filter` for window size n: (mats, tri, others, x, y, foot, cal)."""
+    from landsafe.terrain.sigma_calibration import unit_noise_table  # it runs this module's estimator
+
     tri, mats, others, x, y = _triplet_tables(_check_window(n))
-    return mats, tri, others, x, y, footprint_mask(n, pixel_size, footprint_m)
+    foot = footprint_mask(n, pixel_size, footprint_m)
+    return mats, tri, others, x, y, foot, unit_noise_table(n, foot)
 
 
 def fit_window(window, pixel_size: float, footprint_m: float | None = None, reject_outliers: bool = True,

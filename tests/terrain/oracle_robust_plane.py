@@ -3,6 +3,9 @@
 A frozen copy of ``landsafe.terrain.robust_plane.robust_filter`` (and its helpers) before the
 faster consensus and the threaded rows; ``test_kernel_against_oracle`` requires the current
 kernel to reproduce it to 1e-9 on random and real DTMs. Do not edit: it is the reference.
+Its one change since: with outlier detection the sigmas are those of
+:func:`landsafe.terrain.plane_sigma.calibrated_sigmas` (issue 15, item 2), called with the same
+inputs (s^2, threshold, fall-line and p* quadratic forms, |R|) as in the kernel.
 """
 
 import math
@@ -10,6 +13,7 @@ import math
 import numba
 import numpy as np
 
+from landsafe.terrain.plane_sigma import calibrated_sigmas
 from landsafe.terrain.robust_plane import N_PLANE_PARAMETERS, PLANAR_TOLERANCE
 
 
@@ -155,7 +159,7 @@ def _lmeds_row3(zpad, i, mats, tri, others, x, y, inv_p2, best, bgx, bgy, bb):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_sigma, slope, slope_sigma,
+def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, cal, reject, k_sigma, slope, slope_sigma,
                   rough, rough_sigma, n_inliers):
     """Eq. 7.1-7.13 on every window of ``zpad`` (the output grid padded by h = (n-1)/2 nodes).
 
@@ -200,6 +204,7 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_
                 continue
             for k in range(nn):
                 use[k] = True
+            t_in = math.inf
             if reject:
                 # LMedS over the predefined triplets; distances are vertical residuals scaled by
                 # cos(slope of the candidate plane), i.e. point-to-plane distances (in m).
@@ -235,6 +240,7 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_
                 sigma_w = max(k_sigma * math.sqrt(var / nn), PLANAR_TOLERANCE)
                 for k in range(nn):
                     use[k] = abs(e[k]) <= sigma_w
+                t_in = sigma_w
             eta = 0
             for k in range(nn):
                 eta += use[k]
@@ -245,6 +251,7 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_
                 for k in range(nn):
                     use[k] = True
                 eta = nn
+                t_in = math.inf
                 gx, gy, b0 = _least_squares(w, x, y, use, inv)
             rss = 0.0
             for k in range(nn):
@@ -278,4 +285,8 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_
                     + (inv[2, 0] * xs + inv[2, 1] * ys + inv[2, 2]))  # eq. 7.12, row (x, y, 1)
             rough[i, j] = rbest
             rough_sigma[i, j] = math.sqrt((1.0 + quad) * s2)      # eq. 7.13
+            if reject:
+                _, var_g, var_r = calibrated_sigmas(s2, t_in, qg, quad, pbest, cal)
+                slope_sigma[i, j] = math.sqrt(var_g) / pixel_size * cs * cs
+                rough_sigma[i, j] = math.sqrt(var_r)
             n_inliers[i, j] = eta

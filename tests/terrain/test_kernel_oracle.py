@@ -1,6 +1,6 @@
 """The faster robust-plane kernel against the frozen kernel of main ae9541f (issue 15, item 1).
 
-Same five outputs to 1e-9 (relative, and absolute for values near 0) on random DTMs with and
+Same five outputs (the sigmas by the calibrated definition of issue 15, item 2, in both) to 1e-9 (relative, and absolute for values near 0) on random DTMs with and
 without outliers and nodata, and on the real DTMs of ../shared/data, at n = 3, 7 and 15, for one
 and for two threads.
 """
@@ -71,7 +71,7 @@ def test_medians_of_a_triplet_against_numpy(n):
     """Both median shortcuts give np.median of the other nodes' squared residuals, with ties."""
     from landsafe.terrain.robust_plane import _median_by_counts, _median_near
 
-    mats, tri, others, x, y, _ = kernel_tables(n, 2.0, 2.0 * n)
+    mats, tri, others, x, y, *_ = kernel_tables(n, 2.0, 2.0 * n)
     nn = n * n
     k_lo = (nn - 4) // 2
     rng = np.random.default_rng(n)
