@@ -1,20 +1,24 @@
-"""Unit-noise Monte Carlo tables of :mod:`landsafe.terrain.plane_sigma` (f, m, V0, Q over c).
+"""Unit-noise Monte Carlo tables of :mod:`landsafe.terrain.plane_sigma` (f, V0, Q over c; G, tau0, tau1).
 
-For one window geometry (n, footprint nodes {m}) and each truncation point c of
-:data:`~landsafe.terrain.plane_sigma.C_GRID`: ``N_WINDOWS`` windows of independent N(0, 1)
-heights (a level plane: equivariance makes any plane and any sigma the same case) go through the
-estimator of :func:`~landsafe.terrain.robust_plane.robust_filter` with the inlier threshold fixed
-at c (the thesis: k sigma_w), and give
+For one window geometry (n, footprint nodes {m}): ``N_WINDOWS`` windows of independent N(0, 1)
+heights (a level plane: by equivariance any plane and any sigma is the same case) go through
+the estimator of :func:`~landsafe.terrain.robust_plane.robust_filter` (:func:`forced_threshold_fits`,
+vertical distances) with the inlier threshold fixed at each c of
+:data:`~landsafe.terrain.plane_sigma.C_GRID` (the same windows for every c, so the tables are
+smooth in c), and give
 
-* m(c) = mean s^2 of eq. 7.6;
-* f(c) = mean |g_hat|^2 / mean trace (X^T X)^-1 of the gradient (isotropic at a level plane:
-  the ratio of the gradient's true covariance to the one eq. 7.5 predicts with the true sigma);
-* V0(c) = mean R^2 and Q(c) = the (1 - ALPHA) quantile of |R| (R of eq. 7.9-7.11).
+* f(c) = mean |g_hat|^2 / mean trace (X^T X)^-1 of the gradient: at a level plane the covariance
+  is isotropic, so this is the ratio of the gradient's covariance to eq. 7.5's with the true sigma;
+* V0(c) = mean R^2 and Q(c) = the (1 - ALPHA) quantile of |R| (R of eq. 7.9-7.11);
+* G = the (1 - ALPHA) quantile of max |e_i - mean e| / sigma_w (e: deviations from the LMedS
+  reference plane; it does not depend on the threshold), tau0^2 = the mean sigma_w^2 of the
+  windows below G, tau1^2 = the mean of sigma_w^2 without the node of largest deviation when one
+  node is raised by 1000 sigma (window t raises node t mod n^2: all positions equally).
 
-Seeded (``SEED``, the same windows for every c), so the tables, and with them every sigma, are deterministic;
-``python -m landsafe.terrain.sigma_calibration 7 3.375`` prints one (n, footprint radius in
-pixels). The tables are computed once per geometry and process (about 0.05 s at n = 3, 0.5 s
-at n = 15).
+Seeded (``SEED``), so the tables, and with them every sigma, are deterministic. They are computed
+once per geometry and process (about 0.1 s at n = 3, 1 s at n = 15); print one with
+``python -m landsafe.terrain.sigma_calibration N RADIUS`` (window size, footprint radius in
+pixels), e.g. ``7 3.375``.
 """
 
 from __future__ import annotations
@@ -26,13 +30,14 @@ import sys
 import numba
 import numpy as np
 
-from landsafe.terrain.plane_sigma import ALPHA, C_GRID, ROWS
+from landsafe.terrain.plane_sigma import ALPHA, C_GRID
 from landsafe.terrain.robust_plane import _consensus, _least_squares, _triplet_tables
 
-__all__ = ["unit_noise_table", "forced_threshold_fits", "N_WINDOWS", "SEED"]
+__all__ = ["unit_noise_table", "forced_threshold_fits", "N_WINDOWS", "SEED", "FAR"]
 
 N_WINDOWS = 6000
 SEED = 20261215
+FAR = 1000.0    # sigma: a node this far out is always the one Grubbs's test leaves out
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -40,7 +45,8 @@ def forced_threshold_fits(W, thr, mats, tri, others, x, y, foot, inv_p2, out):
     """The estimator of ``robust_filter`` on each row of ``W`` (n^2 heights) with the inlier
     threshold ``thr`` (> 0: fixed; < 0: -thr times sigma_w, the thesis's rule; inf: all nodes).
 
-    Writes out[t] = (g_x, g_y, s^2 of eq. 7.6, trace (X^T X)^-1 of the gradient / 2, R, eta),
+    Writes out[t] = (g_x, g_y, s^2 of eq. 7.6, trace (X^T X)^-1 of the gradient / 2, R, eta,
+    max |e_i - mean e| / sigma_w, sigma_w^2, sigma_w^2 without the node of largest deviation),
     gradients in height units per pixel.
     """
     nn = W.shape[1]
@@ -58,10 +64,12 @@ def forced_threshold_fits(W, thr, mats, tri, others, x, y, foot, inv_p2, out):
             e[k] = w[k] - (bgx * x[k] + bgy * y[k] + bb)
             mean += e[k]
         mean /= nn
-        var = 0.0
+        ss = 0.0
+        big = 0.0
         for k in range(nn):
-            var += (e[k] - mean) ** 2
-        lim = thr if thr > 0 else -thr * math.sqrt(var / nn)
+            ss += (e[k] - mean) ** 2
+            big = max(big, abs(e[k] - mean))
+        lim = thr if thr > 0 else -thr * math.sqrt(ss / nn)
         eta = 0
         for k in range(nn):
             use[k] = abs(e[k]) <= lim
@@ -83,31 +91,36 @@ def forced_threshold_fits(W, thr, mats, tri, others, x, y, foot, inv_p2, out):
                 pbest, rbest = abs(r), r
         out[t, 0], out[t, 1], out[t, 2] = gx, gy, rss / (eta - 3)
         out[t, 3], out[t, 4], out[t, 5] = 0.5 * (inv[0, 0] + inv[1, 1]), rbest, eta
+        out[t, 6], out[t, 7] = big / math.sqrt(ss / nn), ss / nn
+        out[t, 8] = (ss - big * big * nn / (nn - 1)) / (nn - 1)
 
 
 @functools.lru_cache(maxsize=64)
 def _table(n: int, foot_bytes: bytes) -> np.ndarray:
     tri, mats, others, x, y = _triplet_tables(n)
     foot = np.frombuffer(foot_bytes, dtype=np.bool_).copy()
-    cal = np.empty((len(ROWS), C_GRID.size))
-    out = np.empty((N_WINDOWS, 6))
-    # the same windows for every c (common random numbers): the tables are smooth in c
-    W = np.random.default_rng(SEED).normal(size=(N_WINDOWS, n * n))
+    nn = n * n
+    cal = np.zeros((4, C_GRID.size))
+    out = np.empty((N_WINDOWS, 9))
+    rng = np.random.default_rng(SEED)
+    W = rng.normal(size=(N_WINDOWS, nn))
     for col, c in enumerate(C_GRID):
         forced_threshold_fits(W, c, mats, tri, others, x, y, foot, 0.0, out)
-        if math.isinf(c):
-            m, f = 1.0, 1.0       # plain least squares on all nodes: eq. 7.5 and 7.6 are exact
-        else:
-            m = out[:, 2].mean()
-            f = 0.5 * np.mean(out[:, 0] ** 2 + out[:, 1] ** 2) / out[:, 3].mean()
-        cal[:, col] = (m / c ** 2, m, f, np.mean(out[:, 4] ** 2), np.quantile(np.abs(out[:, 4]), 1.0 - ALPHA))
+        # plain least squares on all nodes (c = inf): eq. 7.5 is exact, f = 1
+        f = 1.0 if math.isinf(c) else 0.5 * np.mean(out[:, 0] ** 2 + out[:, 1] ** 2) / out[:, 3].mean()
+        cal[:3, col] = f, np.mean(out[:, 4] ** 2), np.quantile(np.abs(out[:, 4]), 1.0 - ALPHA)
+    g = np.quantile(out[:, 6], 1.0 - ALPHA)
+    tau0 = out[out[:, 6] <= g, 7].mean()
+    W[np.arange(N_WINDOWS), np.arange(N_WINDOWS) % nn] += FAR
+    forced_threshold_fits(W, math.inf, mats, tri, others, x, y, foot, 0.0, out)
+    cal[3, :3] = g, tau0, out[:, 8].mean()
     cal.setflags(write=False)
     return cal
 
 
 def unit_noise_table(n: int, foot: np.ndarray) -> np.ndarray:
     """The table ``cal`` of :func:`~landsafe.terrain.plane_sigma.calibrated_sigmas` for window size n
-    and footprint mask ``foot`` (n^2 booleans), rows :data:`~landsafe.terrain.plane_sigma.ROWS`."""
+    and footprint mask ``foot`` (n^2 booleans)."""
     foot = np.ascontiguousarray(foot, dtype=np.bool_)
     if foot.size != n * n:
         raise ValueError(f"footprint mask has {foot.size} nodes, the {n} x {n} window {n * n}")
@@ -119,6 +132,7 @@ if __name__ == "__main__":
 
     n_arg, radius = int(sys.argv[1]), float(sys.argv[2])
     table = unit_noise_table(n_arg, footprint_mask(n_arg, 1.0, 2.0 * radius))
-    print("c     " + " ".join(f"{c:7.2f}" for c in C_GRID))
-    for name, row in zip(ROWS, table):
-        print(f"{name:5s} " + " ".join(f"{v:7.3f}" for v in row))
+    print("c   " + " ".join(f"{c:6.2f}" for c in C_GRID))
+    for name, row in zip(("f", "V0", "Q"), table):
+        print(f"{name:3s} " + " ".join(f"{v:6.3f}" for v in row))
+    print("G = %.3f, tau0^2 = %.4f, tau1^2 = %.4f" % tuple(table[3, :3]))

@@ -5,7 +5,8 @@ faster consensus and the threaded rows; ``test_kernel_against_oracle`` requires 
 kernel to reproduce it to 1e-9 on random and real DTMs. Do not edit: it is the reference.
 Its one change since: with outlier detection the sigmas are those of
 :func:`landsafe.terrain.plane_sigma.calibrated_sigmas` (issue 15, item 2), called with the same
-inputs (s^2, threshold, fall-line and p* quadratic forms, |R|) as in the kernel.
+inputs (reference-plane deviations, threshold, fall-line and p* quadratic forms, |R|) as in the
+kernel.
 """
 
 import math
@@ -286,7 +287,7 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, cal, rejec
             rough[i, j] = rbest
             rough_sigma[i, j] = math.sqrt((1.0 + quad) * s2)      # eq. 7.13
             if reject:
-                _, var_g, var_r = calibrated_sigmas(s2, t_in, qg, quad, pbest, cal)
+                _, var_g, var_r = calibrated_sigmas(e, mean, var, t_in, qg, quad, pbest, cal)
                 slope_sigma[i, j] = math.sqrt(var_g) / pixel_size * cs * cs
                 rough_sigma[i, j] = math.sqrt(var_r)
             n_inliers[i, j] = eta
