@@ -16,17 +16,20 @@ sigma^2 f(c) (X^T X)^-1 (along the fall line; f = 1 without truncation, eq. 7.5)
 roughness of noise alone, R = the residual of largest modulus among the footprint nodes {m}
 (eq. 7.9-7.11), has E[R^2] = V0(c) sigma^2. f, V0, and the (1 - ALPHA) quantile Q(c) of |R| /
 sigma are tables per window geometry from a seeded Monte Carlo at unit noise
-(:mod:`landsafe.terrain.sigma_calibration`), as are the constants G, tau0^2, tau1^2 below.
+(:mod:`landsafe.terrain.sigma_calibration`), as are the constants G and tau_j^2 below.
 
 **Per window** (:func:`calibrated_sigmas`), from the deviations e_i of all n^2 nodes from the
 LMedS reference plane (those sigma_w is the standard deviation of) and the threshold t = k sigma_w:
 
-1. *The noise sigma, robust to a feature.* If the largest |e_i - mean e| exceeds G sigma_w (G:
-   the (1 - ALPHA) quantile of that ratio for noise alone, Grubbs's test), that node is a
-   feature and is left out; sigma^2 = s_w'^2 / tau_j^2, s_w' the standard deviation of the
-   nodes kept, tau_j^2 its mean at unit noise (j = 0: none left out, j = 1: one node of the
-   window far out). On noise alone this is the efficient scale of all n^2 nodes (not of the
-   truncated inliers); a boulder node no longer inflates it.
+1. *The noise sigma, robust to features.* The generalised extreme-studentised-deviate test
+   (Rosner 1983; Grubbs's test repeated, which a feature of several nodes cannot mask): the
+   nodes are taken out one by one in order of |e_i - mean e|, up to J = min(n^2 // 4, 12);
+   R_j = the deviation of the j-th from the mean of the nodes still in, over their standard
+   deviation. The j* nodes up to the last j with R_j > G (G: the (1 - ALPHA) quantile of R_1
+   for noise alone) are features and are left out; sigma^2 = s_j*^2 / tau_j*^2, s_j* the
+   standard deviation of the nodes kept, tau_j^2 its mean at unit noise with j nodes of the
+   window far out. On noise alone this is the scale of all n^2 nodes (not of the truncated
+   inliers); a boulder or a rim no longer inflates it.
 2. *The truncation point* c = t / sigma in noise units: ~1 on noise alone, larger when a
    feature inflates sigma_w (then the truncation fades: f -> 1).
 3. sigma_g^2 = f(c) sigma^2 u^T (X^T X)^-1 u / r_DTM^2 (eq. 7.5 along the fall line, inflated by
@@ -42,7 +45,7 @@ ALPHA = 0.05 is the thesis's confidence level of the upper bounds of 8.2 (95 %).
 
 The table ``cal`` has the rows f, V0, Q over the columns c = C_GRID (the last, c = inf: no
 truncation, the all-node fit of a degenerate window, f = 1 exactly) and a fourth row holding
-(G, tau0^2, tau1^2) in its first three places.
+(G, J, tau_0^2, ..., tau_J^2).
 """
 
 from __future__ import annotations
@@ -69,15 +72,29 @@ def calibrated_sigmas(e, mean, ss, thr, qg, quad, r_abs, cal):
     ``qg``: u^T (X^T X)^-1 u (pixels^-2); ``quad``: x*^T (X^T X)^-1 x* (eq. 7.12); ``r_abs``: |R|.
     """
     nn = e.size
-    big = 0.0
-    for k in range(nn):
-        big = max(big, abs(e[k] - mean))
     if not (ss > 0.0):
         return 0.0, 0.0, 0.0                                  # exactly planar: no scatter
-    if big * big > cal[3, 0] * cal[3, 0] * ss / nn:          # Grubbs: the node is a feature
-        sig2 = max(ss - big * big * nn / (nn - 1), 0.0) / (nn - 1) / cal[3, 2]
-    else:
-        sig2 = ss / nn / cal[3, 1]
+    g2 = cal[3, 0] * cal[3, 0]
+    sig2 = ss / nn / cal[3, 2]
+    s1, s2k, kept = mean * nn, ss + mean * mean * nn, nn     # sums of e and e^2 over the nodes kept
+    prev, prev_k = math.inf, nn
+    for j in range(1, int(cal[3, 1]) + 1):
+        # the next node in the order of (|e - mean e|, index), after the previous one: no mask
+        dev, kc = -1.0, -1
+        for k in range(nn):
+            d = abs(e[k] - mean)
+            if (d < prev or (d == prev and k < prev_k)) and (d > dev or (d == dev and k > kc)):
+                dev, kc = d, k
+        if kc < 0:
+            break
+        prev, prev_k, ec = dev, kc, e[kc]
+        mk = s1 / kept
+        var_k = max(s2k / kept - mk * mk, 0.0)
+        out = (ec - mk) * (ec - mk) > g2 * var_k             # R_j > G
+        s1, s2k, kept = s1 - ec, s2k - ec * ec, kept - 1
+        if out:
+            mk = s1 / kept
+            sig2 = max(s2k / kept - mk * mk, 0.0) / cal[3, 2 + j]
     last = C_GRID.size - 1
     if thr == math.inf:
         i, u = last, 0.0

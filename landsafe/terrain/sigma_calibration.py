@@ -11,9 +11,9 @@ smooth in c), and give
   is isotropic, so this is the ratio of the gradient's covariance to eq. 7.5's with the true sigma;
 * V0(c) = mean R^2 and Q(c) = the (1 - ALPHA) quantile of |R| (R of eq. 7.9-7.11);
 * G = the (1 - ALPHA) quantile of max |e_i - mean e| / sigma_w (e: deviations from the LMedS
-  reference plane; it does not depend on the threshold), tau0^2 = the mean sigma_w^2 of the
-  windows below G, tau1^2 = the mean of sigma_w^2 without the node of largest deviation when one
-  node is raised by 1000 sigma (window t raises node t mod n^2: all positions equally).
+  reference plane; it does not depend on the threshold), tau_0^2 = the mean sigma_w^2 of the
+  windows below G, tau_j^2 (j = 1..J) = the mean variance of the other nodes when j nodes of
+  the window, at random distinct places, are raised by ``FAR`` sigma.
 
 Seeded (``SEED``), so the tables, and with them every sigma, are deterministic. They are computed
 once per geometry and process (about 0.1 s at n = 3, 1 s at n = 15); print one with
@@ -33,21 +33,25 @@ import numpy as np
 from landsafe.terrain.plane_sigma import ALPHA, C_GRID
 from landsafe.terrain.robust_plane import _consensus, _least_squares, _triplet_tables
 
-__all__ = ["unit_noise_table", "forced_threshold_fits", "N_WINDOWS", "SEED", "FAR"]
+__all__ = ["unit_noise_table", "forced_threshold_fits", "removable", "N_WINDOWS", "SEED", "FAR"]
 
 N_WINDOWS = 6000
 SEED = 20261215
-FAR = 1000.0    # sigma: a node this far out is always the one Grubbs's test leaves out
+FAR = 1000.0    # sigma: nodes this far out are always the ones the outlier test leaves out
+
+
+def removable(n: int) -> int:
+    """J of :mod:`~landsafe.terrain.plane_sigma`: at most this many feature nodes are left out."""
+    return min(n * n // 4, 12)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def forced_threshold_fits(W, thr, mats, tri, others, x, y, foot, inv_p2, out):
+def forced_threshold_fits(W, thr, mats, tri, others, x, y, foot, inv_p2, out, dev):
     """The estimator of ``robust_filter`` on each row of ``W`` (n^2 heights) with the inlier
     threshold ``thr`` (> 0: fixed; < 0: -thr times sigma_w, the thesis's rule; inf: all nodes).
 
     Writes out[t] = (g_x, g_y, s^2 of eq. 7.6, trace (X^T X)^-1 of the gradient / 2, R, eta,
-    max |e_i - mean e| / sigma_w, sigma_w^2, sigma_w^2 without the node of largest deviation),
-    gradients in height units per pixel.
+    max |e_i - mean e| / sigma_w, sigma_w^2), gradients in height units per pixel; dev[t] = e.
     """
     nn = W.shape[1]
     k_lo = (nn - 4) // 2
@@ -92,7 +96,7 @@ def forced_threshold_fits(W, thr, mats, tri, others, x, y, foot, inv_p2, out):
         out[t, 0], out[t, 1], out[t, 2] = gx, gy, rss / (eta - 3)
         out[t, 3], out[t, 4], out[t, 5] = 0.5 * (inv[0, 0] + inv[1, 1]), rbest, eta
         out[t, 6], out[t, 7] = big / math.sqrt(ss / nn), ss / nn
-        out[t, 8] = (ss - big * big * nn / (nn - 1)) / (nn - 1)
+        dev[t] = e
 
 
 @functools.lru_cache(maxsize=64)
@@ -100,20 +104,24 @@ def _table(n: int, foot_bytes: bytes) -> np.ndarray:
     tri, mats, others, x, y = _triplet_tables(n)
     foot = np.frombuffer(foot_bytes, dtype=np.bool_).copy()
     nn = n * n
-    cal = np.zeros((4, C_GRID.size))
-    out = np.empty((N_WINDOWS, 9))
+    n_out = removable(n)
+    cal = np.zeros((4, C_GRID.size))       # n_out + 3 <= C_GRID.size holds the last row
+    out, dev = np.empty((N_WINDOWS, 8)), np.empty((N_WINDOWS, nn))
     rng = np.random.default_rng(SEED)
     W = rng.normal(size=(N_WINDOWS, nn))
     for col, c in enumerate(C_GRID):
-        forced_threshold_fits(W, c, mats, tri, others, x, y, foot, 0.0, out)
+        forced_threshold_fits(W, c, mats, tri, others, x, y, foot, 0.0, out, dev)
         # plain least squares on all nodes (c = inf): eq. 7.5 is exact, f = 1
         f = 1.0 if math.isinf(c) else 0.5 * np.mean(out[:, 0] ** 2 + out[:, 1] ** 2) / out[:, 3].mean()
         cal[:3, col] = f, np.mean(out[:, 4] ** 2), np.quantile(np.abs(out[:, 4]), 1.0 - ALPHA)
     g = np.quantile(out[:, 6], 1.0 - ALPHA)
-    tau0 = out[out[:, 6] <= g, 7].mean()
-    W[np.arange(N_WINDOWS), np.arange(N_WINDOWS) % nn] += FAR
-    forced_threshold_fits(W, math.inf, mats, tri, others, x, y, foot, 0.0, out)
-    cal[3, :3] = g, tau0, out[:, 8].mean()
+    cal[3, :3] = g, n_out, out[out[:, 6] <= g, 7].mean()
+    places = np.argsort(rng.random((N_WINDOWS, nn)), axis=1)
+    for j in range(1, n_out + 1):
+        far = np.zeros((N_WINDOWS, nn), bool)
+        np.put_along_axis(far, places[:, :j], True, axis=1)
+        forced_threshold_fits(W + FAR * far, math.inf, mats, tri, others, x, y, foot, 0.0, out, dev)
+        cal[3, 2 + j] = np.ma.masked_array(dev, far).var(axis=1).mean()
     cal.setflags(write=False)
     return cal
 
@@ -135,4 +143,4 @@ if __name__ == "__main__":
     print("c   " + " ".join(f"{c:6.2f}" for c in C_GRID))
     for name, row in zip(("f", "V0", "Q"), table):
         print(f"{name:3s} " + " ".join(f"{v:6.3f}" for v in row))
-    print("G = %.3f, tau0^2 = %.4f, tau1^2 = %.4f" % tuple(table[3, :3]))
+    print("G = %.3f, tau_j^2 =" % table[3, 0], " ".join(f"{v:.3f}" for v in table[3, 2:3 + int(table[3, 1])]))

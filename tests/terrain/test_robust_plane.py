@@ -119,7 +119,7 @@ def test_2d_case_of_7_3_outlier_rejected_vs_biased():
     assert plain.roughness_sigma > 2.0 * robust.roughness_sigma           # inflated
 
 
-def _monte_carlo(n, k_sigma, boulder, seed, grid=34, noise=0.05, slope_deg=10.0, p=2.0):
+def _monte_carlo(n, k_sigma, boulder, seed, grid=34, noise=0.05, slope_deg=10.0, p=2.0, reject=True, height=0.8):
     rng = np.random.default_rng(seed)
     h = (n - 1) // 2
     size = grid * n                                 # independent windows side by side
@@ -128,28 +128,58 @@ def _monte_carlo(n, k_sigma, boulder, seed, grid=34, noise=0.05, slope_deg=10.0,
     z = g * (math.cos(0.3) * cols + math.sin(0.3) * rows) + rng.normal(0, noise, (size, size))
     ci = np.arange(grid) * n + h
     if boulder:
-        z[np.ix_(ci, ci + 1)] += 0.8
-    out = characterize_array(z, p, n * p - 0.5, True, k_sigma)
+        z[np.ix_(ci, ci + 1)] += height
+    out = characterize_array(z, p, n * p - 0.5, reject, k_sigma)
     sel = np.ix_(ci, ci)
     return {k: v[sel] for k, v in out.items()}
 
 
-@pytest.mark.parametrize("n", [3, 5])
-def test_sigmas_match_monte_carlo_scatter_with_an_outlier(n):
-    """Plane + noise + one boulder node per window: 7.8 and 7.13 vs the empirical scatter."""
-    o = _monte_carlo(n, 1.0, True, seed=3 + n)
-    assert np.sqrt(np.mean(o["slope_sigma"] ** 2)) / o["slope"].std() == pytest.approx(1.0, abs=0.10)
-    assert np.sqrt(np.mean(o["roughness_sigma"] ** 2)) / o["roughness"].std() == pytest.approx(1.0, abs=0.10)
-    assert o["roughness"].mean() == pytest.approx(0.8, abs=0.01)
+@pytest.mark.parametrize("boulder", [False, True], ids=["noise", "boulder"])
+@pytest.mark.parametrize("n", [3, 5, 7])
+def test_sigmas_match_monte_carlo_scatter(n, boulder):
+    """SPEC-INDEX 7.2 outlier rule: with the thesis's 1 sigma_w inliers, sigma_S (eq. 7.8) and
+    sigma_R (eq. 7.13) predict the empirical scatter of S and R within 0.85-1.15, on a noisy plane
+    and on one with a boulder node in every footprint (the table of docs/terrain.md)."""
+    o = _monte_carlo(n, 1.0, boulder, seed=3 + n + (10 if boulder else 0))
+    assert np.sqrt(np.mean(o["slope_sigma"] ** 2)) / o["slope"].std() == pytest.approx(1.0, abs=0.15)
+    assert np.sqrt(np.mean(o["roughness_sigma"] ** 2)) / o["roughness"].std() == pytest.approx(1.0, abs=0.15)
+    assert o["n_inliers"].mean() < n * n - (0.5 if boulder else 0.2 * n * n)   # the 1 sigma_w rule is in force
+    if boulder:
+        assert o["roughness"].mean() == pytest.approx(0.8, abs=0.01)
 
 
-def test_sigmas_match_monte_carlo_scatter_pure_noise():
-    """A noisy plane without outliers: with a 3-sigma threshold 7.8 matches the scatter within 10 %;
-    with the thesis's 1-sigma_w rule it under-estimates it (documented in docs/terrain.md)."""
-    o = _monte_carlo(3, 3.0, False, seed=1)
-    assert np.sqrt(np.mean(o["slope_sigma"] ** 2)) / o["slope"].std() == pytest.approx(1.0, abs=0.10)
-    o = _monte_carlo(3, 1.0, False, seed=1)
-    assert np.sqrt(np.mean(o["slope_sigma"] ** 2)) / o["slope"].std() < 0.6
+def test_thesis_sigma_under_estimates_on_noise_the_calibrated_does_not():
+    """On a noisy plane eq. 7.6 on the truncated inliers with eq. 7.5 gives about 1/3 of the slope
+    scatter (docs/terrain.md); without outlier detection (plain least squares) eq. 7.5 is exact."""
+    o = _monte_carlo(5, 1.0, False, seed=1)
+    plain = _monte_carlo(5, 1.0, False, seed=1, reject=False)
+    assert np.sqrt(np.mean(plain["slope_sigma"] ** 2)) / plain["slope"].std() == pytest.approx(1.0, abs=0.1)
+    # the robust fit scatters more than plain least squares, and its sigma says so
+    assert o["slope"].std() > 1.5 * plain["slope"].std()
+    assert np.mean(o["slope_sigma"] ** 2) > 2.0 * np.mean(plain["slope_sigma"] ** 2)
+
+
+def test_sigmas_scale_with_the_noise_and_ignore_an_added_plane():
+    """Equivariance (plane_sigma): heights a z + b give sigma_g (eq. 7.8: sigma_S / cos^2 S) and
+    sigma_R a times those of z, and an added
+    plane leaves sigma_R alone (sigma_S follows the fall line, which the plane turns), wherever the
+    consensus picks the same triplet (the normal-distance weighting can change it: here rarely)."""
+    rng = np.random.default_rng(8)
+    z = rng.normal(0, 0.05, (40, 40))
+    z[rng.random(z.shape) < 0.03] += 0.6                          # boulder nodes
+    rows, cols = np.mgrid[0:40, 0:40] * 2.0
+    a = characterize_array(z, 2.0, 9.5)
+    ok = np.isfinite(a["slope"])
+    for b, scale, names in [(characterize_array(3.0 * z + 17.0, 2.0, 9.5), 3.0, ("slope_sigma", "roughness_sigma")),
+                            (characterize_array(z + 1e-3 * cols - 2e-3 * rows, 2.0, 9.5), 1.0, ("roughness_sigma",))]:
+        same = ok & np.isclose(b["roughness"], scale * a["roughness"], rtol=1e-9, atol=1e-12)
+        same &= b["n_inliers"] == a["n_inliers"]
+        assert same.sum() > 0.9 * ok.sum()
+        for name in names:
+            # sigma_g = sigma_S / cos^2 S (eq. 7.8) is the equivariant one
+            unit_a, unit_b = ((np.cos(o["slope"]) ** -2 if name == "slope_sigma" else 1.0) for o in (a, b))
+            np.testing.assert_allclose((b[name] * unit_b)[same], scale * (a[name] * unit_a)[same], rtol=1e-6,
+                                       err_msg=name)
 
 
 def test_window_touching_nodata_is_nodata():

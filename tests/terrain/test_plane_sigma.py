@@ -1,0 +1,84 @@
+"""Calibrated sigmas of the robust plane (plane_sigma, sigma_calibration; issue 15, item 2)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from landsafe.terrain.plane_sigma import C_GRID, calibrated_sigmas
+from landsafe.terrain.robust_plane import _triplet_tables, footprint_mask, kernel_tables, robust_filter
+from landsafe.terrain.sigma_calibration import _table, forced_threshold_fits, unit_noise_table
+
+
+@pytest.mark.parametrize("n", [3, 5, 7])
+def test_calibration_runs_the_production_estimator(n):
+    """forced_threshold_fits with the thesis's rule gives robust_filter's slope, R and eta."""
+    p, d_fp = 2.0, 2.0 * n - 0.5
+    mats, tri, others, x, y, foot, cal = kernel_tables(n, p, d_fp)
+    rng = np.random.default_rng(n)
+    windows = rng.normal(0, 0.05, (300, n, n))
+    windows[::3, n // 2, n // 2 + 1] += 0.8                     # some with a boulder node
+    out, dev = np.empty((300, 8)), np.empty((300, n * n))
+    w = (windows - windows[:, n // 2, n // 2][:, None, None]).reshape(300, -1)
+    forced_threshold_fits(w, -1.0, mats, tri, others, x, y, foot, 1.0 / p ** 2, out, dev)
+    for t in range(300):
+        outs = [np.empty((1, 1)) for _ in range(5)]
+        robust_filter(windows[t], p, n, mats, tri, others, x, y, foot, cal, True, 1.0, *outs)
+        assert outs[0][0, 0] == pytest.approx(math.atan(math.hypot(out[t, 0], out[t, 1]) / p), rel=1e-9, abs=1e-12)
+        assert outs[2][0, 0] == pytest.approx(out[t, 4], rel=1e-9, abs=1e-12)
+        assert outs[4][0, 0] == out[t, 5]
+
+
+@pytest.mark.parametrize("n", [3, 7])
+def test_no_truncation_reproduces_least_squares_theory(n):
+    """At c = inf (plain least squares) the Monte Carlo gives eq. 7.5's covariance (f = 1) and, for
+    a footprint of the centre node alone, E[R^2] = 1 - leverage of the centre = 1 - 1/n^2."""
+    tri, mats, others, x, y = _triplet_tables(n)
+    centre = np.zeros(n * n, bool)
+    centre[n * n // 2] = True
+    w = np.random.default_rng(1).normal(size=(20000, n * n))
+    out, dev = np.empty((20000, 8)), np.empty((20000, n * n))
+    forced_threshold_fits(w, math.inf, mats, tri, others, x, y, centre, 0.0, out, dev)
+    assert 0.5 * np.mean(out[:, 0] ** 2 + out[:, 1] ** 2) / out[:, 3].mean() == pytest.approx(1.0, abs=0.03)
+    assert np.mean(out[:, 4] ** 2) == pytest.approx(1.0 - 1.0 / n ** 2, rel=0.03)
+    assert unit_noise_table(n, centre)[1, -1] == pytest.approx(1.0 - 1.0 / n ** 2, rel=0.05)
+
+
+@pytest.mark.parametrize("n", [3, 5, 7])
+def test_tables_fade_to_no_truncation(n):
+    """Far thresholds truncate nothing: f(8) -> 1, V0(8) -> V0(inf); heavy truncation pulls the
+    refit (f(1) > 1.4) and a maximum of noise is larger than one node's error (V0 > 2)."""
+    cal = unit_noise_table(n, footprint_mask(n, 1.0, n - 0.25))
+    assert cal[0, -2] == pytest.approx(1.0, abs=0.03) and cal[0, -1] == 1.0
+    assert cal[1, -2] == pytest.approx(cal[1, -1], rel=0.03)
+    assert cal[0, list(C_GRID).index(1.0)] > 1.4
+    assert (cal[1, :-1] > 2.0).all() and (np.diff(cal[2, :-1]) <= 0.05).all()
+    g, n_out, tau0, tau1 = cal[3, :4]
+    assert 2.0 < g < 4.0 and n_out == min(n * n // 4, 12) and 0.8 < tau0 < 1.3 and 0.8 < tau1 < 1.3
+
+
+def test_tables_are_deterministic_and_checked():
+    foot = footprint_mask(5, 2.0, 9.5)
+    first = unit_noise_table(5, foot).copy()
+    _table.cache_clear()
+    assert np.array_equal(unit_noise_table(5, foot), first)
+    with pytest.raises(ValueError, match="footprint mask has 9 nodes"):
+        unit_noise_table(5, np.ones(9, bool))
+
+
+def test_calibrated_sigmas_limits():
+    cal = unit_noise_table(3, footprint_mask(3, 2.0, 5.6))
+    e = np.zeros(9)
+    assert calibrated_sigmas(e, 0.0, 0.0, 1e-9, 0.25, 0.4, 0.0, cal) == (0.0, 0.0, 0.0)   # exactly planar
+    e = np.array([0.0, 0.1, -0.1, 0.05, 0.0, -0.05, 0.02, 0.0, -0.02])
+    ss = float(np.sum((e - e.mean()) ** 2))
+    sig2, var_g, var_r = calibrated_sigmas(e, e.mean(), ss, math.inf, 0.25, 0.4, 0.5, cal)
+    assert sig2 == pytest.approx(ss / 9 / cal[3, 2])                   # no node beyond G sigma_w
+    assert var_g == pytest.approx(0.25 * sig2)                          # c = inf: eq. 7.5 (f = 1)
+    assert var_r == pytest.approx(1.4 * sig2)                           # |R| = 0.5 >> noise: eq. 7.13
+    e[1] = 5.0                                                          # a feature node: left out
+    ss2 = float(np.sum((e - e.mean()) ** 2))
+    sig2b, _, var_rb = calibrated_sigmas(e, e.mean(), ss2, math.inf, 0.25, 0.4, 0.01, cal)
+    kept = np.delete(e, 1)
+    assert sig2b == pytest.approx(np.var(kept) / cal[3, 3])
+    assert var_rb == pytest.approx(cal[1, -1] * sig2b)                  # |R| within noise: order statistic
