@@ -6,6 +6,7 @@ that ``landsafe.terrain.features`` stays fast to import in the touchdown simulat
 * ``features``      -- Pike crater and half-sphere boulder height fields (7.3, Fig. 7-9)
 * ``dem``           -- reading GDAL rasters (GeoTIFF, PDS3, ISIS) into xarray (``read_dem``)
 * ``robust_plane``  -- deterministic-consensus robust plane fit, eq. 7.1-7.6, 7.12
+* ``plane_sigma``   -- sigma_S, sigma_R consistent with the 1 sigma_w outlier rule (``sigma_calibration``: its tables)
 * ``characterize``  -- slope, roughness and their sigmas on a moving window, eq. 7.7-7.13
 * ``synthetic``     -- the embedded synthetic lunar south-polar landing site
 * ``illumination``  -- shadow / incidence map and hillshade (9.3)

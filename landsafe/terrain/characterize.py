@@ -28,9 +28,9 @@ __all__ = ["window_size", "characterize", "characterize_array", "characterize_fi
 # name -> (units, long_name); slope outputs in degrees at the edge (SPEC-INDEX, 7.8).
 OUTPUTS = {
     "slope": ("deg", "terrain slope of the robust mean plane (eq. 7.7)"),
-    "slope_sigma": ("deg", "standard deviation of the slope (eq. 7.8)"),
+    "slope_sigma": ("deg", "standard deviation of the slope (eq. 7.8, calibrated for the outlier rule)"),
     "roughness": ("m", "dominant roughness under the footprint, z - z0 at p* (eq. 7.9-7.11)"),
-    "roughness_sigma": ("m", "standard deviation of the roughness (eq. 7.13)"),
+    "roughness_sigma": ("m", "standard deviation of the roughness (eq. 7.13, calibrated for the outlier rule)"),
     "n_inliers": ("1", "number of inlier nodes eta of the least-squares plane (eq. 7.4-7.6)"),
 }
 
