@@ -18,7 +18,7 @@ roughness of noise alone, R = the residual of largest modulus among the footprin
 sigma are tables per window geometry from a seeded Monte Carlo at unit noise
 (:mod:`landsafe.terrain.sigma_calibration`), as are the constants G and tau_j^2 below.
 
-**Per window** (:func:`calibrated_sigmas`), from the deviations e_i of all n^2 nodes from the
+**Per window** (:func:`noise_variance`, then :func:`calibrated_sigmas`), from the deviations e_i of all n^2 nodes from the
 LMedS reference plane (those sigma_w is the standard deviation of) and the threshold t = k sigma_w:
 
 1. *The noise sigma, robust to features.* The generalised extreme-studentised-deviate test
@@ -55,7 +55,7 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["C_GRID", "ALPHA", "calibrated_sigmas"]
+__all__ = ["C_GRID", "ALPHA", "noise_variance", "calibrated_sigmas"]
 
 # Truncation points c (threshold / noise sigma) of the table; dense where f and V0 bend (c ~ 1-3).
 C_GRID = np.array([0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.35, 1.5, 1.7, 1.9, 2.1, 2.4, 2.7, 3.0, 3.4, 3.9, 4.5,
@@ -63,31 +63,37 @@ C_GRID = np.array([0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.35, 1.5, 1.7, 1.9, 2.1, 
 ALPHA = 0.05
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def calibrated_sigmas(e, mean, ss, thr, qg, quad, r_abs, cal):
-    """(sigma^2, sigma_g^2 in (height / pixel)^2, sigma_R^2) of one window (module docstring, steps 1-4).
+@numba.njit(cache=True, nogil=True, inline="always", error_model="numpy")
+def _deviation(zpad, r0, c0, n, zc, gx, gy, b0, x, y, k):
+    """e_k of the window zpad[r0:r0 + n, c0:c0 + n]: the same expression as the kernel's."""
+    return (zpad[r0 + k // n, c0 + k % n] - zc) - (gx * x[k] + gy * y[k] + b0)
 
-    ``e``: the n^2 deviations from the reference plane, ``mean`` their mean, ``ss`` the sum of
-    (e - mean)^2; ``thr``: the inlier threshold k sigma_w (m; inf when all nodes were used);
-    ``qg``: u^T (X^T X)^-1 u (pixels^-2); ``quad``: x*^T (X^T X)^-1 x* (eq. 7.12); ``r_abs``: |R|.
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def noise_variance(zpad, r0, c0, n, zc, gx, gy, b0, x, y, mean, ss, cal):
+    """sigma^2 of the noise (module docstring, step 1) of the window zpad[r0:r0 + n, c0:c0 + n].
+
+    ``zc``: its centre height; (gx, gy, b0): the LMedS reference plane (per pixel, relative to zc);
+    ``mean``, ``ss``: the mean of the deviations e and the sum of (e - mean)^2 (sigma_w's).
     """
-    nn = e.size
+    nn = n * n
     if not (ss > 0.0):
-        return 0.0, 0.0, 0.0                                  # exactly planar: no scatter
+        return 0.0                                            # exactly planar: no scatter
     g2 = cal[3, 0] * cal[3, 0]
     sig2 = ss / nn / cal[3, 2]
     s1, s2k, kept = mean * nn, ss + mean * mean * nn, nn     # sums of e and e^2 over the nodes kept
     prev, prev_k = math.inf, nn
     for j in range(1, int(cal[3, 1]) + 1):
         # the next node in the order of (|e - mean e|, index), after the previous one: no mask
-        dev, kc = -1.0, -1
+        dev, kc, ec = -1.0, -1, 0.0
         for k in range(nn):
-            d = abs(e[k] - mean)
+            ek = _deviation(zpad, r0, c0, n, zc, gx, gy, b0, x, y, k)
+            d = abs(ek - mean)
             if (d < prev or (d == prev and k < prev_k)) and (d > dev or (d == dev and k > kc)):
-                dev, kc = d, k
+                dev, kc, ec = d, k, ek
         if kc < 0:
             break
-        prev, prev_k, ec = dev, kc, e[kc]
+        prev, prev_k = dev, kc
         mk = s1 / kept
         var_k = max(s2k / kept - mk * mk, 0.0)
         out = (ec - mk) * (ec - mk) > g2 * var_k             # R_j > G
@@ -95,6 +101,17 @@ def calibrated_sigmas(e, mean, ss, thr, qg, quad, r_abs, cal):
         if out:
             mk = s1 / kept
             sig2 = max(s2k / kept - mk * mk, 0.0) / cal[3, 2 + j]
+    return sig2
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def calibrated_sigmas(sig2, thr, qg, quad, r_abs, cal):
+    """(sigma_g^2 in (height / pixel)^2, sigma_R^2) of one window (module docstring, steps 2-4).
+
+    ``sig2``: :func:`noise_variance`; ``thr``: the inlier threshold k sigma_w (m; inf when all
+    nodes were used); ``qg``: u^T (X^T X)^-1 u (pixels^-2); ``quad``: x*^T (X^T X)^-1 x*
+    (eq. 7.12); ``r_abs``: |R|.
+    """
     last = C_GRID.size - 1
     if thr == math.inf:
         i, u = last, 0.0
@@ -109,4 +126,4 @@ def calibrated_sigmas(e, mean, ss, thr, qg, quad, r_abs, cal):
     v0 = cal[1, i] + u * (cal[1, j] - cal[1, i])
     q = cal[2, i] + u * (cal[2, j] - cal[2, i])
     var_r = (1.0 + f * quad) * sig2 if r_abs * r_abs > q * q * sig2 else v0 * sig2
-    return sig2, f * sig2 * qg, var_r
+    return f * sig2 * qg, var_r

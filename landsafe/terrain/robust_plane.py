@@ -43,7 +43,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from landsafe.terrain.plane_sigma import calibrated_sigmas
+from landsafe.terrain.plane_sigma import calibrated_sigmas, noise_variance
 
 __all__ = ["triplets", "triplet_spacings", "footprint_mask", "outlier_free_probability", "robust_filter",
            "fit_window", "kernel_tables", "WindowFit", "PLANAR_TOLERANCE", "N_PLANE_PARAMETERS"]
@@ -535,7 +535,8 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, cal, rejec
                     + (inv[2, 0] * xs + inv[2, 1] * ys + inv[2, 2]))  # eq. 7.12, row (x, y, 1)
             var_g, var_r = s2 * qg, (1.0 + quad) * s2              # eq. 7.5 along the fall line, 7.13
             if reject:
-                _, var_g, var_r = calibrated_sigmas(e, mean, var, thr, qg, quad, pbest, cal)
+                sig2 = noise_variance(zpad, i, j, n, zc, bgx, bgy, bb, x, y, mean, var, cal)
+                var_g, var_r = calibrated_sigmas(sig2, thr, qg, quad, pbest, cal)
             slope_sigma[i, j] = math.sqrt(var_g) / pixel_size * cs * cs   # eq. 7.8
             rough[i, j] = rbest
             rough_sigma[i, j] = math.sqrt(var_r)

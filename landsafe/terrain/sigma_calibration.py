@@ -16,7 +16,7 @@ smooth in c), and give
   the window, at random distinct places, are raised by ``FAR`` sigma.
 
 Seeded (``SEED``), so the tables, and with them every sigma, are deterministic. They are computed
-once per geometry and process (about 0.1 s at n = 3, 1 s at n = 15); print one with
+once per geometry and process (0.5 / 1 / 2.7 s CPU at n = 3 / 7 / 15); print one with
 ``python -m landsafe.terrain.sigma_calibration N RADIUS`` (window size, footprint radius in
 pixels), e.g. ``7 3.375``.
 """

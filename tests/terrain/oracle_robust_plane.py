@@ -4,9 +4,9 @@ A frozen copy of ``landsafe.terrain.robust_plane.robust_filter`` (and its helper
 faster consensus and the threaded rows; ``test_kernel_against_oracle`` requires the current
 kernel to reproduce it to 1e-9 on random and real DTMs. Do not edit: it is the reference.
 Its one change since: with outlier detection the sigmas are those of
-:func:`landsafe.terrain.plane_sigma.calibrated_sigmas` (issue 15, item 2), called with the same
-inputs (reference-plane deviations, threshold, fall-line and p* quadratic forms, |R|) as in the
-kernel.
+:func:`landsafe.terrain.plane_sigma.noise_variance` and ``calibrated_sigmas`` (issue 15, item 2),
+called with the same inputs (window, reference plane, threshold, fall-line and p* quadratic
+forms, |R|) as in the kernel.
 """
 
 import math
@@ -14,7 +14,7 @@ import math
 import numba
 import numpy as np
 
-from landsafe.terrain.plane_sigma import calibrated_sigmas
+from landsafe.terrain.plane_sigma import calibrated_sigmas, noise_variance
 from landsafe.terrain.robust_plane import N_PLANE_PARAMETERS, PLANAR_TOLERANCE
 
 
@@ -287,7 +287,8 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, cal, rejec
             rough[i, j] = rbest
             rough_sigma[i, j] = math.sqrt((1.0 + quad) * s2)      # eq. 7.13
             if reject:
-                _, var_g, var_r = calibrated_sigmas(e, mean, var, t_in, qg, quad, pbest, cal)
+                sig2 = noise_variance(zpad, i, j, n, zc, bgx, bgy, bb, x, y, mean, var, cal)
+                var_g, var_r = calibrated_sigmas(sig2, t_in, qg, quad, pbest, cal)
                 slope_sigma[i, j] = math.sqrt(var_g) / pixel_size * cs * cs
                 rough_sigma[i, j] = math.sqrt(var_r)
             n_inliers[i, j] = eta

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from landsafe.terrain.plane_sigma import C_GRID, calibrated_sigmas
+from landsafe.terrain.plane_sigma import C_GRID, calibrated_sigmas, noise_variance
 from landsafe.terrain.robust_plane import _triplet_tables, footprint_mask, kernel_tables, robust_filter
 from landsafe.terrain.sigma_calibration import _table, forced_threshold_fits, unit_noise_table
 
@@ -66,19 +66,26 @@ def test_tables_are_deterministic_and_checked():
         unit_noise_table(5, np.ones(9, bool))
 
 
+def _noise_variance(e, cal):
+    """noise_variance of a 3 x 3 window whose deviations from the plane z = 0 are e (centre 0)."""
+    x, y = np.tile([-1.0, 0.0, 1.0], 3), np.repeat([1.0, 0.0, -1.0], 3)
+    return noise_variance(e.reshape(3, 3), 0, 0, 3, 0.0, 0.0, 0.0, 0.0, x, y, e.mean(),
+                          float(np.sum((e - e.mean()) ** 2)), cal)
+
+
 def test_calibrated_sigmas_limits():
     cal = unit_noise_table(3, footprint_mask(3, 2.0, 5.6))
-    e = np.zeros(9)
-    assert calibrated_sigmas(e, 0.0, 0.0, 1e-9, 0.25, 0.4, 0.0, cal) == (0.0, 0.0, 0.0)   # exactly planar
+    assert _noise_variance(np.zeros(9), cal) == 0.0                                  # exactly planar
     e = np.array([0.0, 0.1, -0.1, 0.05, 0.0, -0.05, 0.02, 0.0, -0.02])
-    ss = float(np.sum((e - e.mean()) ** 2))
-    sig2, var_g, var_r = calibrated_sigmas(e, e.mean(), ss, math.inf, 0.25, 0.4, 0.5, cal)
-    assert sig2 == pytest.approx(ss / 9 / cal[3, 2])                   # no node beyond G sigma_w
-    assert var_g == pytest.approx(0.25 * sig2)                          # c = inf: eq. 7.5 (f = 1)
-    assert var_r == pytest.approx(1.4 * sig2)                           # |R| = 0.5 >> noise: eq. 7.13
-    e[1] = 5.0                                                          # a feature node: left out
-    ss2 = float(np.sum((e - e.mean()) ** 2))
-    sig2b, _, var_rb = calibrated_sigmas(e, e.mean(), ss2, math.inf, 0.25, 0.4, 0.01, cal)
-    kept = np.delete(e, 1)
-    assert sig2b == pytest.approx(np.var(kept) / cal[3, 3])
-    assert var_rb == pytest.approx(cal[1, -1] * sig2b)                  # |R| within noise: order statistic
+    sig2 = _noise_variance(e, cal)
+    assert sig2 == pytest.approx(np.var(e) / cal[3, 2])               # no node beyond G sigma_w
+    var_g, var_r = calibrated_sigmas(sig2, math.inf, 0.25, 0.4, 0.5, cal)
+    assert var_g == pytest.approx(0.25 * sig2)                         # c = inf: eq. 7.5 (f = 1)
+    assert var_r == pytest.approx(1.4 * sig2)                          # |R| = 0.5 >> noise: eq. 7.13
+    assert calibrated_sigmas(sig2, math.inf, 0.25, 0.4, 0.01, cal)[1] == pytest.approx(cal[1, -1] * sig2)
+    one = e.copy()
+    one[1] = 5.0                                                       # a feature node: left out
+    assert _noise_variance(one, cal) == pytest.approx(np.var(np.delete(one, 1)) / cal[3, 3])
+    two = e.copy()
+    two[[1, 2]] = 5.0                                                  # two equal ones: not masked
+    assert _noise_variance(two, cal) == pytest.approx(np.var(np.delete(two, [1, 2])) / cal[3, 4])
