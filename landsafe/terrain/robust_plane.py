@@ -13,7 +13,8 @@ window
    gradient covariance of eq. 7.5;
 4. turns it into slope and sigma_S (eq. 7.7, 7.8) and the dominant roughness at p* among the
    nodes inside the footprint circle with its sigma_R (eq. 7.9-7.13; SPEC-INDEX reading: the
-   design row of p* is (x, y, 1)).
+   design row of p* is (x, y, 1)); with outlier detection both sigmas are calibrated for the
+   truncation of step 2 (:mod:`landsafe.terrain.plane_sigma`, SPEC-INDEX "7.2 outlier rule").
 
 Triplets (reading of Fig. 7-6, whose drawing the text does not reproduce). For a 3 x 3 window
 the N = 12 triplets are the three families of triangles of the grid that are each closed under
