@@ -61,39 +61,43 @@ __all__ = ["C_GRID", "ALPHA", "noise_variance", "calibrated_sigmas"]
 C_GRID = np.array([0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.35, 1.5, 1.7, 1.9, 2.1, 2.4, 2.7, 3.0, 3.4, 3.9, 4.5,
                    5.2, 6.0, 7.0, 8.0, math.inf])
 ALPHA = 0.05
-
-
-@numba.njit(cache=True, nogil=True, inline="always", error_model="numpy")
-def _deviation(zpad, r0, c0, n, zc, gx, gy, b0, x, y, k):
-    """e_k of the window zpad[r0:r0 + n, c0:c0 + n]: the same expression as the kernel's."""
-    return (zpad[r0 + k // n, c0 + k % n] - zc) - (gx * x[k] + gy * y[k] + b0)
+# Nodes nearer than this (in sigma_w) to the mean deviation are never left out as features: a
+# feature filling at most a quarter of the window (J <= n^2 / 4) lies sqrt(3) sigma_w or more
+# from the mean, and noise needs G > 2.5 sigma_w; so only nodes beyond are ordered (speed).
+CANDIDATE = 1.5
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def noise_variance(zpad, r0, c0, n, zc, gx, gy, b0, x, y, mean, ss, cal):
-    """sigma^2 of the noise (module docstring, step 1) of the window zpad[r0:r0 + n, c0:c0 + n].
+def noise_variance(e, mean, ss, cal, buf):
+    """sigma^2 of the noise (module docstring, step 1) from the deviations ``e`` of the n^2 nodes
+    from the LMedS reference plane, their ``mean`` and the sum ``ss`` of (e - mean)^2 (sigma_w's).
 
-    ``zc``: its centre height; (gx, gy, b0): the LMedS reference plane (per pixel, relative to zc);
-    ``mean``, ``ss``: the mean of the deviations e and the sum of (e - mean)^2 (sigma_w's).
+    ``buf``: scratch of at least 2 J values. One pass keeps the J largest |e - mean| beyond
+    ``CANDIDATE`` sigma_w in order (the only nodes the test can leave out); the test then runs on
+    those alone.
     """
-    nn = n * n
+    nn = e.size
     if not (ss > 0.0):
         return 0.0                                            # exactly planar: no scatter
+    n_out = int(cal[3, 1])
+    floor = CANDIDATE * math.sqrt(ss / nn)
+    for q in range(n_out):
+        buf[q] = floor
+    found = 0
+    for k in range(nn):
+        d = abs(e[k] - mean)
+        if d > buf[n_out - 1]:
+            found += 1
+            q = n_out - 1
+            while q > 0 and buf[q - 1] < d:                   # insert, keeping buf[:J] descending
+                buf[q], buf[n_out + q] = buf[q - 1], buf[n_out + q - 1]
+                q -= 1
+            buf[q], buf[n_out + q] = d, e[k]
     g2 = cal[3, 0] * cal[3, 0]
     sig2 = ss / nn / cal[3, 2]
     s1, s2k, kept = mean * nn, ss + mean * mean * nn, nn     # sums of e and e^2 over the nodes kept
-    prev, prev_k = math.inf, nn
-    for j in range(1, int(cal[3, 1]) + 1):
-        # the next node in the order of (|e - mean e|, index), after the previous one: no mask
-        dev, kc, ec = -1.0, -1, 0.0
-        for k in range(nn):
-            ek = _deviation(zpad, r0, c0, n, zc, gx, gy, b0, x, y, k)
-            d = abs(ek - mean)
-            if (d < prev or (d == prev and k < prev_k)) and (d > dev or (d == dev and k > kc)):
-                dev, kc, ec = d, k, ek
-        if kc < 0:
-            break
-        prev, prev_k = dev, kc
+    for j in range(1, min(found, n_out) + 1):
+        ec = buf[n_out + j - 1]
         mk = s1 / kept
         var_k = max(s2k / kept - mk * mk, 0.0)
         out = (ec - mk) * (ec - mk) > g2 * var_k             # R_j > G

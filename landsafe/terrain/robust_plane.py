@@ -536,7 +536,7 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, cal, rejec
                     + (inv[2, 0] * xs + inv[2, 1] * ys + inv[2, 2]))  # eq. 7.12, row (x, y, 1)
             var_g, var_r = s2 * qg, (1.0 + quad) * s2              # eq. 7.5 along the fall line, 7.13
             if reject:
-                sig2 = noise_variance(zpad, i, j, n, zc, bgx, bgy, bb, x, y, mean, var, cal)
+                sig2 = noise_variance(e, mean, var, cal, buf)
                 var_g, var_r = calibrated_sigmas(sig2, thr, qg, quad, pbest, cal)
             slope_sigma[i, j] = math.sqrt(var_g) / pixel_size * cs * cs   # eq. 7.8
             rough[i, j] = rbest

@@ -287,7 +287,7 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, cal, rejec
             rough[i, j] = rbest
             rough_sigma[i, j] = math.sqrt((1.0 + quad) * s2)      # eq. 7.13
             if reject:
-                sig2 = noise_variance(zpad, i, j, n, zc, bgx, bgy, bb, x, y, mean, var, cal)
+                sig2 = noise_variance(e, mean, var, cal, buf)
                 var_g, var_r = calibrated_sigmas(sig2, t_in, qg, quad, pbest, cal)
                 slope_sigma[i, j] = math.sqrt(var_g) / pixel_size * cs * cs
                 rough_sigma[i, j] = math.sqrt(var_r)

@@ -67,10 +67,7 @@ def test_tables_are_deterministic_and_checked():
 
 
 def _noise_variance(e, cal):
-    """noise_variance of a 3 x 3 window whose deviations from the plane z = 0 are e (centre 0)."""
-    x, y = np.tile([-1.0, 0.0, 1.0], 3), np.repeat([1.0, 0.0, -1.0], 3)
-    return noise_variance(e.reshape(3, 3), 0, 0, 3, 0.0, 0.0, 0.0, 0.0, x, y, e.mean(),
-                          float(np.sum((e - e.mean()) ** 2)), cal)
+    return noise_variance(e, e.mean(), float(np.sum((e - e.mean()) ** 2)), cal, np.empty(9))
 
 
 def test_calibrated_sigmas_limits():
