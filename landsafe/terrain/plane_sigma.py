@@ -18,12 +18,14 @@ roughness of noise alone, R = the residual of largest modulus among the footprin
 sigma are tables per window geometry from a seeded Monte Carlo at unit noise
 (:mod:`landsafe.terrain.sigma_calibration`), as are the constants G and tau_j^2 below.
 
-**Per window** (:func:`noise_variance`, then :func:`calibrated_sigmas`), from the deviations e_i of all n^2 nodes from the
-LMedS reference plane (those sigma_w is the standard deviation of) and the threshold t = k sigma_w:
+**Per window** (:func:`noise_variance`, then :func:`calibrated_sigmas`), from the deviations
+e_i of all n^2 nodes from the LMedS reference plane (those sigma_w is the standard deviation of)
+and the threshold t = k sigma_w:
 
 1. *The noise sigma, robust to features.* The generalised extreme-studentised-deviate test
    (Rosner 1983; Grubbs's test repeated, which a feature of several nodes cannot mask): the
-   nodes are taken out one by one in order of |e_i - mean e|, up to J = min(n^2 // 4, 12);
+   nodes beyond ``CANDIDATE`` sigma_w are taken out one by one in order of |e_i - mean e|, up
+   to J = min(n^2 // 4, 12);
    R_j = the deviation of the j-th from the mean of the nodes still in, over their standard
    deviation. The j* nodes up to the last j with R_j > G (G: the (1 - ALPHA) quantile of R_1
    for noise alone) are features and are left out; sigma^2 = s_j*^2 / tau_j*^2, s_j* the
