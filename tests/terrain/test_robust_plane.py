@@ -148,6 +148,15 @@ def test_sigmas_match_monte_carlo_scatter(n, boulder):
         assert o["roughness"].mean() == pytest.approx(0.8, abs=0.01)
 
 
+@pytest.mark.parametrize("height", [0.15, 0.25, 0.4])
+def test_sigmas_conservative_between_the_two_regimes(height):
+    """A boulder node of 3-8 noise sigmas (between noise only and the 16-sigma boulder): the
+    sigmas may over-state the scatter (docs/terrain.md, limits) but never under-state it."""
+    o = _monte_carlo(5, 1.0, True, seed=18, height=height)
+    assert np.sqrt(np.mean(o["slope_sigma"] ** 2)) / o["slope"].std() > 0.9
+    assert np.sqrt(np.mean(o["roughness_sigma"] ** 2)) / o["roughness"].std() > 0.9
+
+
 def test_thesis_sigma_under_estimates_on_noise_the_calibrated_does_not():
     """On a noisy plane eq. 7.6 on the truncated inliers with eq. 7.5 gives about 1/3 of the slope
     scatter (docs/terrain.md); without outlier detection (plain least squares) eq. 7.5 is exact."""
