@@ -13,7 +13,8 @@ window
    gradient covariance of eq. 7.5;
 4. turns it into slope and sigma_S (eq. 7.7, 7.8) and the dominant roughness at p* among the
    nodes inside the footprint circle with its sigma_R (eq. 7.9-7.13; SPEC-INDEX reading: the
-   design row of p* is (x, y, 1)).
+   design row of p* is (x, y, 1)); with outlier detection both sigmas are calibrated for the
+   truncation of step 2 (:mod:`landsafe.terrain.plane_sigma`, SPEC-INDEX "7.2 outlier rule").
 
 Triplets (reading of Fig. 7-6, whose drawing the text does not reproduce). For a 3 x 3 window
 the N = 12 triplets are the three families of triangles of the grid that are each closed under
@@ -45,6 +46,8 @@ from dataclasses import dataclass
 
 import numba
 import numpy as np
+
+from landsafe.terrain.plane_sigma import calibrated_sigmas, noise_variance
 
 __all__ = ["triplets", "triplet_spacings", "footprint_mask", "outlier_free_probability", "robust_filter",
            "fit_window", "kernel_tables", "WindowFit", "PLANAR_TOLERANCE", "N_PLANE_PARAMETERS"]
@@ -391,8 +394,8 @@ def _consensus(w, x, y, mats, tri, inv_p2, k_lo, buf, small, planes, alive, boun
 
 # Rows of the per-pixel state of one chunk of windows (see :func:`robust_filter`).
 (_ZC, _BAD, _BEST, _GXR, _GYR, _BR, _SIGW, _MEAN, _VAR, _S1, _SXX, _SXZ, _SYZ, _SZ,
- _GX, _GY, _B0, _I00, _I01, _I02, _I11, _I12, _I22, _ETA, _RSS, _PBEST, _RBEST, _KBEST) = range(28)
-_N_STATE = 28
+ _GX, _GY, _B0, _I00, _I01, _I02, _I11, _I12, _I22, _ETA, _RSS, _PBEST, _RBEST, _KBEST, _SIG2) = range(29)
+_N_STATE = 29
 _CHUNK = 128    # windows of a row processed together: their state rows stay in the L1 cache
 
 
@@ -537,6 +540,7 @@ def _solve_chunk(zpad, i, j0, n, x, y, w, use_all, inv, st, use, m):
                 use_all[k] = True
             gx, gy, b0 = _least_squares(w, x, y, use_all, inv)
             eta = nn
+            st[_SIGW, j] = math.inf       # no threshold applied: plane_sigma's untruncated limit
             for k in range(nn):
                 use[k, j] = 1.0
         st[_GX, j], st[_GY, j], st[_B0, j], st[_ETA, j] = gx, gy, b0, eta
@@ -573,6 +577,20 @@ def _residuals(zpad, i, j0, n, x, y, foot, zc, gx, gy, b0, rss, pbest, rbest, kb
                 rss[j] += r * r * uk[j]
 
 
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _noise_chunk(zpad, i, j0, n, x, y, cal, e, buf, st, m):
+    """The feature-robust noise sigma^2 of each window (:func:`~landsafe.terrain.plane_sigma.noise_variance`)
+    from its deviations from the reference plane, the ones sigma_w is taken over."""
+    nn = n * n
+    for j in range(m):
+        if not (st[_BAD, j] == 0.0):
+            continue
+        zc, gxr, gyr, br = st[_ZC, j], st[_GXR, j], st[_GYR, j], st[_BR, j]
+        for k in range(nn):
+            e[k] = (zpad[i + k // n, j0 + j + k % n] - zc) - (gxr * x[k] + gyr * y[k] + br)
+        st[_SIG2, j] = noise_variance(e, st[_MEAN, j], st[_VAR, j], cal, buf)
+
+
 @numba.njit(cache=True, nogil=True, inline="always", error_model="numpy")
 def _residual_variance(rss, eta):
     """sigma^2 of eq. 7.6 (SPEC-INDEX reading: divided by eta - phi); the one place where the
@@ -581,9 +599,11 @@ def _residual_variance(rss, eta):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _write_outputs(i, j0, pixel_size, angle_scale, x, y, st, m, slope, slope_sigma, rough, rough_sigma, n_inliers):
+def _write_outputs(i, j0, pixel_size, angle_scale, x, y, reject, cal, st, m, slope, slope_sigma, rough, rough_sigma,
+                   n_inliers):
     """Slope and sigma_S (eq. 7.5, 7.7, 7.8), roughness and sigma_R (eq. 7.10-7.13) and eta of the
-    windows j0 .. j0 + m - 1 of row i; NaN where the window touches nodata."""
+    windows j0 .. j0 + m - 1 of row i; NaN where the window touches nodata. With outlier detection
+    the sigmas are calibrated for its truncation (:mod:`landsafe.terrain.plane_sigma`)."""
     for j in range(m):
         jj = j0 + j
         if not (st[_BAD, j] == 0.0):
@@ -603,21 +623,23 @@ def _write_outputs(i, j0, pixel_size, angle_scale, x, y, st, m, slope, slope_sig
             qg = ux * ux * i00 + 2.0 * ux * uy * i01 + uy * uy * i11
         else:
             qg = 0.5 * (i00 + i11)
-        var_g = s2 * qg / (pixel_size * pixel_size)                  # eq. 7.5 along the fall line
-        slope[i, jj] = s * angle_scale
-        slope_sigma[i, jj] = math.sqrt(var_g) / (1.0 + g * g) * angle_scale   # eq. 7.8: cos^2(arctan g) = 1 / (1 + g^2)
         kb = int(st[_KBEST, j])
         xs, ys = x[kb], y[kb]
         quad = (xs * (i00 * xs + i01 * ys + i02)
                 + ys * (i01 * xs + i11 * ys + i12)
                 + (i02 * xs + i12 * ys + i22))                        # eq. 7.12, row (x, y, 1)
+        var_g, var_r = s2 * qg, (1.0 + quad) * s2                     # eq. 7.5 along the fall line, 7.13
+        if reject:
+            var_g, var_r = calibrated_sigmas(st[_SIG2, j], st[_SIGW, j], qg, quad, st[_PBEST, j], cal)
+        slope[i, jj] = s * angle_scale
+        slope_sigma[i, jj] = math.sqrt(var_g) / pixel_size / (1.0 + g * g) * angle_scale   # eq. 7.8: cos^2(arctan g) = 1 / (1 + g^2)
         rough[i, jj] = st[_RBEST, j]
-        rough_sigma[i, jj] = math.sqrt((1.0 + quad) * s2)              # eq. 7.13
+        rough_sigma[i, jj] = math.sqrt(var_r)
         n_inliers[i, jj] = st[_ETA, j]
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_sigma, angle_scale, slope,
+def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, cal, reject, k_sigma, angle_scale, slope,
                   slope_sigma, rough, rough_sigma, n_inliers):
     """Eq. 7.1-7.13 on every window of ``zpad`` (the output grid padded by h = (n-1)/2 nodes).
 
@@ -625,7 +647,9 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_
     slope and slope_sigma in rad times ``angle_scale`` (1; 180 / pi for degrees), rough and
     rough_sigma in m, n_inliers (eta). ``reject=False``
     skips the outlier detection (ordinary least squares on all nodes, the "w/o" of Table 7-1);
-    ``k_sigma`` is the outlier threshold in units of sigma_w (the thesis: 1).
+    ``k_sigma`` is the outlier threshold in units of sigma_w (the thesis: 1). With outlier
+    detection the sigmas are those of :mod:`landsafe.terrain.plane_sigma` (table ``cal``), consistent
+    with the truncation; without it, eq. 7.5 / 7.13 as they stand (plain least squares).
 
     A row is done in chunks of windows, step by step over all windows of the chunk (consensus,
     outlier threshold, inlier sums, solve, residuals, outputs), so that every sum over a window's
@@ -640,6 +664,7 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_
     w = np.empty(nn)
     buf = np.empty(nn)
     small = np.empty(nn)
+    e = np.empty(nn)
     use_all = np.empty(nn, dtype=np.bool_)
     inv = np.empty((3, 3))
     planes = np.empty((tri.shape[0], 4))
@@ -664,12 +689,14 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, reject, k_
                                              planes, alive, st, m, guess)
                 _outlier_bound(zpad, i, j0, n, x, y, k_sigma, st[_ZC, :m], st[_GXR, :m], st[_GYR, :m], st[_BR, :m],
                                st[_MEAN, :m], st[_VAR, :m], st[_SIGW, :m], m)
+                _noise_chunk(zpad, i, j0, n, x, y, cal, e, buf, st, m)
             _inlier_sums(zpad, i, j0, n, x, y, st[_ZC, :m], st[_GXR, :m], st[_GYR, :m], st[_BR, :m], st[_SIGW, :m],
                          st[_S1, :m], st[_SXX, :m], st[_SXZ, :m], st[_SYZ, :m], st[_SZ, :m], use, m)
             _solve_chunk(zpad, i, j0, n, x, y, w, use_all, inv, st, use, m)
             _residuals(zpad, i, j0, n, x, y, foot, st[_ZC, :m], st[_GX, :m], st[_GY, :m], st[_B0, :m], st[_RSS, :m],
                        st[_PBEST, :m], st[_RBEST, :m], st[_KBEST, :m], use, m)
-            _write_outputs(i, j0, pixel_size, angle_scale, x, y, st, m, slope, slope_sigma, rough, rough_sigma, n_inliers)
+            _write_outputs(i, j0, pixel_size, angle_scale, x, y, reject, cal, st, m, slope, slope_sigma, rough,
+                           rough_sigma, n_inliers)
 
 
 @dataclass(frozen=True)
@@ -684,9 +711,12 @@ class WindowFit:
 
 
 def kernel_tables(n: int, pixel_size: float, footprint_m: float):
-    """Constant inputs of :func:`robust_filter` for window size n: (mats, tri, others, x, y, foot)."""
+    """Constant inputs of :func:`robust_filter` for window size n: (mats, tri, others, x, y, foot, cal)."""
+    from landsafe.terrain.sigma_calibration import unit_noise_table  # it runs this module's estimator
+
     tri, mats, others, x, y = _triplet_tables(_check_window(n))
-    return mats, tri, others, x, y, footprint_mask(n, pixel_size, footprint_m)
+    foot = footprint_mask(n, pixel_size, footprint_m)
+    return mats, tri, others, x, y, foot, unit_noise_table(n, foot)
 
 
 def fit_window(window, pixel_size: float, footprint_m: float | None = None, reject_outliers: bool = True,
