@@ -34,9 +34,8 @@ from typing import Mapping
 import numpy as np
 
 from landsafe.assessment.contact import contact_probability
-from landsafe.assessment.instability import (instability_probability, slope_confidence_bounds,
-                                             weibull_instability_probability)
-from landsafe.assessment.stroke import BOUND_OF_MODE, stroke_exceedance_probability, stroke_probability_map
+from landsafe.assessment.instability import instability_probability, weibull_instability_probability
+from landsafe.assessment.stroke import STROKE_MODES, stroke_probability_map, trend_probability_map
 
 __all__ = [
     "MODES",
@@ -189,8 +188,8 @@ def failure_map(mode: str, model: Mapping, terrain: TerrainLayers, confidence: f
     if kind == "none":
         return np.full(terrain.shape, np.nan)
     if mode == "instability" and kind == "trend":
-        _, upper = slope_confidence_bounds(terrain.slope_deg, terrain.slope_sigma_deg, terrain.n_inliers, confidence)
-        out = stroke_exceedance_probability(upper, float(model["a"]), float(model["b"]))
+        out = trend_probability_map(terrain.slope_deg, terrain.slope_sigma_deg, terrain.n_inliers,
+                                    float(model["a"]), float(model["b"]), confidence)
     elif mode == "instability":
         p = model["params"]
         if model["family"] == "lognormal":
@@ -203,7 +202,7 @@ def failure_map(mode: str, model: Mapping, terrain: TerrainLayers, confidence: f
         out = contact_probability(terrain.roughness_m, terrain.roughness_sigma_m,
                                   float(model["mean"]), float(model["std"]))
     else:
-        assert mode in BOUND_OF_MODE
+        assert mode in STROKE_MODES
         out = stroke_probability_map(mode, terrain.slope_deg, terrain.slope_sigma_deg, terrain.n_inliers,
                                      float(model["a"]), float(model["b"]), confidence)
     return np.asarray(out, dtype=float)

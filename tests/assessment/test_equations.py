@@ -10,7 +10,8 @@ from landsafe.assessment.instability import (
     slope_confidence_bounds,
     weibull_instability_probability,
 )
-from landsafe.assessment.stroke import stroke_exceedance_probability, stroke_probability_map
+from landsafe.assessment.stroke import (THESIS_BOUND_OF_MODE, conservative_slope_bound, stroke_exceedance_probability,
+                                       stroke_probability_map)
 
 # Table 8-4 (lognormal, 95 % confidence data), Table 8-5 (trends), Table 8-6 (soil case)
 MU_L, SIGMA = 3.3158, 0.2081
@@ -42,6 +43,26 @@ def test_8_2_2_tension_uses_lower_bound():
     p = stroke_probability_map("secondary_tension", 11.3, 1.2, 20, a, b, 0.95)
     assert p == pytest.approx(a * np.exp(b * lower))
     assert p > stroke_exceedance_probability(11.3, a, b)  # b < 0: the bound is the adverse side
+
+
+@pytest.mark.parametrize("mode", ["primary_stroke", "secondary_compression", "secondary_tension"])
+def test_every_stroke_trend_is_taken_at_its_adverse_slope_bound(mode):
+    """The end of eq. 8.2's interval follows the trend's sign, not the mode: a tension trend that
+    grows with slope (our RLL's) is read at S_ub, a compression trend that falls at S_lb; with the
+    thesis's Table 8-5 signs this is the thesis's choice (test above)."""
+    lower, upper = slope_confidence_bounds(11.3, 1.2, 20, 0.95)
+    rising = stroke_probability_map(mode, 11.3, 1.2, 20, 0.03, 0.06, 0.95)
+    falling = stroke_probability_map(mode, 11.3, 1.2, 20, 0.03, -0.06, 0.95)
+    assert rising == pytest.approx(0.03 * np.exp(0.06 * upper))
+    assert falling == pytest.approx(0.03 * np.exp(-0.06 * lower))
+    nominal_rising = stroke_exceedance_probability(11.3, 0.03, 0.06)
+    nominal_falling = stroke_exceedance_probability(11.3, 0.03, -0.06)
+    assert rising > nominal_rising and falling > nominal_falling
+
+
+def test_thesis_bound_of_each_mode_is_the_conservative_end_for_table_8_5():
+    for mode, bound in THESIS_BOUND_OF_MODE.items():
+        assert conservative_slope_bound(TREND[mode][1]) == bound
 
 
 def test_8_2_3_contact_example():

@@ -37,7 +37,12 @@ GROUP_MODELS = {
     "RLL-soil": {"ground_contact": {"kind": "clearance_normal", "mean": 0.523, "std": 0.0134, "units": "m"}},
 }
 SNAKEFILE = f"""
+from landsafe.config import config_dict, load_config
 configfile: "config.yaml"
+CONFIG = load_config(config, check_landers=False, check_sites=False)
+config.clear()
+config.update(config_dict(CONFIG))
+include: "{REPO}/workflow/rules/common.smk"
 include: "{REPO}/workflow/rules/assessment.smk"
 include: "{REPO}/workflow/rules/report.smk"
 rule all:
@@ -65,7 +70,7 @@ def write_dispersion(wd: Path, shift: int) -> None:
 @pytest.fixture(scope="module")
 def wd(tmp_path_factory):
     wd = tmp_path_factory.mktemp("assessment_wf")
-    cfg = config_dict(load_config({"sites": {"demo": {"dtm": "dem.tif"}},
+    cfg = config_dict(load_config({"sites": {"demo": {"dtm": "dem.tif", "landing_zone": {"size": 80.0}}},
                                    "assessment": {"failure_models": {"ground_contact": "RLL-soil"}, "plot_dpi": 50}},
                                   check_landers=False, check_sites=False))
     (wd / "config.yaml").write_text(yaml.safe_dump(cfg))

@@ -47,16 +47,21 @@ def test_dispersion_rule(tmp_path):
     disp = DispersionConfig(cell_size=10.0, along_track_3sigma=180.0, cross_track_3sigma=120.0,
                             gates=[{"altitude": 1000.0, "divert_range": 100.0}]).model_dump(mode="json")
     config = {"run": {"case_study": "t", "seed": 1}, "dispersion": disp,
-              "sites": {"s1": {"landing_zone": {"center": None, "size": 400.0}}}}
+              "sites": {"s1": {"dtm": "results/terrain/s1/slope.tif", "landing_zone": {"center": None, "size": 400.0}}}}
     (tmp_path / "config.json").write_text(json.dumps(config))
     (tmp_path / "workflow" / "rules").mkdir(parents=True)
     (tmp_path / "scripts").mkdir()
     (tmp_path / "envs").mkdir()
     (tmp_path / "envs" / "landsafe.yaml").write_text((REPO / "envs" / "landsafe.yaml").read_text())
     (tmp_path / "scripts" / "dispersion.py").write_text((REPO / "scripts" / "dispersion.py").read_text())
-    (tmp_path / "workflow" / "rules" / "dispersion.smk").write_text((REPO / "workflow/rules/dispersion.smk").read_text())
+    for rules in ("common.smk", "dispersion.smk"):
+        (tmp_path / "workflow" / "rules" / rules).write_text((REPO / "workflow" / "rules" / rules).read_text())
     (tmp_path / "Snakefile").write_text(
-        'configfile: "config.json"\ninclude: "workflow/rules/dispersion.smk"\n'
+        # validated once, as the project's Snakefile does (rules pass its typed sections)
+        'from landsafe.config import config_dict, load_config\nconfigfile: "config.json"\n'
+        "CONFIG = load_config(config, check_landers=False, check_sites=False)\n"
+        "config.clear()\nconfig.update(config_dict(CONFIG))\n"
+        'include: "workflow/rules/common.smk"\ninclude: "workflow/rules/dispersion.smk"\n'
         "rule all:\n    input: dispersion_targets()\n    default_target: True\n")
     proc = subprocess.run([sys.executable, "-m", "snakemake", "--cores", "1", "--directory", str(tmp_path)],
                           cwd=tmp_path, capture_output=True, text=True, timeout=600)
