@@ -35,8 +35,13 @@ def exceedance(p: np.ndarray, values: np.ndarray, thresholds: np.ndarray, direct
 
 
 def thresholds_for(values: np.ndarray, step: float) -> np.ndarray:
-    """0, step, 2 step ... up to the first multiple at or above the largest value."""
+    """0, step, 2 step ... up to the first multiple strictly above the largest value.
+
+    So every ">=" curve ends at probability 0 (an exact multiple of the step gets one threshold
+    more) and every "<=" curve at the total mass on cells with data.
+    """
     top = float(np.nanmax(values)) if np.isfinite(values).any() else 0.0
+    # + 1e-9: an exact multiple whose quotient rounds to k - ulp still counts as reaching k
     return step * np.arange(int(np.ceil(top / step + 1e-9)) + 1)
 
 

@@ -32,6 +32,29 @@ def test_encounter_table_monotone():
     assert thresholds_for(np.array([0.0, 2.3]), 0.5)[-1] == 2.5
 
 
+@pytest.mark.parametrize("top, step, last", [(2.3, 0.5, 2.5), (2.0, 0.5, 2.5), (0.7, 0.1, 0.8), (0.0, 1.0, 1.0),
+                                             (np.nan, 0.05, 0.05)])
+def test_thresholds_run_to_the_first_multiple_strictly_above_the_largest_value(top, step, last):
+    x = thresholds_for(np.array([np.nan, 0.0, top]), step)
+    np.testing.assert_allclose(x, step * np.arange(len(x)), rtol=0, atol=1e-12)
+    assert x[-1] == pytest.approx(last, abs=1e-12)
+
+
+def test_every_encounter_curve_ends_at_its_limit():
+    """'>=' curves reach 0 at their last threshold, '<=' curves the mass on cells with data,
+    also when the largest value is an exact multiple of the step (here 10 deg, 0.5 m, 200 DN)."""
+    p = np.array([0.2, 0.3, 0.4, 0.1])  # last cell: no data
+    maps = {"slope": np.array([0.0, 3.0, 10.0, np.nan]), "roughness": np.array([0.1, 0.5, 0.2, np.nan]),
+            "illumination": np.array([0.0, 200.0, 40.0, np.nan])}
+    rows = encounter_table(p, p[::-1], maps, {"slope": 0.5, "roughness": 0.05, "illumination": 1.0})
+    last = {r["quantity"]: r for r in rows}  # the last row of each quantity
+    assert (last["slope"]["threshold"], last["slope"]["p_without_hda"]) == (pytest.approx(10.5), 0.0)
+    assert (last["roughness"]["threshold"], last["roughness"]["p_without_hda"]) == (pytest.approx(0.55), 0.0)
+    assert last["illumination"]["threshold"] == pytest.approx(201.0)
+    assert last["illumination"]["p_without_hda"] == pytest.approx(0.9)
+    assert last["illumination"]["p_with_hda"] == pytest.approx(0.1 + 0.4 + 0.3)  # p reversed: 0.2 on the no-data cell
+
+
 def test_defaults_are_table_8_7():
     cfg = DispersionConfig()
     assert (cfg.ground_track_azimuth, cfg.along_track_3sigma, cfg.cross_track_3sigma) == (180.0, 360.0, 240.0)
