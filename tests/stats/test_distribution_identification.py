@@ -60,3 +60,33 @@ def test_zero_weight_samples_are_not_plotted():
     w = np.r_[np.ones(20), 0.0]
     res = identify_distribution(y, w)
     assert res.candidates["normal"].qq_x.max() == pytest.approx(2.0)
+
+
+@pytest.mark.parametrize("name, law", [
+    ("normal", stats.norm(loc=0.5, scale=0.2)),
+    ("lognormal", stats.lognorm(s=0.4, scale=0.08)),
+    ("weibull", stats.weibull_min(c=1.7, scale=0.3)),
+    ("exponential", stats.expon(scale=0.25)),
+])
+def test_frozen_distribution_is_the_fitted_equation(name, law):
+    """frozen() is the CDF of eq. 6.18-6.20 with the fitted parameters; on samples at the Hazen
+    midpoints of the law (F_i = (i + 1/2) / n, the plotting positions) that is the law itself."""
+    y = law.ppf((np.arange(200) + 0.5) / 200)
+    fit = identify_distribution(y, None, "positive" if name != "normal" else "real").candidates[name]
+    p = fit.params
+    x = np.array([0.05, 0.2, 0.4, 0.9])
+    closed = {
+        "normal": lambda x: stats.norm.cdf((x - p["mu"]) / p["sigma"]),                    # 6.18
+        "lognormal": lambda x: stats.norm.cdf((np.log(x) - p["mu_L"]) / p["sigma"]),      # 6.19
+        "weibull": lambda x: 1.0 - np.exp(-p["lambda"] * x ** p["tau"]),                  # 6.20
+        "exponential": lambda x: 1.0 - np.exp(-p["lambda"] * x),                          # 6.20, tau = 1
+    }[name]
+    np.testing.assert_allclose(fit.frozen().cdf(x), closed(x), rtol=1e-12)
+    tol = 0.02 if name == "exponential" else 1e-9  # the exponential's line through the origin is a fit
+    np.testing.assert_allclose(fit.frozen().cdf(x), law.cdf(x), rtol=tol, atol=tol)
+
+
+def test_frozen_is_none_unless_fitted():
+    res = identify_distribution(np.r_[0.0, np.linspace(0.01, 0.1, 20)], None, support="positive")
+    assert res.candidates["lognormal"].status == "domain_error" and res.candidates["lognormal"].frozen() is None
+    assert res.candidates["normal"].frozen() is not None
