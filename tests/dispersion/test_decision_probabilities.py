@@ -145,3 +145,53 @@ def test_pruning_and_small_eps_recovers_greedy():
         dp.decision_probabilities(scores, 0.0)
     with pytest.raises(ValueError, match="unknown"):
         dp.decision_probabilities(scores, 0.1, method="greedy")
+
+
+def literal_m(c: np.ndarray) -> np.ndarray:
+    """M of eq. (16) written out: m_ij = (1/j) sum_v C(j, v) P(a_i in I_j)^v P~^(j - v), P~ the
+    geometric mean of P(a_k not in I_j) = tau_{j+1} + c_k over the other k <= j (eq. 13, 18)."""
+    lam = c.size
+    tau = np.append(1.0 - c, 0.0)
+    m = np.zeros((lam, lam))
+    for j in range(1, lam + 1):
+        p_in = tau[j - 1] - tau[j]
+        for i in range(j):
+            others = [tau[j] + c[k] for k in range(j) if k != i]
+            p_t = float(np.prod(others)) ** (1.0 / len(others)) if others else 1.0
+            m[i, j - 1] = sum(math.comb(j, v) * p_in ** v * p_t ** (j - v) for v in range(1, j + 1)) / j
+    return m
+
+
+@pytest.mark.parametrize("lam, seed", [(4, 0), (6, 1), (9, 2)])
+def test_hybrid_is_exact_q_block_plus_the_residual_spread_like_m_prime(lam, seed):
+    """Eq. (22)-(23) built from the brute-force Q and the literal M: the leading lambda_break
+    rows get their exact Q_partial row sums, and the mass Q_partial misses (eq. 22) is spread
+    over all rows in proportion to the row sums of M', M without its leading block."""
+    rng = np.random.default_rng(7 + seed)
+    c = np.sort(np.r_[0.0, 0.0, rng.uniform(0.0, 0.9, lam - 2)])  # a tie at the top
+    q, m = enumerated_q(c), literal_m(c)
+    np.testing.assert_allclose(dp.approximation_matrix(c), m, rtol=1e-12, atol=1e-15)
+    for b in range(1, lam):
+        q_partial = q[:b, :b]
+        m_prime = m.copy()
+        m_prime[:b, :b] = 0.0
+        want = (1.0 - q_partial.sum()) * m_prime.sum(axis=1) / m_prime.sum()
+        want[:b] += q_partial.sum(axis=1)
+        got = dp.hybrid_probabilities(c, b)
+        np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-15, err_msg=f"lambda_break {b}")
+        assert got.sum() == pytest.approx(1.0, abs=1e-13)
+    np.testing.assert_allclose(dp.hybrid_probabilities(c, lam), q.sum(axis=1), atol=1e-13)
+    np.testing.assert_allclose(dp.hybrid_probabilities(c, lam + 5), q.sum(axis=1), atol=1e-13)
+    with pytest.raises(ValueError, match="lambda_break"):
+        dp.hybrid_probabilities(c, 0)
+
+
+def test_hybrid_method_of_decision_probabilities():
+    scores = np.array([0.62, np.nan, 0.70, 0.55, 0.68, 0.10])
+    idx, p = dp.decision_probabilities(scores, 0.05, method="hybrid", lambda_break=2)
+    assert list(idx) == [2, 4, 0]                    # 0.55 and 0.10 can never be the maximum
+    np.testing.assert_allclose(p, dp.hybrid_probabilities(dp.normalised_offsets(scores[idx], 0.05), 2), rtol=1e-15)
+    exact = dp.exact_probabilities(dp.normalised_offsets(scores[idx], 0.05))
+    assert np.abs(p - exact).max() > 1e-3            # lambda_break = 2 of 3 is not yet exact ...
+    _, p3 = dp.decision_probabilities(scores, 0.05, method="hybrid", lambda_break=3)
+    np.testing.assert_allclose(p3, exact, atol=1e-13)  # ... 3 of 3 is
