@@ -37,6 +37,14 @@ def test_weibull_family_checks_its_parameters():
     assert p[0] == pytest.approx(1 - np.exp(-(s_ub / 15.0) ** 3)) and np.isnan(p[1])
 
 
+def test_weibull_instability_uses_the_confidence_it_is_given():
+    """Eq. 8.2 at 99 %: S_ub = S + sigma_S / sqrt(eta) t_0.99(eta - 1), further up than at 95 %."""
+    p = weibull_instability_probability(10.0, 1.0, 20, 3.0, 15.0, confidence=0.99)
+    s_ub = 10.0 + 1.0 / np.sqrt(20) * stats.t.ppf(0.99, 19)
+    assert float(p) == pytest.approx(1 - np.exp(-(s_ub / 15.0) ** 3), rel=1e-12)
+    assert float(p) > float(weibull_instability_probability(10.0, 1.0, 20, 3.0, 15.0))
+
+
 def test_failure_maps_need_every_mode_and_pass_the_confidence():
     from landsafe.assessment.failure_maps import TerrainLayers, failure_map, failure_maps
 
