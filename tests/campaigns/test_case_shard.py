@@ -52,6 +52,25 @@ def test_run_case_shard_samples_its_slice_of_the_case(case):
     assert run_case_shard(case, 2, 5, sampling, RLL, simulate=_echo, measures=MEASURES).sizes["sample"] == 2
 
 
+def test_run_case_shard_defaults_to_the_real_simulator_with_the_touchdown_settings():
+    """No simulator given: each sample is simulate_touchdown on the case's plane, soil and gravity
+    with the ``touchdown`` settings (short runs: t_max 0.05 s)."""
+    from landsafe.touchdown import MEASURES as TD_MEASURES, TouchdownConditions, simulate_touchdown
+    from landsafe.touchdown.config import TouchdownConfig
+    from landsafe.touchdown.terrain import plane_terrain
+
+    settings = {"t_max": 0.05, "dt": 1e-3}
+    ds = run_case_shard("RLL-S12-F-S-L", 0, 5, {"n_samples": 2, "shard_size": 2}, RLL, touchdown=settings)
+    assert set(TD_MEASURES) <= set(ds.data_vars)
+    spec, terrain = load_lander_spec(RLL), plane_terrain(12)
+    for i in range(2):
+        cond = {k: float(ds[k].values[i]) for k in ("v_vertical", "v_horizontal", "azimuth", "roll", "pitch", "yaw")}
+        ref = simulate_touchdown(spec, terrain, TouchdownConditions(**cond), soil="S", gravity="L",
+                                 settings=TouchdownConfig(**settings))
+        for name in TD_MEASURES:
+            np.testing.assert_equal(float(ds[name].values[i]), ref.measures[name], err_msg=name)
+
+
 def test_run_case_shard_needs_the_measures_of_an_injected_simulator():
     with pytest.raises(ValueError, match="measures"):
         run_case_shard("RLL-S10-F-R-L", 0, 5, {"n_samples": 4, "shard_size": 4}, RLL, simulate=_echo)
