@@ -71,6 +71,22 @@ def test_run_case_shard_defaults_to_the_real_simulator_with_the_touchdown_settin
             np.testing.assert_equal(float(ds[name].values[i]), ref.measures[name], err_msg=name)
 
 
+def test_run_case_shard_reports_to_the_logger_it_is_given(caplog):
+    """The rule's per-case logger gets the shard line and every failed sample."""
+    import logging
+
+    def fails(cond):
+        return SampleResult("failed", "diverged", {"primary_stroke": float("nan")})
+
+    logger = logging.getLogger("landsafe.test.case_shard")
+    with caplog.at_level(logging.INFO, logger="landsafe.test.case_shard"):
+        run_case_shard("RLL-S10-F-R-L", 0, 5, {"n_samples": 4, "shard_size": 2}, RLL, simulate=fails,
+                       measures=MEASURES, logger=logger)
+    mine = [r.getMessage() for r in caplog.records if r.name == "landsafe.test.case_shard"]
+    assert "case RLL-S10-F-R-L shard 0: samples 0..1, position radius 0.000 m" in mine
+    assert "sample 0 failed: diverged" in mine and "sample 1 failed: diverged" in mine
+
+
 def test_run_case_shard_needs_the_measures_of_an_injected_simulator():
     with pytest.raises(ValueError, match="measures"):
         run_case_shard("RLL-S10-F-R-L", 0, 5, {"n_samples": 4, "shard_size": 4}, RLL, simulate=_echo)

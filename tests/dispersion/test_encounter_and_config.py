@@ -40,6 +40,10 @@ def test_thresholds_run_to_the_first_multiple_strictly_above_the_largest_value(t
     assert x[-1] == pytest.approx(last, abs=1e-12)
 
 
+def test_thresholds_without_any_value_are_zero_and_one_step():
+    np.testing.assert_array_equal(thresholds_for(np.array([np.nan, np.nan]), 0.5), [0.0, 0.5])
+
+
 def test_every_encounter_curve_ends_at_its_limit():
     """'>=' curves reach 0 at their last threshold, '<=' curves the mass on cells with data,
     also when the largest value is an exact multiple of the step (here 10 deg, 0.5 m, 200 DN)."""
