@@ -168,7 +168,8 @@ def test_hybrid_is_exact_q_block_plus_the_residual_spread_like_m_prime(lam, seed
     rows get their exact Q_partial row sums, and the mass Q_partial misses (eq. 22) is spread
     over all rows in proportion to the row sums of M', M without its leading block."""
     rng = np.random.default_rng(7 + seed)
-    c = np.sort(np.r_[0.0, 0.0, rng.uniform(0.0, 0.9, lam - 2)])  # a tie at the top
+    x = rng.uniform(0.0, 0.9, lam - 3)
+    c = np.sort(np.r_[0.0, 0.0, x, x[0]])  # ties: at the top (I_1 empty) and further down
     q, m = enumerated_q(c), literal_m(c)
     np.testing.assert_allclose(dp.approximation_matrix(c), m, rtol=1e-12, atol=1e-15)
     for b in range(1, lam):
