@@ -32,6 +32,15 @@ def test_eq_6_11_count_boundary():
     assert check_sample_count(1024, 8) and not check_sample_count(1023, 8)
 
 
+def test_eq_6_11_warning_names_the_case_and_the_counts(caplog):
+    with caplog.at_level("WARNING", logger="landsafe"):
+        check_sample_count(100, 6, case_id="RLL-S10-F-R-L")
+        check_sample_count(100, 8)
+    assert [r.getMessage() for r in caplog.records] == [
+        "case RLL-S10-F-R-L: n = 100 samples for k = 6 sampled dimensions; eq. 6.11 asks n >> 2^k = 64 (read as n >= 256)",
+        "case ?: n = 100 samples for k = 8 sampled dimensions; eq. 6.11 asks n >> 2^k = 256 (read as n >= 1024)"]
+
+
 def test_shard_count_boundaries():
     from landsafe.campaigns.sampling import n_shards
 

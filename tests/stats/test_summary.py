@@ -48,3 +48,14 @@ def test_command_line_prints_every_mode_or_one(tmp_path, capsys):
     assert "P_ground_contact" in out and "P_instability" not in out
     with pytest.raises(ValueError, match="unknown failure mode"):
         main([str(paths[0]), "--mode", "tipping"])
+
+
+def test_command_line_help_names_the_command_and_its_arguments(capsys):
+    with pytest.raises(SystemExit) as exit_:
+        main(["--help"])
+    assert exit_.value.code == 0
+    out = capsys.readouterr().out
+    assert " ".join(out.split("\n\n")[0].split()) == ("usage: python -m landsafe.stats.summary [-h] [--mode MODE] "
+                                                      "records [records ...]")
+    assert "Markdown summary of per-case statistics" in out                    # the module docstring
+    assert "results/statistics/{case}.json files" in out and "one failure mode (default: all)" in out
