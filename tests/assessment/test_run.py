@@ -105,10 +105,19 @@ def test_chain(site):
     assert _reads(fail0, ours["p_fail_p0"]) and _reads(fail1, ours["p_fail_p1"])
     assert ours["p_safe_p0"] != pytest.approx(ours["thesis_p_safe_p0"], abs=5e-5)  # not the reference
 
-    plot_failure_maps(res["maps"], PIX, [0.005, 0.01], tmp / "maps.png", hillshade=np.ones((40, 40)), dpi=40)
-    plot_contributions(cells.p_fail, cells.assessed, {k: r.data for k, r in agg["dispersion"].items()}, CELL,
-                       tmp / "contrib.png", dpi=40)
-    assert (tmp / "maps.png").stat().st_size > 5_000 and (tmp / "contrib.png").stat().st_size > 5_000
+
+def test_plots_are_written(tmp_path):
+    """Fig. 8-9 panels and the eq. 1.3 contributions from maps of the chain's shape (apart from
+    test_chain, so that mutants of the chain do not pay for drawing)."""
+    ramp = np.tile(np.linspace(0.0, 0.02, 40), (40, 1))
+    ramp[0:5, 0:5] = np.nan
+    maps = {m: ramp for m in [*MODES, "any"]}
+    plot_failure_maps(maps, PIX, [0.005, 0.01], tmp_path / "maps.png", hillshade=np.ones((40, 40)), dpi=40)
+    p_fail = ramp[::5, ::5]
+    assessed = np.where(np.isnan(p_fail), 0.0, 1.0)
+    p0 = np.full((8, 8), 1 / 64)
+    plot_contributions(p_fail, assessed, {"p0": p0, "p1": p0[::-1]}, CELL, tmp_path / "contrib.png", dpi=40)
+    assert (tmp_path / "maps.png").stat().st_size > 5_000 and (tmp_path / "contrib.png").stat().st_size > 5_000
 
 
 def test_wrong_lander_and_crs(site):
