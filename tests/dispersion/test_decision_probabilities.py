@@ -196,3 +196,10 @@ def test_hybrid_method_of_decision_probabilities():
     assert np.abs(p - exact).max() > 1e-3            # lambda_break = 2 of 3 is not yet exact ...
     _, p3 = dp.decision_probabilities(scores, 0.05, method="hybrid", lambda_break=3)
     np.testing.assert_allclose(p3, exact, atol=1e-13)  # ... 3 of 3 is
+
+
+def test_an_alternative_that_can_only_tie_the_best_is_left_out():
+    """s_k = s_1 - 2 eps: a_k's best realised score equals a_1's worst, so P(a_k) = 0 (eq. 15)."""
+    for method in ("exact", "approximate", "hybrid"):
+        idx, p = dp.decision_probabilities(np.array([0.5, 1.0, 0.75]), 0.25, method=method, lambda_break=1)
+        assert list(idx) == [1, 2] and np.all(p > 0) and p.sum() == pytest.approx(1.0), method

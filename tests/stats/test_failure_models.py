@@ -137,6 +137,8 @@ def test_trend_modes_return_the_exponential_of_their_points(mode):
     assert (tr["kind"], tr["bound"], tr["slope_unit"]) == ("trend", "upper95", "deg")
     assert (tr["a"], tr["b"]) == (pytest.approx(0.05, rel=1e-9), pytest.approx(0.08, rel=1e-9))
     assert np.array(tr["points"]) == points(bound) and tr["excluded"] == []
+    # ln P is exactly linear in S: correlation 1, no residual
+    assert tr["gof"] == {"r": pytest.approx(1.0, abs=1e-12), "max_abs_residual": pytest.approx(0.0, abs=1e-12)}
     assert (tr["n_exceedances"], tr["n"], tr["ess"]) == (50, 300, 80.0)
     for other in set(TREND_MODES) - {mode}:
         assert model[other]["kind"] == "none"
