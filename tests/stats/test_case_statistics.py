@@ -117,3 +117,62 @@ def test_summary_table_lists_cases_by_slope():
     assert table.count("\n") == 3 and "TOY-S05-F-R-L" in table
     with pytest.raises(ValueError, match="unknown failure mode"):
         summary_rows(records, "tipping")
+
+
+def _campaign(n, simulate, measures=MEASURES):
+    case = "TOY-S10-F-R-L"
+    idx = list(range(n))
+    ds = aggregate_shards([run_shard(sample_conditions(5, case, idx, RANGES), idx, simulate, measures)], n, RANGES)
+    ds.attrs["case_id"] = case
+    return ds
+
+
+def _harmless(c):
+    """Every measure far inside its limit."""
+    return {"stability_distance": 1.0, "ground_clearance": 1.0, "primary_stroke": 0.0, "secondary_tension": 0.0,
+            "secondary_compression": 0.0}
+
+
+def test_a_failed_run_counts_by_its_status_never_by_the_measures_it_left():
+    """A diverged run may leave finite (meaningless) measures: with count_as_failure it exceeds
+    every limit, with exclude it is left out; in neither case are its values read."""
+    def simulate(c):
+        return SampleResult("failed" if c["v_vertical"] > 2.5 else "stable", "", _harmless(c))
+
+    ds = _campaign(200, simulate)
+    failed = ds["status"].values == 2
+    assert 0 < failed.sum() < 200
+    counted = case_statistics(ds, LIMITS)
+    excluded = case_statistics(ds, LIMITS, settings={"failed_runs": "exclude"})
+    for mode in LIMITS:
+        assert counted["modes"][mode]["n_exceeding"] == failed.sum(), mode
+        assert counted["modes"][mode]["estimate"] > 0.0 and excluded["modes"][mode]["estimate"] == 0.0, mode
+
+
+def test_a_measure_the_campaign_lacks_is_not_measured_and_the_others_go_on():
+    measures = {k: v for k, v in MEASURES.items() if k != "primary_stroke"}
+    ds = _campaign(60, lambda c: SampleResult("stable", "", {k: v for k, v in _harmless(c).items() if k in measures}),
+                   measures)
+    modes = case_statistics(ds, LIMITS)["modes"]
+    assert modes["primary_stroke"] == {"measure": "primary_stroke", "status": "not_measured"}
+    assert {m: modes[m]["status"] for m in ("secondary_tension", "secondary_compression")} == {
+        "secondary_tension": "ok", "secondary_compression": "ok"}
+
+
+def test_gnc_mass_outside_the_sampled_box_is_warned_with_its_value(caplog):
+    ds = _campaign(60, lambda c: SampleResult("stable", "", _harmless(c)))
+    wide = {"v_vertical": {"distribution": "normal", "mean": 2.0, "three_sigma": 3.0}}
+    with caplog.at_level("WARNING", logger="landsafe"):
+        rec = case_statistics(ds, LIMITS, gnc=wide)
+    untested = 1.0 - rec["gnc_mass_in_sampled_range"]["total"]
+    assert untested > 0.02
+    assert [r.getMessage() for r in caplog.records if "outside the sampled ranges" in r.getMessage()] == [
+        f"GNC mass outside the sampled ranges is {untested:.3g} (> 0.02): the estimates hold for the GNC law "
+        "truncated to the sampled box only"]
+
+
+def test_a_campaign_without_its_sampled_ranges_is_refused():
+    ds = _campaign(20, lambda c: SampleResult("stable", "", _harmless(c)))
+    del ds["roll"].attrs["sampled_upper"]
+    with pytest.raises(ValueError, match="campaign variable 'roll' has no sampled_lower/sampled_upper attributes"):
+        case_statistics(ds, LIMITS)
