@@ -90,3 +90,16 @@ def test_frozen_is_none_unless_fitted():
     res = identify_distribution(np.r_[0.0, np.linspace(0.01, 0.1, 20)], None, support="positive")
     assert res.candidates["lognormal"].status == "domain_error" and res.candidates["lognormal"].frozen() is None
     assert res.candidates["normal"].frozen() is not None
+
+
+def test_records_carry_status_reason_domain_r_params_and_the_qq_plot_on_request():
+    y = stats.norm(loc=0.5, scale=0.1).ppf((np.arange(50) + 0.5) / 50)
+    res = identify_distribution(y, None, support="real", candidates=("normal", "lognormal"))
+    d = res.to_dict()
+    assert set(d) == {"best", "n", "candidates"} and (d["best"], d["n"]) == ("normal", 50)
+    normal = res.candidates["normal"]
+    assert normal.to_dict() == {"status": "ok", "reason": "", "domain_match": True, "r": normal.r,
+                                "params": normal.params}
+    qq = normal.to_dict(with_qq=True)["qq"]
+    assert qq == {"x": normal.qq_x.tolist(), "y": normal.qq_y.tolist()} and len(qq["x"]) == 50
+    assert d["candidates"]["lognormal"]["domain_match"] is False and "qq" not in d["candidates"]["lognormal"]

@@ -77,3 +77,38 @@ def test_zero_and_one_points_are_excluded_not_fatal():
         fit_probability_curve([5, 10, 15], [0.5, 0.3, 0.1], "weibull")
     with pytest.raises(FitError, match="outside"):
         fit_probability_curve([5, 10, 15], [0.5, 1.3, 0.1], "weibull")
+
+
+def _lognormal_points(theta, mu, sigma):
+    from scipy import stats
+
+    return stats.norm.cdf((np.log(theta) - mu) / sigma)
+
+
+def test_default_family_is_lognormal_and_wide_curves_fit():
+    """sigma = 1.5: a QQ slope 1/sigma below 1 is still an increasing curve."""
+    theta = np.array([2.0, 5.0, 10.0, 30.0])
+    c = fit_probability_curve(theta, _lognormal_points(theta, np.log(8.0), 1.5))
+    assert c.family == "lognormal"
+    assert c.params == pytest.approx({"mu_L": np.log(8.0), "sigma": 1.5, "median": 8.0}, rel=1e-9)
+
+
+def test_points_without_a_qq_coordinate_are_left_out_with_their_reason():
+    theta = np.array([0.0, 4.0, 8.0, 16.0])
+    p = np.r_[0.01, _lognormal_points(theta[1:], np.log(8.0), 0.5)]   # theta = 0: no ln(theta), off the curve
+    c = fit_probability_curve(theta, p, min_points=2)
+    assert c.excluded == [{"theta": 0.0, "p": pytest.approx(p[0]), "reason": "theta <= 0"}]
+    assert c.params == pytest.approx({"mu_L": np.log(8.0), "sigma": 0.5, "median": 8.0}, rel=1e-9)
+    two = fit_probability_curve(theta[1:3], p[1:3], min_points=2)       # two points are enough when asked
+    assert two.params["sigma"] == pytest.approx(0.5, rel=1e-9)
+    with pytest.raises(FitError, match=r"lognormal fit needs >= 3 points with 0 < P < 1 and theta > 0 \(got 2\)"):
+        fit_probability_curve(theta[1:3], p[1:3])
+
+
+def test_unfittable_points_say_why():
+    with pytest.raises(FitError, match="all usable points have the same theta"):
+        fit_probability_curve([10.0, 10.0, 10.0], [0.1, 0.2, 0.3])
+    with pytest.raises(FitError, match=r"lognormal fit: P_fail does not increase with theta \(QQ slope 0\)"):
+        fit_probability_curve([5.0, 10.0, 20.0], [0.2, 0.2, 0.2])
+    with pytest.raises(ValueError, match=r"family must be one of \('lognormal', 'weibull'\), got 'gamma'"):
+        fit_probability_curve([5.0, 10.0, 20.0], [0.1, 0.2, 0.3], "gamma")
