@@ -176,3 +176,30 @@ def test_a_campaign_without_its_sampled_ranges_is_refused():
     del ds["roll"].attrs["sampled_upper"]
     with pytest.raises(ValueError, match="campaign variable 'roll' has no sampled_lower/sampled_upper attributes"):
         case_statistics(ds, LIMITS)
+
+
+def test_record_fields_status_counts_ess_and_units():
+    """The record's header fields from a campaign with known statuses and equal weights' ESS."""
+    def simulate(c):
+        status = "failed" if c["v_vertical"] > 2.6 else "unstable" if c["v_vertical"] > 2.2 else "stable"
+        return SampleResult(status, "", _harmless(c))
+
+    ds = _campaign(80, simulate)
+    rec = case_statistics(ds, LIMITS, settings={"confidence": 0.9})
+    status = ds["status"].values
+    assert rec["case"] == "TOY-S10-F-R-L" and rec["n_samples"] == 80
+    assert rec["status_counts"] == {"stable": int((status == 0).sum()), "unstable": int((status == 1).sum()),
+                                    "failed": int((status == 2).sum())}
+    assert min(rec["status_counts"].values()) > 0
+    assert (rec["failed_runs"], rec["confidence"]) == ("count_as_failure", 0.9)
+    from landsafe.stats.case_statistics import case_weights
+
+    w, _ = case_weights(ds)
+    assert rec["ess"] == pytest.approx(w.sum() ** 2 / (w ** 2).sum(), rel=1e-12)       # Kish
+    assert 1.0 < rec["ess"] < 80.0
+    assert {m["units"] for m in rec["modes"].values()} == {"m"}
+    assert rec["modes"]["primary_stroke"]["measure"] == "primary_stroke"
+    # the distributions are the weighted identification of each measure, keyed by measure
+    assert set(rec["distributions"]) == set(MEASURES)
+    del ds.attrs["case_id"]
+    assert case_statistics(ds, LIMITS)["case"] == ""
