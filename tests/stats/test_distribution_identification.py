@@ -103,3 +103,17 @@ def test_records_carry_status_reason_domain_r_params_and_the_qq_plot_on_request(
     qq = normal.to_dict(with_qq=True)["qq"]
     assert qq == {"x": normal.qq_x.tolist(), "y": normal.qq_y.tolist()} and len(qq["x"]) == 50
     assert d["candidates"]["lognormal"]["domain_match"] is False and "qq" not in d["candidates"]["lognormal"]
+
+
+def test_candidate_records_for_too_few_values_and_the_wrong_domain():
+    three = identify_distribution([0.1, 0.2, 0.4], None, support="positive").candidates
+    assert {c.status for c in three.values()} == {"ok"}                     # three distinct values suffice
+    ln = three["lognormal"]
+    assert ln.params["median"] == pytest.approx(np.exp(ln.params["mu_L"]), rel=1e-15)
+    two = identify_distribution([0.1, 0.2], None, support="positive").candidates["weibull"]
+    assert (two.name, two.status, two.domain_match) == ("weibull", "degenerate", True)
+    assert two.reason == "needs >= 3 distinct values with positive weight (got 2)"
+    assert two.qq_x.size == 2 and two.qq_y.size == 2
+    bad = identify_distribution([0.0, 0.1, 0.2, 0.3], None, support="positive").candidates["lognormal"]
+    assert (bad.name, bad.status, bad.reason, bad.domain_match) == (
+        "lognormal", "domain_error", "lognormal needs values > 0 (min 0)", True)
