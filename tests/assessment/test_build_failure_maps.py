@@ -63,9 +63,15 @@ def test_summary_groups_fits_and_raster_tags(site):
         "config_hash": "abc", "failure_mode": "instability", "failure_model_group": "g", "confidence": "0.99",
         "lander": "RLL"}
     with rasterio.open(out["any"]) as src:
-        tags = src.tags()
+        tags, band = src.tags(), src.tags(1)
     assert tags["failure_mode"] == "any" and tags["composite_modes"] == ",".join(MODES)
     assert tags["composite_rule"] == "1 - prod(1 - P_mode), modes independent"
+    assert band["units"] == "1" and band["description"].startswith("P_fail | land in pixel: ")
+    with rasterio.open(tmp / "classes.tif") as src:
+        tags, band = src.tags(), src.tags(1)
+    assert band["units"] == "1" and band["description"].startswith("Fig. 8-9 class of the composite")
+    assert tags["class_thresholds"] == "[0.005, 0.01]" and tags["config_hash"] == "abc"
+    assert res["grid"].data.shape == (40, 40) and res["grid"].path.endswith("slope.tif")
 
 
 def test_bound_only_and_unfitted_modes_in_the_summary(site):
@@ -74,8 +80,8 @@ def test_bound_only_and_unfitted_modes_in_the_summary(site):
         doc = json.loads(models[mode].read_text())
         if mode == "primary_stroke":
             doc["modes"][mode].update(bound_only=True, n_exceedances=0)
-        if mode == "secondary_tension":
-            doc["modes"][mode] = {"kind": "none", "reason": "no campaign"}
+        if mode == "secondary_tension":  # unfitted, even if marked bound-only
+            doc["modes"][mode] = {"kind": "none", "reason": "no campaign", "bound_only": True}
         models[mode].write_text(json.dumps(doc))
     s = _build(tmp, terrain, models)[0]["summary"]
     assert s["bound_only"] == ["primary_stroke"] and s["unfitted"] == {"secondary_tension": "no campaign"}

@@ -18,6 +18,9 @@ GC = {"kind": "clearance_normal", "mean": 0.5, "std": 0.1}
     ("instability", {"kind": "clearance_normal"}, "failure model: mode 'instability': kind 'clearance_normal' cannot "
      "be mapped; expected one of ['cdf', 'none', 'trend']"),
     ("instability", {**LOGN, "params": {"sigma": 0.3}}, "failure model: mode 'instability' params: missing key 'mu'"),
+    ("instability", {"kind": "cdf", "family": "lognormal"}, "mode 'instability' params: missing key 'mu'"),
+    ("primary_stroke", {"kind": "trend", "b": 0.1}, "failure model: mode 'primary_stroke': missing key 'a'"),
+    ("ground_contact", {"kind": "clearance_normal", "mean": 0.5}, "failure model: mode 'ground_contact': missing key 'std'"),
     ("instability", {**LOGN, "params": {"mu": 3.0, "sigma": 0.0}}, "mode 'instability': lognormal sigma must be > 0"),
     ("instability", {**LOGN, "params": {"mu": 3.0}}, "mode 'instability' params: missing key 'sigma'"),
     ("instability", {**WEIB, "params": {"k": 0.0, "lambda": 20.0}}, "mode 'instability': Weibull k and lambda must be > 0"),

@@ -117,3 +117,14 @@ def test_candidate_records_for_too_few_values_and_the_wrong_domain():
     bad = identify_distribution([0.0, 0.1, 0.2, 0.3], None, support="positive").candidates["lognormal"]
     assert (bad.name, bad.status, bad.reason, bad.domain_match) == (
         "lognormal", "domain_error", "lognormal needs values > 0 (min 0)", True)
+
+
+def test_wide_laws_have_qq_slopes_below_one_and_still_fit():
+    """sigma = 3 (normal) and tau = 0.7 (Weibull): QQ slopes 1/3 and 0.7 are increasing lines."""
+    y = stats.norm(loc=1.0, scale=3.0).ppf((np.arange(100) + 0.5) / 100)
+    normal = identify_distribution(y, None).candidates["normal"]
+    assert normal.status == "ok" and normal.params == pytest.approx({"mu": 1.0, "sigma": 3.0}, rel=1e-9)
+    y = stats.weibull_min(c=0.7, scale=2.0).ppf((np.arange(100) + 0.5) / 100)
+    weib = identify_distribution(y, None, "positive").candidates["weibull"]
+    assert weib.status == "ok" and weib.params["tau"] == pytest.approx(0.7, rel=1e-9)
+    assert weib.params["scale"] == pytest.approx(2.0, rel=1e-9)
