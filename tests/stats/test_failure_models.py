@@ -169,3 +169,25 @@ def test_ground_contact_model_names_its_case_or_why_it_has_none():
     assert why == {"kind": "none", "reason": "normal clearance of TOY-S06-F-R-L: needs >= 3 distinct values"}
     empty = build_failure_model(GROUP, [], {})["modes"]["ground_contact"]
     assert empty["reason"] == "normal clearance of TOY-S06-F-R-L: no ground_clearance data"
+
+
+def test_model_record_header_and_a_group_without_data():
+    group = {"name": "TOY-C40-S-E", "lander": "TOY", "feature": "C40", "soil": "S", "gravity": "E", "slopes_deg": [6]}
+    recs = [{"case": "TOY-S06-C40-S-E", "modes": {}}]
+    flat = {"distributions": {"ground_clearance": {"candidates": {"normal": {"status": "bad_fit"}}}}}
+    model = build_failure_model(group, recs, flat, settings={"confidence": 0.9})
+    assert {k: v for k, v in model.items() if k != "modes"} == {
+        "group": "TOY-C40-S-E", "lander": "TOY", "feature": "C40", "soil": "S", "gravity": "E",
+        "cases": ["TOY-S06-C40-S-E"], "confidence": 0.9}
+    inst = model["modes"]["instability"]
+    assert (inst["kind"], inst["n_exceedances"], inst["n"], inst["ess"]) == ("none", 0, 0, 0.0)
+    assert model["modes"]["ground_contact"]["reason"] == "normal clearance of None: not identified"
+    defaults = build_failure_model({"name": "TOY-F-R-L", "lander": "TOY", "slopes_deg": [6]}, recs)
+    assert (defaults["feature"], defaults["soil"], defaults["gravity"], defaults["confidence"]) == ("F", "R", "L", 0.95)
+
+
+def test_clearance_model_counts_default_to_zero():
+    rec = {"distributions": {"ground_clearance": {"candidates": {"normal": {"status": "ok", "r": 0.9,
+                                                                           "params": {"mu": 0.4, "sigma": 0.1}}}}}}
+    gc = build_failure_model(GROUP, [], rec)["modes"]["ground_contact"]
+    assert (gc["n"], gc["ess"]) == (0, 0.0)
