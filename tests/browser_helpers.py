@@ -7,8 +7,10 @@ import html
 import os
 import re
 import shutil
+import signal
 import subprocess
 import tempfile
+import warnings
 from pathlib import Path
 
 import pytest
@@ -85,10 +87,26 @@ def require_chromium() -> str:
     return exe
 
 
-def _run(exe: str, args: list[str], timeout: float = 180) -> subprocess.CompletedProcess:
-    with tempfile.TemporaryDirectory() as profile:
-        return subprocess.run([exe, *_FLAGS, f"--user-data-dir={profile}", *args], capture_output=True, text=True,
-                              timeout=timeout)
+def _run(exe: str, args: list[str], timeout: float = 180, attempts: int = 3) -> subprocess.CompletedProcess:
+    """Run chromium with a fresh profile; a run that outlives ``timeout`` seconds is killed with its
+    whole process group and started again, up to ``attempts`` times.
+
+    Why: headless chromium with ``--virtual-time-budget`` now and then never ends (a CI run hung
+    for 180 s on a page that renders in 2-6 s); what the tests assert is unchanged by a retry."""
+    for attempt in range(1, attempts + 1):
+        with tempfile.TemporaryDirectory() as profile:
+            proc = subprocess.Popen([exe, *_FLAGS, f"--user-data-dir={profile}", *args], stdout=subprocess.PIPE,
+                                    stderr=subprocess.PIPE, text=True, start_new_session=True)
+            try:
+                out, err = proc.communicate(timeout=timeout)
+                return subprocess.CompletedProcess(proc.args, proc.returncode, out, err)
+            except subprocess.TimeoutExpired:
+                os.killpg(proc.pid, signal.SIGKILL)
+                out, err = proc.communicate()
+                if attempt == attempts:
+                    pytest.fail(f"chromium did not finish in {timeout} s, {attempts} times: {err[-2000:]}")
+                warnings.warn(f"chromium hung for {timeout} s (attempt {attempt} of {attempts}); started again")
+    raise AssertionError("unreachable")
 
 
 def probe_text(exe: str, page: Path, script: str, budget_ms: int = 300000) -> str:
@@ -107,7 +125,7 @@ def probe_text(exe: str, page: Path, script: str, budget_ms: int = 300000) -> st
 def screenshot(exe: str, page: Path, png: Path, size=(1000, 700), budget_ms: int = 8000) -> Path:
     """A screenshot of ``page`` after ``budget_ms`` of (virtual) time."""
     proc = _run(exe, [f"--window-size={size[0]},{size[1]}", f"--virtual-time-budget={budget_ms}",
-                      f"--screenshot={png}", page.as_uri()])
+                      f"--screenshot={png}", page.as_uri()], timeout=90)
     assert png.is_file(), f"chromium wrote no screenshot: {proc.stderr[-2000:]}"
     return png
 
