@@ -40,6 +40,10 @@ def test_conditions_are_uniform_over_their_ranges_and_positions_over_the_disc():
     assert r.max() <= 1.5
     # uniform in area: P(r <= rho) = (rho / R)^2
     assert stats.kstest((r / 1.5) ** 2, "uniform").pvalue > 1e-3
+    # isotropic: the polar angle is uniform on (-pi, pi] and independent of the radius
+    angle = np.arctan2(s["y_offset"], s["x_offset"])
+    assert stats.kstest(angle, stats.uniform(-np.pi, 2 * np.pi).cdf).pvalue > 1e-3
+    assert abs(stats.spearmanr(r, angle).statistic) < 0.1
     flat = sample_conditions(7, "LEM-4C-S00-B05-R-L", range(5), RANGES)
     assert np.all(flat["x_offset"] == 0) and np.array_equal(flat["v_vertical"], s["v_vertical"][:5])
 
@@ -58,3 +62,23 @@ def test_shards_partition_the_samples():
     assert covered == list(range(23))
     with pytest.raises(ValueError, match="out of range"):
         shard_indices(10, 7, 2)
+
+
+def test_the_sample_stream_is_pinned():
+    """Every campaign's samples derive from these values: a change here changes every result
+    on record (seed 1, RLL-S15-C40-R-L, sample 0, SI)."""
+    assert stable_hash("RLL-S15-C40-R-L") == 16231317198366339407
+    s = sample_conditions(1, "RLL-S15-C40-R-L", [0], RANGES, 2.0)
+    assert s["v_vertical"][0] == pytest.approx(1.2621395829319373, rel=1e-15)
+    assert s["yaw"][0] == pytest.approx(0.07574142196947999, rel=1e-15)
+    assert (s["x_offset"][0], s["y_offset"][0]) == pytest.approx((0.7528824547722397, -0.9793548646548378), rel=1e-15)
+
+
+def test_bad_seed_index_or_radius_is_named():
+    assert sample_conditions(0, "X", [0], RANGES)["v_vertical"].size == 1  # seed 0 is a seed
+    for seed, index in ((-1, 0), (0, -1)):
+        with pytest.raises(ValueError, match=f"seed={seed}, index={index}"):
+            sample_conditions(seed, "X", [index], RANGES)
+    for radius in (-0.5, float("inf"), float("nan")):
+        with pytest.raises(ValueError, match="position_radius"):
+            sample_conditions(1, "X", [0], RANGES, radius)

@@ -87,6 +87,27 @@ def test_exact_matches_exact_degree_q_matrix_for_large_lambda():
         np.testing.assert_allclose(dp.exact_probabilities(c), dp.q_matrix(c).sum(axis=1), atol=1e-14)
 
 
+def test_candidates_keep_the_touching_bound_and_the_input_order_of_ties():
+    """A5: only an upper bound s + eps strictly below s_max - eps is out; equal scores keep their
+    input order (the argsort must be stable: numpy's default reorders ties in a long list)."""
+    eps = 0.125  # best - 2 eps = 0.75 exactly in binary
+    scores = np.r_[np.full(40, 0.75), 1.0, np.full(40, 0.75), 0.7499, np.nan]
+    assert list(dp.candidates(scores, eps)) == [40, *range(40), *range(41, 81)]
+    assert dp.candidates(np.full(3, np.nan), eps).size == 0
+
+
+@pytest.mark.parametrize("c", [np.zeros((2, 2)), np.zeros(0)])
+def test_exact_refuses_a_list_that_is_not_1_d(c):
+    with pytest.raises(ValueError, match="non-empty 1-D"):
+        dp.exact_probabilities(c)
+
+
+@pytest.mark.parametrize("c", [[0.1, 0.2], [0.0, 0.5, 0.4], [0.0, 1.5]])
+def test_exact_refuses_offsets_that_do_not_ascend_from_0_to_at_most_1(c):
+    with pytest.raises(ValueError, match="ascend from 0"):
+        dp.exact_probabilities(np.array(c))
+
+
 def thesis_example():
     """Annex A5 Fig. 7: 10 alternatives, evenly spaced by 0.4, eps = 2.0."""
     scores = 10.0 - 0.4 * np.arange(10)

@@ -6,38 +6,65 @@ import numpy as np
 import pytest
 
 from landsafe.dispersion import decision_probabilities as dp
-from landsafe.dispersion.adjacency import adjacency_matrix
+from landsafe.dispersion.adjacency import adjacency_matrix, stencil
 from landsafe.dispersion.transition_matrix import gate_transition_matrix
 
 
-def scores_with_holes():
-    s = np.random.default_rng(5).uniform(0.0, 1.0, (8, 9))
+def scores_with_holes(shape=(8, 9)):
+    s = np.random.default_rng(5).uniform(0.0, 1.0, shape)
     s[0:5, 0:5] = np.nan            # a no-data block wider than the adjacency: its centre has no alternative
-    s[7, 8] = np.nan
+    s[-1, -1] = np.nan
     return s
 
 
-@pytest.mark.parametrize("method, lambda_break", [("exact", 10), ("approximate", 10), ("hybrid", 3),
-                                                  ("hybrid", 10)])
-def test_every_column_is_the_decision_over_its_neighbours(method, lambda_break):
-    s = scores_with_holes()
+def greedy_column(flat, nb, j):
+    """Eq. 9 with the tie rule: the best finite neighbour, the first in stencil order (own cell
+    first, then by distance) among equals; nowhere to go -> stay."""
+    col = np.zeros(flat.size)
+    finite = nb[np.isfinite(flat[nb])]
+    col[finite[np.argmax(flat[finite])] if finite.size else j] = 1.0
+    return col
+
+
+@pytest.mark.parametrize("shape", [(8, 9), (11, 7)])  # wider and taller than square: a swapped axis fails
+@pytest.mark.parametrize("method, lambda_break", [("greedy", 10), ("exact", 10), ("approximate", 10),
+                                                  ("hybrid", 3), ("hybrid", 10)])
+def test_every_column_is_the_decision_over_its_neighbours(method, lambda_break, shape):
+    s = scores_with_holes(shape)
     eps, cell, radius = 0.12, 5.0, 10.0
     t, stats = gate_transition_matrix(s, cell, radius, eps, method=method, lambda_break=lambda_break)
     g = adjacency_matrix(s.shape, cell, radius).tocsc()
+    dr, dc, _ = stencil(cell, radius)
     flat = s.ravel()
-    max_lambda = 0
+    max_lambda = 1 if method == "greedy" else 0
     for j in range(s.size):
         nb = g.indices[g.indptr[j]:g.indptr[j + 1]]
         col = np.zeros(s.size)
-        if not np.isfinite(flat[nb]).any():
+        if method == "greedy":
+            r, c = divmod(j, shape[1])
+            rr, cc = r + dr, c + dc
+            ok = (rr >= 0) & (rr < shape[0]) & (cc >= 0) & (cc < shape[1])
+            col = greedy_column(flat, (rr * shape[1] + cc)[ok], j)
+        elif not np.isfinite(flat[nb]).any():
             col[j] = 1.0                                            # nowhere to go: the lander stays
         else:
             idx, p = dp.decision_probabilities(flat[nb], eps, method=method, lambda_break=lambda_break)
             col[nb[idx]] = p
             max_lambda = max(max_lambda, dp.candidates(flat[nb], eps).size)
         np.testing.assert_allclose(t[:, j].toarray().ravel(), col, atol=1e-15, err_msg=f"column {j}")
-    assert stats["max_lambda"] == max_lambda > 1
-    assert t[:, 2 * 9 + 2].toarray().ravel()[2 * 9 + 2] == 1.0       # the centre of the hole
+    assert stats["max_lambda"] == max_lambda and (max_lambda > 1 or method == "greedy")
+    assert stats["nnz"] == t.nnz and stats["max_column_sum_error"] < 1e-12
+    assert t[:, 2 * shape[1] + 2].toarray().ravel()[2 * shape[1] + 2] == 1.0  # the centre of the hole
+
+
+@pytest.mark.parametrize("kwargs, match", [({"method": "best"}, "decision_method 'best'"),
+                                           ({"eps": -0.1}, "half-width"), ({"eps": np.inf}, "half-width")])
+def test_bad_method_or_eps_is_named(kwargs, match):
+    args = {"scores": scores_with_holes(), "cell_size": 5.0, "radius": 10.0, "eps": 0.1} | kwargs
+    with pytest.raises(ValueError, match=match):
+        gate_transition_matrix(**args)
+    with pytest.raises(ValueError, match="2-D"):
+        gate_transition_matrix(np.zeros(9), 5.0, 10.0, 0.1)
 
 
 def test_methods_give_different_matrices():
@@ -93,3 +120,17 @@ def test_exact_columns_redo_a_column_whose_prefix_is_short(monkeypatch):
     monkeypatch.setattr(tm, "_log_bound_table", lambda bins: np.full((dp._MAX_SEGMENTS, bins), -100.0))
     redone, _ = gate_transition_matrix(s, 5.0, 50.0, eps)
     assert (abs(exact - redone) > 0).nnz == 0 and redone.nnz == exact.nnz
+
+
+def test_exact_build_in_many_blocks_is_the_one_block_build(monkeypatch):
+    """The exact kernel fills T block by block (grown in place): with room for one stencil of
+    entries per call the build takes a call per few columns and must give the same matrix."""
+    import landsafe.dispersion.transition_matrix as tm
+
+    s = scores_with_holes((11, 7))
+    one, stats_one = gate_transition_matrix(s, 5.0, 10.0, 0.12)
+    monkeypatch.setattr(tm, "_BLOCK_ENTRIES", 1)
+    many, stats_many = gate_transition_matrix(s, 5.0, 10.0, 0.12)
+    assert stats_one == stats_many
+    assert np.array_equal(one.indptr, many.indptr) and np.array_equal(one.indices, many.indices)
+    assert np.array_equal(one.data, many.data)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 from affine import Affine
@@ -139,3 +141,21 @@ def test_resample_block_mean_and_nearest():
     signed = np.where(np.arange(100)[None, :] % 2 == 0, 0.4, -0.4) * np.ones((100, 1))
     maps = cell_hazard_maps({"slope": (fine, t), "roughness": (signed, t), "illumination": (fine, t)}, grid)
     np.testing.assert_allclose(maps["roughness"], 0.4)            # a boulder and a pit do not cancel
+
+
+def test_score_divisors_weigh_the_zone_maxima():
+    """d_k of eq. 8.10 from the zone's maxima: sub-unit maxima, weights that do not sum to 1, the
+    default normalisation, NaN cells ignored, and the two maps that admit no normaliser."""
+    w, errors = (0.5, 1.0, 0.5), (0.0, 0.0, 0.0)  # sum(w) = 2
+    slope, rough, ill = np.array([0.2, 0.4, np.nan]), np.array([0.1, -0.3, 0.0]), np.array([254.5, 255.0, 255.0])
+    joint = 0.5 * 0.4 + 1.0 * 0.3 + 0.5 * 0.5  # every maximum below 1 (deg, m, DN)
+    assert score_divisors(slope, rough, ill, w, errors) == pytest.approx((joint,) * 3)
+    assert score_divisors(slope, rough, ill, w, errors, "per_term") == pytest.approx((0.8, 0.6, 1.0))
+    # a map that is 0 everywhere with a zero error bound ranks nothing: its term drops out
+    flat = score_divisors(np.zeros(3), rough, ill, w, errors, "per_term")
+    assert flat[0] == math.inf
+    assert score(np.zeros(3), rough, ill, w, flat)[0] == pytest.approx(1 - 1.0 * 0.1 / 0.6 - 0.5 * 0.5 / 1.0)
+    with pytest.raises(ValueError, match="hazard-free"):
+        score_divisors(np.zeros(3), np.zeros(3), np.full(3, 255.0), w, errors)
+    with pytest.raises(ValueError, match="no valid cell"):
+        score_divisors(np.full(3, np.nan), rough, ill, w, errors)
