@@ -34,12 +34,6 @@ def quat_rotation(w, x, y, z):
 
 
 @numba.njit(cache=True)
-def cross3(a, b):
-    """a x b of two 3-vectors."""
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
-
-
-@numba.njit(cache=True)
 def dot(a, b):
     """a . b of two equal-length vectors."""
     acc = 0.0
@@ -49,12 +43,11 @@ def dot(a, b):
 
 
 @numba.njit(cache=True)
-def rotate_slice(r, a, off):
-    """r @ a[off:off + 3] for a 3x3 r (no BLAS call for a 3-vector)."""
-    out = np.empty(3)
+def place_into(out, origin, r, a, off):
+    """out = origin + r @ a[off:off + 3] for a 3x3 r (a body-frame offset placed in the world; no
+    BLAS call for a 3-vector). ``out`` may be ``origin``."""
     for k in range(3):
-        out[k] = r[k, 0] * a[off] + r[k, 1] * a[off + 1] + r[k, 2] * a[off + 2]
-    return out
+        out[k] = origin[k] + (r[k, 0] * a[off] + r[k, 1] * a[off + 1] + r[k, 2] * a[off + 2])
 
 
 @numba.njit(cache=True)
@@ -144,10 +137,9 @@ def jacobian_row(nv, p, e, body, p_p, hip, a0, a1, ez, iv):
 
 
 @numba.njit(cache=True)
-def tangent_basis(n):
-    """Orthonormal tangents (t1, t2) of the unit normal n: t1 = n x e (e the world x or y axis, the
-    one far from n, normalised), t2 = n x t1."""
-    t1 = np.empty(3)
+def tangent_basis_into(t1, t2, n):
+    """Orthonormal tangents (t1, t2) of the unit normal n, written into t1, t2: t1 = n x e (e the
+    world x or y axis, the one far from n, normalised), t2 = n x t1."""
     if abs(n[0]) < 0.9:  # n x (1, 0, 0)
         t1[0], t1[1], t1[2] = 0.0, n[2], -n[1]
     else:                # n x (0, 1, 0)
@@ -155,4 +147,6 @@ def tangent_basis(n):
     norm = math.sqrt(t1[0] * t1[0] + t1[1] * t1[1] + t1[2] * t1[2])
     for k in range(3):
         t1[k] /= norm
-    return t1, cross3(n, t1)
+    t2[0] = n[1] * t1[2] - n[2] * t1[1]
+    t2[1] = n[2] * t1[0] - n[0] * t1[2]
+    t2[2] = n[0] * t1[1] - n[1] * t1[0]

@@ -45,6 +45,7 @@ from __future__ import annotations
 import math
 import types
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numba
 import numpy as np
@@ -57,25 +58,29 @@ from landsafe.touchdown.engine_thrust import EngineParams, engine_thrust
 from landsafe.touchdown.footpad_contact import critical_damping, stick_slip_friction
 from landsafe.touchdown.ground_clearance import clearance_radius, footprint_offsets, ground_clearance_kernel
 from landsafe.touchdown.honeycomb import HoneycombParams, honeycomb_force
-from landsafe.touchdown.kinematics import (dot, jacobian_row, jacobian_row_into, leg_frames, leg_kinematics,
-                                           quat_rotation, rotate_slice, tangent_basis)
+from landsafe.touchdown.kinematics import (dot, jacobian_row_into, leg_frames, leg_kinematics, place_into,
+                                           quat_rotation, tangent_basis_into)
 from landsafe.touchdown.mass_matrix import mass_matrix_and_bias
 from landsafe.touchdown.plant import (C_PT, I_QS, I_VS, L_CL, L_CU, L_JLOW, L_JUNC, L_LEN, L_ML, L_MU, L_SECA, L_SECB,
                                       L_SECL, LanderModel, build_model)
-from landsafe.touchdown.slots import (G_ALPHA_ACC, G_C_N, G_C_PS, G_C_T, G_COM_PLATFORM, G_DT, G_GRAVITY, G_I_PLATFORM,
-                                      G_K_N, G_K_STOP, G_K_T, G_M_PLATFORM, G_M_TOTAL, G_MU, G_MU_PS, G_ON_SOIL,
-                                      G_PAD_RADIUS, G_PAD_SOLE, G_REST_HOLD, G_REST_RATE, G_REST_SPEED, G_SIZE, G_THETA,
-                                      G_THRUST, G_V_REG, G_V_REG_WALL, LO_CONTACT, LO_EXT, LO_F_N, LO_F_PS, LO_F_SEC,
-                                      LO_F_WALL, LO_PAD, LO_STROKE, O_ACC, O_ACC_VEC, O_COM, O_DGC, O_DSTAB, O_EXT_MAX,
-                                      O_N_ACTIVE, O_N_SOLVES, O_PAD_SPEED, O_RATE, O_SHORT_MAX, O_SPEED, O_STROKE_MAX,
-                                      O_TILT, OUT_LEG, OUT_PER_LEG, T_ACC, T_CONTACT, T_DGC, T_DSTAB, T_REST,
-                                      T_REST_COUNT, T_SC, T_SP, T_ST, T_STEP, T_TILT, TP_HAS_WALL, TP_RAMP_NORMAL,
-                                      TP_WALL_HEIGHT, TP_WALL_NORMAL, TP_WALL_POINT, TRACK_SIZE)
+from landsafe.touchdown.slots import (CT_C, CT_F, CT_F0, CT_GAP, CT_K, CT_KIND, CT_ON, CT_SIZE, CT_USED, FR_SIZE,
+                                      FR_T1, FR_T2, FR_U, G_ALPHA_ACC, G_COM_PLATFORM, G_C_N, G_C_PS, G_C_T, G_DT,
+                                      G_GRAVITY, G_I_PLATFORM, G_K_N, G_K_STOP, G_K_T, G_MU, G_MU_PS, G_M_PLATFORM,
+                                      G_M_TOTAL, G_ON_SOIL, G_PAD_RADIUS, G_PAD_SOLE, G_REST_HOLD, G_REST_RATE,
+                                      G_REST_SPEED, G_SIZE, G_THETA, G_THRUST, G_V_REG, G_V_REG_WALL, LO_CONTACT,
+                                      LO_EXT, LO_F_N, LO_F_PS, LO_F_SEC, LO_F_WALL, LO_PAD, LO_STROKE, OUT_LEG,
+                                      OUT_PER_LEG, O_ACC, O_ACC_VEC, O_COM, O_DGC, O_DSTAB, O_EXT_MAX, O_N_ACTIVE,
+                                      O_N_SOLVES, O_PAD_SPEED, O_RATE, O_SHORT_MAX, O_SPEED, O_STROKE_MAX, O_TILT,
+                                      TP_HAS_WALL, TP_RAMP_NORMAL, TP_WALL_HEIGHT, TP_WALL_NORMAL, TP_WALL_POINT,
+                                      TRACK_SIZE, T_ACC, T_CONTACT, T_DGC, T_DSTAB, T_REST, T_REST_COUNT, T_SC, T_SP,
+                                      T_ST, T_STEP, T_TILT, W3_ATT, W3_COM, W3_COM_L, W3_COM_P, W3_COM_U, W3_E,
+                                      W3_F_SEC, W3_KNEE, W3_NRM, W3_SIZE, W3_T1, W3_T2, W3_Z_UP, WM_A, WM_ACTIVE, WM_D,
+                                      WM_K, WM_SIZE, WV_RHS_BASE, WV_ROW_A, WV_ROW_B, WV_SIZE, WV_TAU, WV_V_NEW, WV_W)
 from landsafe.touchdown.soils import GRAVITY, LUNAR_REGOLITH, SOILS, Soil
 from landsafe.touchdown.stability_distance import stability_distance_kernel
 from landsafe.touchdown.strut_friction import normal_force_on_axis, strut_friction_force
 from landsafe.touchdown.terrain import Terrain, pad_terrain
-from landsafe.touchdown.unilateral_contact import add_outer, solve_unilateral
+from landsafe.touchdown.unilateral_contact import add_outer, solve_unilateral_into
 
 MEASURES: dict[str, tuple[str, str]] = {
     "stability_distance": ("m", "minimum stability distance over leg-pair planes and time (eq. 3.10, 6.12)"),
@@ -166,13 +171,45 @@ class TouchdownResult:
 # ---------------------------------------------------------------------------------------------
 # numba kernel
 # ---------------------------------------------------------------------------------------------
+class Workspace(NamedTuple):
+    """Scratch of one run's steps, allocated once per ``_advance`` (``new_workspace``) so that the
+    parts of ``_step`` allocate nothing: numba puts every temporary array on the heap (about
+    50-100 ns each), and the step used to make over a hundred. Layouts in ``slots``."""
+
+    mats: np.ndarray      # (WM_SIZE, nv, nv): K, D, the step matrix, its active-set copy (WM_*)
+    vecs: np.ndarray      # (WV_SIZE, nv): tau, right-hand sides, w, v_n+1, scratch rows (WV_*)
+    v3: np.ndarray        # (W3_SIZE, 3): the 3-vectors of the force assembly (W3_*)
+    contacts: np.ndarray  # (CT_SIZE, 2 n): the unilateral contacts (CT_*), pad i: 2 i ground, 2 i + 1 face
+    c_rows: np.ndarray    # (2 n, nv): their Jacobian rows
+    fr_rows: np.ndarray   # (2 n, nv): Jacobian rows of pad i's friction tangents t1, t2 (2 i, 2 i + 1)
+    fr: np.ndarray        # (n, FR_SIZE): pad i's tangents and stick-spring elongation (FR_*)
+    pads: np.ndarray      # (n, 3): m, pad joints, world
+    belly_w: np.ndarray   # (m, 3): m, belly points, world
+
+
+@numba.njit(cache=True)
+def new_workspace(n, nv, n_belly):
+    """The ``Workspace`` of a lander with n legs, nv generalised speeds and n_belly belly points."""
+    v3 = np.zeros((W3_SIZE, 3))
+    v3[W3_Z_UP, 2] = 1.0
+    return Workspace(np.zeros((WM_SIZE, nv, nv)), np.zeros((WV_SIZE, nv)), v3, np.zeros((CT_SIZE, 2 * n)),
+                     np.zeros((2 * n, nv)), np.zeros((2 * n, nv)), np.zeros((n, FR_SIZE)), np.zeros((n, 3)),
+                     np.zeros((n_belly, 3)))
+
+
 @numba.njit(cache=True)
 def _step(x, m_mat, cv, frames, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tgx, tgy, traw,
-          belly, offsets, st_hc, st_br, st_anchor, st_fn, st_soil, st_wall, out, track):
+          belly, offsets, st_hc, st_br, st_anchor, st_fn, st_soil, st_wall, out, track, ws):
     """Advance x = [q; v] by one step in place, given M(q), C(q, v) v and the leg frames
     (``leg_frames``) at its start; update force-law states, ``out`` and the run's extremes in
     ``track`` (``_track``). Returns STEP_OK, STEP_DIVERGED (non-finite or runaway
     state), STEP_UNSTABLE (d_stab < 0 after first contact) or STEP_AT_REST.
+
+    The step in five parts, each writing into the run's ``Workspace`` ``ws``: the force assembly
+    at (q_n, v_n) (``_assemble_forces``), the measures of the step's start (``_start_measures``,
+    eq. 3.10, 3.11), the implicit solve with its unilateral contacts and pad friction
+    (``_contact_solve``), the measures of the solve (``_solve_measures``) and the attitude and
+    position update (``_update_positions``).
 
     The force-law parameters arrive packed in float arrays (``_Run``) and are rebuilt
     into their NamedTuples here: numba unboxes a NamedTuple argument field by field on every
@@ -182,273 +219,448 @@ def _step(x, m_mat, cv, frames, legs, index, g_par, hc_a, br_a, soil_a, tp, th, 
     brp = BendingRodParams(br_a[0], br_a[1], br_a[2], br_a[3], br_a[4], br_a[5])
     soilp = SoilContactParams(soil_a[0], soil_a[1], soil_a[2], soil_a[3], soil_a[4], soil_a[5], soil_a[6],
                               soil_a[7], soil_a[8], soil_a[9], soil_a[10], soil_a[11], soil_a[12])
-    n = legs.shape[0]
     nv = m_mat.shape[0]
     nq = x.shape[0] - nv
     q = x[:nq]
     v = x[nq:]
-    dt = g_par[G_DT]
-    grav = g_par[G_GRAVITY]
-    r_pad = g_par[G_PAD_RADIUS]
-    d_sole = g_par[G_PAD_SOLE]
-    k_n = g_par[G_K_N]
-    c_n = g_par[G_C_N]
-    k_t = g_par[G_K_T]
-    c_t = g_par[G_C_T]
-    mu = g_par[G_MU]
-    on_soil = g_par[G_ON_SOIL] != 0.0
-    mu_ps = g_par[G_MU_PS]
-    v_reg = g_par[G_V_REG]
-    k_stop = g_par[G_K_STOP]
-    v_reg_wall = g_par[G_V_REG_WALL]
-    c_ps = g_par[G_C_PS]
-    r_wp, hips, r_wus, a0s, a1s, ezs = frames
-    p_p = q[4:7].copy()
+    max_pad_speed = _assemble_forces(q, v, cv, frames, legs, index, g_par, hcp, brp, soilp, tp, th, tgx, tgy,
+                                     st_hc, st_br, st_anchor, st_soil, st_wall, out, ws)
+    _start_measures(out, q, frames[0], belly, tp, traw, offsets, g_par, max_pad_speed, ws)
+    n_solves = _contact_solve(m_mat, v, g_par, st_anchor, ws)
+    theta = g_par[G_THETA]
+    w_pos = ws.vecs[WV_W]  # theta-point velocity: q+ = q + dt w, v+ = (w - (1 - theta) v) / theta
+    v_new = ws.vecs[WV_V_NEW]
+    for a in range(nv):
+        v_new[a] = (w_pos[a] - (1.0 - theta) * v[a]) / theta
+    _solve_measures(out, n_solves, frames[0], st_fn, st_wall, ws.contacts[CT_F])
+    for a in range(nv):
+        if not math.isfinite(v_new[a]) or abs(v_new[a]) > _MAX_SPEED:
+            return STEP_DIVERGED
+    _filter_acceleration(out, v_new, v, g_par)
+    _update_positions(q, w_pos, index, g_par[G_DT])
+    for a in range(nv):
+        v[a] = v_new[a]
+    for a in range(nq):
+        if not math.isfinite(q[a]):
+            return STEP_DIVERGED
+    out[O_SPEED] = math.sqrt(v[3] ** 2 + v[4] ** 2 + v[5] ** 2)  # platform speed after the step
+    out[O_RATE] = math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2)  # platform rate after the step
+    return _track(track, out, g_par)
 
-    # generalised gravity forces sum_b m_b J_b^T g (equal to Drake's CalcGravityGeneralizedForces,
-    # tests/touchdown/test_plant.py), assembled with the bodies' COM rows below
-    z_up = np.array([0.0, 0.0, 1.0])
-    com_p = p_p + rotate_slice(r_wp, g_par, G_COM_PLATFORM)
-    com = g_par[G_M_PLATFORM] * com_p
+
+@numba.njit(cache=True, inline="always")
+def _assemble_forces(q, v, cv, frames, legs, index, g_par, hcp, brp, soilp, tp, th, tgx, tgy, st_hc, st_br,
+                     st_anchor, st_soil, st_wall, out, ws):
+    """Generalised forces tau_n (``ws.vecs[WV_TAU]``), tangent stiffness K and damping D
+    (``ws.mats[WM_K]``, ``[WM_D]``; J^T k J per element) of every force law of chapter 3 at
+    (q_n, v_n), and the unilateral contacts (``ws.contacts``, ``ws.c_rows``) and pad-friction rows
+    (``ws.fr_rows``, ``ws.fr``) the solve needs (``_contact_solve``).
+
+    tau_n = -C(q, v) v + sum_b m_b J_b^T g (the generalised gravity forces, equal to Drake's
+    ``CalcGravityGeneralizedForces``, tests/touchdown/test_plant.py, assembled with the bodies' COM
+    rows) + the main engine (eq. 3.9) + per leg the honeycomb (Table 3-2) with its structural
+    damping and end stop, the bending rods (Table 3-3), the strut friction (eq. 3.8), the soil
+    (``bendix_soil``) or rigid pad contact and the obstacle face. Updates the laws' states
+    (``st_*``), the per-leg slots of ``out``, ``ws.pads`` and the mass-weighted COM sum
+    ``ws.v3[W3_COM]``; returns the fastest pad speed [m s-1]."""
+    n = legs.shape[0]
+    nv = cv.shape[0]
+    grav = g_par[G_GRAVITY]
+    r_wp, hips, r_wus, a0s, a1s, ezs = frames
+    p_p = q[4:7]
+    z_up = ws.v3[W3_Z_UP]
+    com_p = ws.v3[W3_COM_P]
+    com = ws.v3[W3_COM]
+    tau = ws.vecs[WV_TAU]
+    row_a = ws.vecs[WV_ROW_A]
+    place_into(com_p, p_p, r_wp, g_par, G_COM_PLATFORM)
+    for kk in range(3):
+        com[kk] = g_par[G_M_PLATFORM] * com_p[kk]
     # a platform row reads no leg axes: the hip and axis arguments are placeholders
-    tau = -cv - grav * g_par[G_M_PLATFORM] * jacobian_row(nv, com_p, z_up, 0, p_p, p_p, z_up, z_up, z_up, index[0, 3:6])
+    jacobian_row_into(row_a, com_p, z_up, 0, p_p, p_p, z_up, z_up, z_up, index[0, 3:6])
+    w_plat = grav * g_par[G_M_PLATFORM]
+    for a in range(nv):
+        tau[a] = -cv[a] - w_plat * row_a[a]
     thrust = g_par[G_THRUST]
     if thrust != 0.0:  # main engine (eq. 3.9) along the thrust axis through the platform origin
         for kk in range(3):
             tau[3 + kk] += thrust * r_wp[kk, 2]
-    kmat = np.zeros((nv, nv))
-    dmat = np.zeros((nv, nv))
-    # unilateral contacts: rows, gap, stiffness, damping, kind (0 rigid, 1 soil), soil force
-    n_c = 2 * n
-    c_rows = np.zeros((n_c, nv))
-    c_gap = np.zeros(n_c)
-    c_k = np.zeros(n_c)
-    c_c = np.zeros(n_c)
-    c_kind = np.zeros(n_c, dtype=np.int64)
-    c_f0 = np.zeros(n_c)
-    c_on = np.zeros(n_c, dtype=np.bool_)
-    c_used = np.zeros(n_c, dtype=np.bool_)
-    fr_j1 = np.zeros((n, nv))
-    fr_j2 = np.zeros((n, nv))
-    fr_t1 = np.zeros((n, 3))
-    fr_t2 = np.zeros((n, 3))
-    fr_u = np.zeros((n, 2))
-    pads = np.zeros((n, 3))
-    row_a = np.zeros(nv)  # scratch Jacobian rows
-    row_b = np.zeros(nv)
+    ws.mats[WM_K] = 0.0
+    ws.mats[WM_D] = 0.0
+    ws.contacts[:] = 0.0
     max_pad_speed = 0.0
-
     for i in range(n):
         iv = index[i, 3:6]
-        hip, r_wu, a0, a1, ez = hips[i], r_wus[i], a0s[i], a1s[i], ezs[i]
+        hip, a0, a1, ez = hips[i], a0s[i], a1s[i], ezs[i]
         s = q[index[i, I_QS]]
-        com_u = hip + rotate_slice(r_wu, legs[i], L_CU)
-        com_l = hip + s * ez + rotate_slice(r_wu, legs[i], L_CL)
-        com += legs[i, L_MU] * com_u + legs[i, L_ML] * com_l
-        jacobian_row_into(row_a, com_u, z_up, 1, p_p, hip, a0, a1, ez, iv)
-        jacobian_row_into(row_b, com_l, z_up, 2, p_p, hip, a0, a1, ez, iv)
-        for a in range(nv):
-            tau[a] -= grav * legs[i, L_MU] * row_a[a]
-            tau[a] -= grav * legs[i, L_ML] * row_b[a]
         sdot = v[index[i, I_VS]]
         base = OUT_LEG + OUT_PER_LEG * i
-        # --- primary strut: staged honeycomb (Table 3-2), compression only --------------------
-        plastic0 = st_hc[i]
-        f_ps, plastic = _hc(s, plastic0, hcp)
-        f_ps2, _ = _hc(s + _FD, plastic0, hcp)
-        st_hc[i] = plastic
-        tau[iv[2]] -= f_ps
-        kmat[iv[2], iv[2]] += max(f_ps2 - f_ps, 0.0) / _FD
-        if f_ps > 0.0 and c_ps > 0.0:  # structural damping of the loaded honeycomb stack
-            tau[iv[2]] -= c_ps * sdot
-            dmat[iv[2], iv[2]] += c_ps
-        if s < -_STOP_TOL:  # mechanical end stop of the deployed strut
-            tau[iv[2]] -= k_stop * s
-            kmat[iv[2], iv[2]] += k_stop
-        out[base + LO_STROKE] = s
-        out[base + LO_F_PS] = f_ps
-        # --- secondary struts: bending rods (Table 3-3), massless two-force members -------------
-        if legs[i, L_JLOW] != 0.0:
-            knee = hip + (s - legs[i, L_JUNC]) * ez
-            knee_body = 2
-        else:
-            knee = hip - legs[i, L_JUNC] * ez
-            knee_body = 1
-        f_sec = np.zeros(3)
-        for j in range(2):
-            col = L_SECA if j == 0 else L_SECB
-            att = p_p + rotate_slice(r_wp, legs[i], col)
-            d = knee - att
-            length = math.sqrt(dot(d, d))
-            e = d / length
-            ext = length - legs[i, L_SECL + j]
-            st0 = BendingRodState(st_br[i, j, 0], st_br[i, j, 1])
-            f_b, st1 = _br(ext, st0, brp)
-            f_b2, _ = _br(ext + _FD, st0, brp)
-            st_br[i, j, 0] = st1[0]
-            st_br[i, j, 1] = st1[1]
-            jacobian_row_into(row_a, knee, e, knee_body, p_p, hip, a0, a1, ez, iv)
-            jacobian_row_into(row_b, att, e, 0, p_p, hip, a0, a1, ez, iv)
-            row = row_a
-            for a in range(nv):
-                row[a] -= row_b[a]
-                tau[a] -= f_b * row[a]
-            kt = max(f_b2 - f_b, 0.0) / _FD
-            for a in range(nv):
-                if row[a] != 0.0:
-                    for b in range(nv):
-                        kmat[a, b] += kt * row[a] * row[b]
-            for kk in range(3):
-                f_sec[kk] -= f_b * e[kk]  # force of this strut on the primary strut
-            out[base + LO_EXT + j] = ext
-            out[base + LO_F_SEC + j] = f_b
-        # --- strut friction in the telescoping primary strut (eq. 3.8) ------------------------
-        if mu_ps > 0.0:
-            f_n_axis = _normal_on_axis(f_sec[0], f_sec[1], f_sec[2], ez[0], ez[1], ez[2])
-            tau[iv[2]] += _strut_fric(sdot, f_n_axis, mu_ps, v_reg)
-            if abs(sdot) < v_reg:
-                dmat[iv[2], iv[2]] += mu_ps * f_n_axis / v_reg
-        # --- footpad contact with the terrain --------------------------------------------------
-        foot = hip - (legs[i, L_LEN] - s) * ez
-        pads[i] = foot
-        h, hx, hy = pad_terrain(tp, th, tgx, tgy, foot[0], foot[1], foot[2] - d_sole)
-        nrm = np.array([-hx, -hy, 1.0])
-        nrm /= math.sqrt(dot(nrm, nrm))
-        gap = (foot[2] - h) * nrm[2] - d_sole
-        ci = 2 * i
-        jn = c_rows[ci]
-        jacobian_row_into(jn, foot, nrm, 2, p_p, hip, a0, a1, ez, iv)
-        gap_rate = dot(jn, v)
-        c_gap[ci] = gap
-        c_used[ci] = True
-        if on_soil:
-            st0 = SoilState(st_soil[i, 0], st_soil[i, 1], st_soil[i, 2], int(st_soil[i, 3]))
-            depth = -gap
-            f_s, st1 = _soil(depth, -gap_rate, st0, soilp)
-            f_k, _ = _soil(depth + _FD, -gap_rate, st0, soilp)
-            f_c, _ = _soil(depth, -gap_rate + _FD, st0, soilp)
-            st_soil[i, 0] = st1[0]
-            st_soil[i, 1] = st1[1]
-            st_soil[i, 2] = st1[2]
-            st_soil[i, 3] = st1[3]
-            c_kind[ci] = 1
-            c_f0[ci] = f_s
-            c_k[ci] = max(f_k - f_s, 0.0) / _FD
-            c_c[ci] = max(f_c - f_s, 0.0) / _FD
-            c_on[ci] = f_s > 0.0
-        else:
-            c_k[ci] = k_n
-            c_c[ci] = c_n
-            c_on[ci] = gap + dt * gap_rate < 0.0
-        # friction on the ground: elastic-plastic stick-slip (eq. 3.3 with true stiction), applied
-        # between the two unilateral solves below with this step's normal force (no lag)
-        t1, t2 = tangent_basis(nrm)
-        jacobian_row_into(fr_j1[i], foot, t1, 2, p_p, hip, a0, a1, ez, iv)
-        jacobian_row_into(fr_j2[i], foot, t2, 2, p_p, hip, a0, a1, ez, iv)
-        fr_t1[i] = t1
-        fr_t2[i] = t2
-        if st_anchor[i, 3] != 0.0:
-            rel = foot - st_anchor[i, 0:3]
-            fr_u[i, 0] = dot(rel, t1)
-            fr_u[i, 1] = dot(rel, t2)
-        # obstacle face (LEM drop tests): rigid wall against the pad rim while the sole is below half
-        # the face height (higher, the block's top carries the pad: _terrain_at)
+        _leg_gravity(i, s, legs, grav, p_p, hip, r_wus[i], a0, a1, ez, iv, ws)
+        _primary_strut(i, s, sdot, iv[2], hcp, st_hc, g_par, ws, out, base)
+        _secondary_struts(i, s, legs, r_wp, p_p, hip, a0, a1, ez, iv, brp, st_br, ws, out, base)
+        if g_par[G_MU_PS] > 0.0:
+            _strut_friction(sdot, ez, iv[2], g_par, ws)
+        foot = ws.pads[i]
+        for kk in range(3):
+            foot[kk] = hip[kk] - (legs[i, L_LEN] - s) * ez[kk]
+        _pad_on_ground(i, foot, v, p_p, hip, a0, a1, ez, iv, g_par, soilp, tp, th, tgx, tgy, st_soil, st_anchor, ws)
         if tp[TP_HAS_WALL] != 0.0:
-            nw = tp[TP_WALL_NORMAL:TP_WALL_NORMAL + 3].copy()
-            dist = dot(foot - tp[TP_WALL_POINT:TP_WALL_POINT + 3], nw)
-            above_ramp = dot(foot, tp[TP_RAMP_NORMAL:TP_RAMP_NORMAL + 3]) - d_sole
-            if dist > -r_pad and above_ramp < 0.5 * tp[TP_WALL_HEIGHT]:
-                cw = 2 * i + 1
-                jw = c_rows[cw]
-                jacobian_row_into(jw, foot, nw, 2, p_p, hip, a0, a1, ez, iv)
-                c_gap[cw] = dist - r_pad
-                c_k[cw] = k_n
-                c_c[cw] = c_n
-                c_used[cw] = True
-                c_on[cw] = c_gap[cw] + dt * dot(jw, v) < 0.0
-                fw = st_wall[i]
-                if fw > 0.0:  # Coulomb friction on the face, regularised (implicit when slow)
-                    t1, t2 = tangent_basis(nw)
-                    for tvec in (t1, t2):
-                        jt = row_a
-                        jacobian_row_into(jt, foot, tvec, 2, p_p, hip, a0, a1, ez, iv)
-                        vt = dot(jt, v)
-                        scale = max(abs(vt), v_reg_wall)
-                        tau -= (mu * fw * vt / scale) * jt
-                        if abs(vt) < v_reg_wall:
-                            for a in range(nv):
-                                if jt[a] != 0.0:
-                                    for b in range(nv):
-                                        dmat[a, b] += mu * fw / v_reg_wall * jt[a] * jt[b]
-        # pad speed v_o + w x r + u0 a0 x d + u1 a1 x d + sdot e_z (r from the platform origin, d from the hip)
-        r0, r1, r2 = foot[0] - p_p[0], foot[1] - p_p[1], foot[2] - p_p[2]
-        d0, d1, d2 = foot[0] - hip[0], foot[1] - hip[1], foot[2] - hip[2]
-        u0, u1, sd = v[iv[0]], v[iv[1]], v[iv[2]]
-        vf0 = (v[3] + v[1] * r2 - v[2] * r1 + u0 * (a0[1] * d2 - a0[2] * d1) + u1 * (a1[1] * d2 - a1[2] * d1)
-               + sd * ez[0])
-        vf1 = (v[4] + v[2] * r0 - v[0] * r2 + u0 * (a0[2] * d0 - a0[0] * d2) + u1 * (a1[2] * d0 - a1[0] * d2)
-               + sd * ez[1])
-        vf2 = (v[5] + v[0] * r1 - v[1] * r0 + u0 * (a0[0] * d1 - a0[1] * d0) + u1 * (a1[0] * d1 - a1[1] * d0)
-               + sd * ez[2])
-        max_pad_speed = max(max_pad_speed, math.sqrt(vf0 * vf0 + vf1 * vf1 + vf2 * vf2))
+            _pad_on_face(i, foot, v, p_p, hip, a0, a1, ez, iv, g_par, tp, st_wall[i], ws)
+        max_pad_speed = max(max_pad_speed, _pad_speed(v, foot, p_p, hip, a0, a1, ez, iv))
         out[base + LO_PAD] = foot[0]
         out[base + LO_PAD + 1] = foot[1]
         out[base + LO_PAD + 2] = foot[2]
+    return max_pad_speed
 
-    # --- measures at the start of the step ---------------------------------------------------
-    com /= g_par[G_M_TOTAL]
+
+@numba.njit(cache=True, inline="always")
+def _leg_gravity(i, s, legs, grav, p_p, hip, r_wu, a0, a1, ez, iv, ws):
+    """Gravity on the upper and lower tube of leg i through their COM rows; adds their mass-weighted
+    COMs to ``ws.v3[W3_COM]``."""
+    com_u = ws.v3[W3_COM_U]
+    place_into(com_u, hip, r_wu, legs[i], L_CU)
+    com_l = ws.v3[W3_COM_L]
+    for kk in range(3):
+        com_l[kk] = hip[kk] + s * ez[kk]
+    place_into(com_l, com_l, r_wu, legs[i], L_CL)
+    com = ws.v3[W3_COM]
+    for kk in range(3):
+        com[kk] += legs[i, L_MU] * com_u[kk] + legs[i, L_ML] * com_l[kk]
+    z_up = ws.v3[W3_Z_UP]
+    row_a = ws.vecs[WV_ROW_A]
+    row_b = ws.vecs[WV_ROW_B]
+    jacobian_row_into(row_a, com_u, z_up, 1, p_p, hip, a0, a1, ez, iv)
+    jacobian_row_into(row_b, com_l, z_up, 2, p_p, hip, a0, a1, ez, iv)
+    tau = ws.vecs[WV_TAU]
+    for a in range(ws.vecs.shape[1]):
+        tau[a] -= grav * legs[i, L_MU] * row_a[a]
+        tau[a] -= grav * legs[i, L_ML] * row_b[a]
+
+
+@numba.njit(cache=True, inline="always")
+def _primary_strut(i, s, sdot, k, hcp, st_hc, g_par, ws, out, base):
+    """Staged honeycomb of leg i (Table 3-2, compression only) on its stroke coordinate k, with the
+    structural damping of the loaded stack and the mechanical end stop of the deployed strut."""
+    tau = ws.vecs[WV_TAU]
+    kmat = ws.mats[WM_K]
+    dmat = ws.mats[WM_D]
+    plastic0 = st_hc[i]
+    f_ps, plastic = _hc(s, plastic0, hcp)
+    f_ps2, _ = _hc(s + _FD, plastic0, hcp)
+    st_hc[i] = plastic
+    tau[k] -= f_ps
+    kmat[k, k] += max(f_ps2 - f_ps, 0.0) / _FD
+    c_ps = g_par[G_C_PS]
+    if f_ps > 0.0 and c_ps > 0.0:
+        tau[k] -= c_ps * sdot
+        dmat[k, k] += c_ps
+    if s < -_STOP_TOL:
+        k_stop = g_par[G_K_STOP]
+        tau[k] -= k_stop * s
+        kmat[k, k] += k_stop
+    out[base + LO_STROKE] = s
+    out[base + LO_F_PS] = f_ps
+
+
+@numba.njit(cache=True, inline="always")
+def _secondary_struts(i, s, legs, r_wp, p_p, hip, a0, a1, ez, iv, brp, st_br, ws, out, base):
+    """The two bending-rod secondary struts of leg i (Table 3-3), massless two-force members between
+    their platform attachment and the junction on the upper (cantilever) or lower (inverted tripod)
+    tube; their force on the primary strut (world, for eq. 3.8) goes to ``ws.v3[W3_F_SEC]``."""
+    nv = ws.vecs.shape[1]
+    tau = ws.vecs[WV_TAU]
+    kmat = ws.mats[WM_K]
+    row = ws.vecs[WV_ROW_A]
+    row_b = ws.vecs[WV_ROW_B]
+    knee = ws.v3[W3_KNEE]
+    att = ws.v3[W3_ATT]
+    e = ws.v3[W3_E]
+    f_sec = ws.v3[W3_F_SEC]
+    if legs[i, L_JLOW] != 0.0:
+        for kk in range(3):
+            knee[kk] = hip[kk] + (s - legs[i, L_JUNC]) * ez[kk]
+        knee_body = 2
+    else:
+        for kk in range(3):
+            knee[kk] = hip[kk] - legs[i, L_JUNC] * ez[kk]
+        knee_body = 1
+    f_sec[:] = 0.0
+    for j in range(2):
+        place_into(att, p_p, r_wp, legs[i], L_SECA if j == 0 else L_SECB)
+        for kk in range(3):
+            e[kk] = knee[kk] - att[kk]
+        length = math.sqrt(dot(e, e))
+        for kk in range(3):
+            e[kk] /= length
+        ext = length - legs[i, L_SECL + j]
+        st0 = BendingRodState(st_br[i, j, 0], st_br[i, j, 1])
+        f_b, st1 = _br(ext, st0, brp)
+        f_b2, _ = _br(ext + _FD, st0, brp)
+        st_br[i, j, 0] = st1[0]
+        st_br[i, j, 1] = st1[1]
+        jacobian_row_into(row, knee, e, knee_body, p_p, hip, a0, a1, ez, iv)
+        jacobian_row_into(row_b, att, e, 0, p_p, hip, a0, a1, ez, iv)
+        for a in range(nv):
+            row[a] -= row_b[a]
+            tau[a] -= f_b * row[a]
+        kt = max(f_b2 - f_b, 0.0) / _FD
+        for a in range(nv):
+            if row[a] != 0.0:
+                for b in range(nv):
+                    kmat[a, b] += kt * row[a] * row[b]
+        for kk in range(3):
+            f_sec[kk] -= f_b * e[kk]  # force of this strut on the primary strut
+        out[base + LO_EXT + j] = ext
+        out[base + LO_F_SEC + j] = f_b
+
+
+@numba.njit(cache=True, inline="always")
+def _strut_friction(sdot, ez, k, g_par, ws):
+    """Coulomb friction in the telescoping primary strut (eq. 3.8) under the normal force of the
+    secondary struts (``ws.v3[W3_F_SEC]``), on stroke coordinate k; implicit while slow."""
+    mu_ps = g_par[G_MU_PS]
+    v_reg = g_par[G_V_REG]
+    f_sec = ws.v3[W3_F_SEC]
+    f_n_axis = _normal_on_axis(f_sec[0], f_sec[1], f_sec[2], ez[0], ez[1], ez[2])
+    ws.vecs[WV_TAU, k] += _strut_fric(sdot, f_n_axis, mu_ps, v_reg)
+    if abs(sdot) < v_reg:
+        ws.mats[WM_D, k, k] += mu_ps * f_n_axis / v_reg
+
+
+@numba.njit(cache=True, inline="always")
+def _pad_on_ground(i, foot, v, p_p, hip, a0, a1, ez, iv, g_par, soilp, tp, th, tgx, tgy, st_soil, st_anchor, ws):
+    """Unilateral contact 2 i of pad i with the terrain along its normal (``terrain.pad_terrain``):
+    the soil law (``bendix_soil``) with its finite-difference tangents, or the rigid spring-damper;
+    and the pad's tangent rows for the friction on the ground, the elastic-plastic stick-slip law
+    (eq. 3.3 with true stiction) that ``_contact_solve`` applies between its two unilateral
+    solves with this step's normal force (no lag)."""
+    contacts = ws.contacts
+    fr = ws.fr
+    d_sole = g_par[G_PAD_SOLE]
+    dt = g_par[G_DT]
+    h, hx, hy = pad_terrain(tp, th, tgx, tgy, foot[0], foot[1], foot[2] - d_sole)
+    nrm = ws.v3[W3_NRM]
+    nrm[0] = -hx
+    nrm[1] = -hy
+    nrm[2] = 1.0
+    norm = math.sqrt(dot(nrm, nrm))
+    for kk in range(3):
+        nrm[kk] /= norm
+    gap = (foot[2] - h) * nrm[2] - d_sole
+    ci = 2 * i
+    jn = ws.c_rows[ci]
+    jacobian_row_into(jn, foot, nrm, 2, p_p, hip, a0, a1, ez, iv)
+    gap_rate = dot(jn, v)
+    contacts[CT_GAP, ci] = gap
+    contacts[CT_USED, ci] = 1.0
+    if g_par[G_ON_SOIL] != 0.0:
+        st0 = SoilState(st_soil[i, 0], st_soil[i, 1], st_soil[i, 2], int(st_soil[i, 3]))
+        depth = -gap
+        f_s, st1 = _soil(depth, -gap_rate, st0, soilp)
+        f_k, _ = _soil(depth + _FD, -gap_rate, st0, soilp)
+        f_c, _ = _soil(depth, -gap_rate + _FD, st0, soilp)
+        st_soil[i, 0] = st1[0]
+        st_soil[i, 1] = st1[1]
+        st_soil[i, 2] = st1[2]
+        st_soil[i, 3] = st1[3]
+        contacts[CT_KIND, ci] = 1.0
+        contacts[CT_F0, ci] = f_s
+        contacts[CT_K, ci] = max(f_k - f_s, 0.0) / _FD
+        contacts[CT_C, ci] = max(f_c - f_s, 0.0) / _FD
+        contacts[CT_ON, ci] = 1.0 if f_s > 0.0 else 0.0
+    else:
+        contacts[CT_K, ci] = g_par[G_K_N]
+        contacts[CT_C, ci] = g_par[G_C_N]
+        contacts[CT_ON, ci] = 1.0 if gap + dt * gap_rate < 0.0 else 0.0
+    t1 = fr[i, FR_T1:FR_T1 + 3]
+    t2 = fr[i, FR_T2:FR_T2 + 3]
+    tangent_basis_into(t1, t2, nrm)
+    jacobian_row_into(ws.fr_rows[ci], foot, t1, 2, p_p, hip, a0, a1, ez, iv)
+    jacobian_row_into(ws.fr_rows[ci + 1], foot, t2, 2, p_p, hip, a0, a1, ez, iv)
+    if st_anchor[i, 3] != 0.0:
+        u0 = u1 = 0.0  # dot(pad - anchor, t) as kinematics.dot sums it
+        for kk in range(3):
+            rel = foot[kk] - st_anchor[i, kk]
+            u0 += rel * t1[kk]
+            u1 += rel * t2[kk]
+        fr[i, FR_U] = u0
+        fr[i, FR_U + 1] = u1
+    else:
+        fr[i, FR_U] = 0.0
+        fr[i, FR_U + 1] = 0.0
+
+
+@numba.njit(cache=True, inline="always")
+def _pad_on_face(i, foot, v, p_p, hip, a0, a1, ez, iv, g_par, tp, fw, ws):
+    """The obstacle face of the LEM drop tests: unilateral contact 2 i + 1, a rigid wall against
+    the rim of pad i while its sole is below half the face height (higher, the block's top carries
+    the pad: ``terrain._terrain_at``), with Coulomb friction under the face's last normal force fw,
+    regularised (implicit while slow)."""
+    nv = v.shape[0]
+    d_sole = g_par[G_PAD_SOLE]
+    r_pad = g_par[G_PAD_RADIUS]
+    nw = tp[TP_WALL_NORMAL:TP_WALL_NORMAL + 3]
+    dist = 0.0  # dot(foot - wall point, nw) as kinematics.dot sums it
+    for kk in range(3):
+        dist += (foot[kk] - tp[TP_WALL_POINT + kk]) * nw[kk]
+    above_ramp = dot(foot, tp[TP_RAMP_NORMAL:TP_RAMP_NORMAL + 3]) - d_sole
+    if not (dist > -r_pad and above_ramp < 0.5 * tp[TP_WALL_HEIGHT]):
+        return
+    contacts = ws.contacts
+    cw = 2 * i + 1
+    jw = ws.c_rows[cw]
+    jacobian_row_into(jw, foot, nw, 2, p_p, hip, a0, a1, ez, iv)
+    contacts[CT_GAP, cw] = dist - r_pad
+    contacts[CT_K, cw] = g_par[G_K_N]
+    contacts[CT_C, cw] = g_par[G_C_N]
+    contacts[CT_USED, cw] = 1.0
+    contacts[CT_ON, cw] = 1.0 if contacts[CT_GAP, cw] + g_par[G_DT] * dot(jw, v) < 0.0 else 0.0
+    if not fw > 0.0:
+        return
+    mu = g_par[G_MU]
+    v_reg_wall = g_par[G_V_REG_WALL]
+    tau = ws.vecs[WV_TAU]
+    dmat = ws.mats[WM_D]
+    jt = ws.vecs[WV_ROW_A]
+    tangent_basis_into(ws.v3[W3_T1], ws.v3[W3_T2], nw)
+    for tk in (W3_T1, W3_T2):
+        jacobian_row_into(jt, foot, ws.v3[tk], 2, p_p, hip, a0, a1, ez, iv)
+        vt = dot(jt, v)
+        scale = max(abs(vt), v_reg_wall)
+        f_t = mu * fw * vt / scale
+        for a in range(nv):
+            tau[a] -= f_t * jt[a]
+        if abs(vt) < v_reg_wall:
+            for a in range(nv):
+                if jt[a] != 0.0:
+                    for b in range(nv):
+                        dmat[a, b] += mu * fw / v_reg_wall * jt[a] * jt[b]
+
+
+@numba.njit(cache=True, inline="always")
+def _pad_speed(v, foot, p_p, hip, a0, a1, ez, iv):
+    """Speed [m s-1] of a pad joint: v_o + w x r + u0 a0 x d + u1 a1 x d + sdot e_z (r from the
+    platform origin, d from the hip)."""
+    r0, r1, r2 = foot[0] - p_p[0], foot[1] - p_p[1], foot[2] - p_p[2]
+    d0, d1, d2 = foot[0] - hip[0], foot[1] - hip[1], foot[2] - hip[2]
+    u0, u1, sd = v[iv[0]], v[iv[1]], v[iv[2]]
+    vf0 = (v[3] + v[1] * r2 - v[2] * r1 + u0 * (a0[1] * d2 - a0[2] * d1) + u1 * (a1[1] * d2 - a1[2] * d1)
+           + sd * ez[0])
+    vf1 = (v[4] + v[2] * r0 - v[0] * r2 + u0 * (a0[2] * d0 - a0[0] * d2) + u1 * (a1[2] * d0 - a1[0] * d2)
+           + sd * ez[1])
+    vf2 = (v[5] + v[0] * r1 - v[1] * r0 + u0 * (a0[0] * d1 - a0[1] * d0) + u1 * (a1[0] * d1 - a1[1] * d0)
+           + sd * ez[2])
+    return math.sqrt(vf0 * vf0 + vf1 * vf1 + vf2 * vf2)
+
+
+@numba.njit(cache=True, inline="always")
+def _start_measures(out, q, r_wp, belly, tp, traw, offsets, g_par, max_pad_speed, ws):
+    """Measures at the start of the step: the system COM, the stability distance (eq. 3.10), the
+    ground clearance (eq. 3.11) and the fastest pad, into ``out``."""
+    com = ws.v3[W3_COM]
+    pads = ws.pads
+    belly_w = ws.belly_w
+    for kk in range(3):
+        com[kk] /= g_par[G_M_TOTAL]
     out[O_DSTAB] = stability_distance_kernel(com, pads)
-    belly_w = belly @ r_wp.T
+    np.dot(belly, r_wp.T, belly_w)  # BLAS, as the product before the workspace: same rounding
     for k in range(belly.shape[0]):
         for kk in range(3):
-            belly_w[k, kk] += p_p[kk]
+            belly_w[k, kk] += q[4 + kk]
     out[O_DGC] = ground_clearance_kernel(belly_w, pads, tp, traw, offsets)
     out[O_PAD_SPEED] = max_pad_speed
     out[O_COM:O_COM + 3] = com
 
-    # --- linearly implicit step with active-set unilateral contacts ----------------------------
+
+@numba.njit(cache=True, inline="always")
+def _contact_solve(m_mat, v, g_par, st_anchor, ws):
+    """The linearly implicit step with active-set unilateral contacts: the theta-point velocity w
+    into ``ws.vecs[WV_W]``, the contact forces into ``ws.contacts[CT_F]``; returns the number of
+    linear solves.
+
+    Pass 1 solves the step's system (``_step_system``) with the unilateral normal contacts alone
+    (``solve_unilateral_into``) for this step's normal forces; then the pad friction acts with
+    those normal forces (``_pad_friction``) and pass 2 solves again."""
+    dt = g_par[G_DT]
     theta = g_par[G_THETA]
-    a_base = np.empty((nv, nv))
-    rhs_base = np.empty(nv)
+    a_base = ws.mats[WM_A]
+    rhs_base = ws.vecs[WV_RHS_BASE]
+    _step_system(m_mat, v, dt, theta, ws)
+    n_solves = solve_unilateral_into(a_base, ws.mats[WM_ACTIVE], rhs_base, ws.vecs[WV_W], v, dt, theta, ws.c_rows,
+                                     ws.contacts)
+    _pad_friction(v, g_par, st_anchor, ws)
+    return n_solves + solve_unilateral_into(a_base, ws.mats[WM_ACTIVE], rhs_base, ws.vecs[WV_W], v, dt, theta,
+                                            ws.c_rows, ws.contacts)
+
+
+@numba.njit(cache=True, inline="always")
+def _step_system(m_mat, v, dt, theta, ws):
+    """The step's system without contacts (module docstring): ``ws.mats[WM_A]`` = M / theta + dt D
+    + theta dt^2 K, ``ws.vecs[WV_RHS_BASE]`` = (M / theta + dt D) v_n + dt tau_n."""
+    nv = v.shape[0]
+    kmat = ws.mats[WM_K]
+    dmat = ws.mats[WM_D]
+    a_base = ws.mats[WM_A]
+    rhs_base = ws.vecs[WV_RHS_BASE]
+    tau = ws.vecs[WV_TAU]
     for a in range(nv):
         acc = 0.0
         for b in range(nv):
             a_base[a, b] = m_mat[a, b] / theta + dt * dmat[a, b] + theta * dt * dt * kmat[a, b]
             acc += (m_mat[a, b] / theta + dt * dmat[a, b]) * v[b]
         rhs_base[a] = acc + dt * tau[a]
-    n_solves = np.zeros(1, dtype=np.int64)
-    # pass 1: unilateral normal contacts alone -> this step's normal forces
-    v_new, f_new = solve_unilateral(a_base, rhs_base, v, dt, theta, c_used, c_on, c_rows, c_gap, c_k, c_c, c_kind, c_f0,
-                                     n_solves)
-    # pass 2: pad friction (the stick-slip law of footpad_contact, eq. 3.3 with true stiction) with those normal
-    # forces -- an impact carries its friction in the step it happens (no lag) -- the sticking
-    # spring implicit, then the unilateral solve again
-    for i in range(n):
+
+
+@numba.njit(cache=True, inline="always")
+def _pad_friction(v, g_par, st_anchor, ws):
+    """Pad friction on the ground between the two solves: the stick-slip law of ``footpad_contact``
+    (eq. 3.3 with true stiction) under the normal forces of pass 1 -- an impact carries its friction
+    in the step it happens (no lag) -- added to the step's system, its sticking spring implicit;
+    moves or drops each pad's anchor (``st_anchor``: point, 1 while anchored)."""
+    nv = v.shape[0]
+    dt = g_par[G_DT]
+    theta = g_par[G_THETA]
+    mu = g_par[G_MU]
+    k_t = g_par[G_K_T]
+    c_t = g_par[G_C_T]
+    rhs_base = ws.vecs[WV_RHS_BASE]
+    fr = ws.fr
+    f_new = ws.contacts[CT_F]
+    for i in range(ws.pads.shape[0]):
         fn = f_new[2 * i]
         if fn <= 0.0 or mu <= 0.0:
             st_anchor[i, 3] = 0.0
             continue
         if st_anchor[i, 3] == 0.0:
-            st_anchor[i, 0:3] = pads[i]
+            st_anchor[i, 0:3] = ws.pads[i]
             st_anchor[i, 3] = 1.0
-            fr_u[i, 0] = 0.0
-            fr_u[i, 1] = 0.0
-        j1 = fr_j1[i]
-        j2 = fr_j2[i]
-        f1, f2, anc = _stick(fr_u[i, 0], fr_u[i, 1], dot(j1, v), dot(j2, v), fn, (0.0, 0.0), mu, k_t, c_t)
-        st_anchor[i, 0:3] += anc[0] * fr_t1[i] + anc[1] * fr_t2[i]
-        g_t = dt * (f1 * j1 + f2 * j2)
-        rhs_base += g_t
+            fr[i, FR_U] = 0.0
+            fr[i, FR_U + 1] = 0.0
+        j1 = ws.fr_rows[2 * i]
+        j2 = ws.fr_rows[2 * i + 1]
+        v1 = dot(j1, v)
+        v2 = dot(j2, v)
+        f1, f2, anc = _stick(fr[i, FR_U], fr[i, FR_U + 1], v1, v2, fn, (0.0, 0.0), mu, k_t, c_t)
+        for kk in range(3):
+            st_anchor[i, kk] += anc[0] * fr[i, FR_T1 + kk] + anc[1] * fr[i, FR_T2 + kk]
+        for a in range(nv):
+            rhs_base[a] += dt * (f1 * j1[a] + f2 * j2[a])
         if anc[0] == 0.0 and anc[1] == 0.0:  # sticking: the tangential spring-damper is implicit
             wt = theta * dt * dt * k_t + dt * c_t
-            add_outer(a_base, j1, j1, wt)
-            add_outer(a_base, j2, j2, wt)
+            add_outer(ws.mats[WM_A], j1, j1, wt)
+            add_outer(ws.mats[WM_A], j2, j2, wt)
             # f1, f2 hold -k_t u - c_t v_n; the implicit part adds -(theta dt k_t + c_t)(w - v_n)
-            rhs_base += dt * c_t * (dot(j1, v) * j1 + dot(j2, v) * j2)
-    v_new, f_new = solve_unilateral(a_base, rhs_base, v, dt, theta, c_used, c_on, c_rows, c_gap, c_k, c_c, c_kind, c_f0,
-                                     n_solves)
-    w_pos = v_new  # theta-point velocity: q+ = q + dt w, v+ = (w - (1 - theta) v) / theta
-    v_new = (w_pos - (1.0 - theta) * v) / theta
+            dc = dt * c_t
+            for a in range(nv):
+                rhs_base[a] += dc * (v1 * j1[a] + v2 * j2[a])
+
+
+@numba.njit(cache=True, inline="always")
+def _solve_measures(out, n_solves, r_wp, st_fn, st_wall, f_new):
+    """Measures of the solve into ``out``: pad forces on the ground and the face (also kept as the
+    next step's ``st_fn``, ``st_wall``), pads in contact, linear solves (cost diagnostics), the
+    largest strokes and strut length changes (eq. 6.14-6.16) and the tilt of the thrust axis."""
+    n = st_fn.shape[0]
     n_active = 0
     for i in range(n):
         st_fn[i] = f_new[2 * i]
@@ -460,7 +672,7 @@ def _step(x, m_mat, cv, frames, legs, index, g_par, hc_a, br_a, soil_a, tp, th, 
         if f_new[2 * i] > 0.0:
             n_active += 1
     out[O_N_ACTIVE] = n_active
-    out[O_N_SOLVES] = n_solves[0]  # linear solves this step (cost diagnostics)
+    out[O_N_SOLVES] = n_solves
     s_max = ext_max = short_max = 0.0
     for i in range(n):
         base = OUT_LEG + OUT_PER_LEG * i
@@ -468,22 +680,27 @@ def _step(x, m_mat, cv, frames, legs, index, g_par, hc_a, br_a, soil_a, tp, th, 
         for j in range(2):
             ext_max = max(ext_max, out[base + LO_EXT + j])
             short_max = max(short_max, -out[base + LO_EXT + j])
-    out[O_TILT] = math.acos(max(-1.0, min(1.0, r_wp[2, 2])))  # tilt of the thrust axis
+    out[O_TILT] = math.acos(max(-1.0, min(1.0, r_wp[2, 2])))
     out[O_STROKE_MAX] = s_max
     out[O_EXT_MAX] = ext_max
     out[O_SHORT_MAX] = short_max
 
-    for a in range(nv):
-        if not math.isfinite(v_new[a]) or abs(v_new[a]) > _MAX_SPEED:
-            return STEP_DIVERGED
-    # platform acceleration, first-order low-pass (gravity not included)
+
+@numba.njit(cache=True, inline="always")
+def _filter_acceleration(out, v_new, v, g_par):
+    """Platform acceleration of the step through the first-order low-pass (gravity not included)."""
     alpha = g_par[G_ALPHA_ACC]
+    dt = g_par[G_DT]
     for kk in range(3):
         acc = (v_new[3 + kk] - v[3 + kk]) / dt
         out[O_ACC_VEC + kk] += alpha * (acc - out[O_ACC_VEC + kk])
     out[O_ACC] = math.sqrt(out[O_ACC_VEC] ** 2 + out[O_ACC_VEC + 1] ** 2 + out[O_ACC_VEC + 2] ** 2)
 
-    # --- integrate positions -----------------------------------------------------------------
+
+@numba.njit(cache=True, inline="always")
+def _update_positions(q, w_pos, index, dt):
+    """q_n+1 = q_n + dt w: the attitude quaternion by the exact rotation of the angular velocity
+    w[0:3] over dt (renormalised), the platform origin and every leg joint linearly."""
     wx, wy, wz = w_pos[0], w_pos[1], w_pos[2]
     wn = math.sqrt(wx * wx + wy * wy + wz * wz)
     if wn * dt > 1e-12:
@@ -500,28 +717,21 @@ def _step(x, m_mat, cv, frames, legs, index, g_par, hc_a, br_a, soil_a, tp, th, 
             q[kk] /= norm
     for kk in range(3):
         q[4 + kk] += dt * w_pos[3 + kk]
-    for i in range(n):
+    for i in range(index.shape[0]):
         for kk in range(3):
             q[index[i, kk]] += dt * w_pos[index[i, 3 + kk]]
-    for a in range(nv):
-        v[a] = v_new[a]
-    for a in range(nq):
-        if not math.isfinite(q[a]):
-            return STEP_DIVERGED
-    out[O_SPEED] = math.sqrt(v[3] ** 2 + v[4] ** 2 + v[5] ** 2)  # platform speed after the step
-    out[O_RATE] = math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2)  # platform rate after the step
-    return _track(track, out, g_par)
 
 
 @numba.njit(cache=True)
 def _advance(n_steps, x, legs, index, g_par, hc_a, br_a, soil_a, engine_a, tp, th, tgx, tgy, traw, belly, offsets,
              st_hc, st_br, st_anchor, st_fn, st_soil, st_wall, out, track):
-    """Take up to ``n_steps`` steps (``_step``) with the equations of motion of ``mass_matrix``;
-    returns (code of the last step, steps taken). The engine thrust of eq. 3.9 is set per step
+    """Take up to ``n_steps`` steps (``_step``, in one ``Workspace``) with the equations of motion
+    of ``mass_matrix``; returns (code of the last step, steps taken). The engine thrust of eq. 3.9 is set per step
     from ``engine_a`` = (enabled, F_THRUST, t_DELAY, T_D), t_0 = first contact."""
     nv = (x.shape[0] - 1) // 2  # the quaternion makes nq = nv + 1
     nq = nv + 1
     engine = EngineParams(engine_a[0] != 0.0, engine_a[1], engine_a[2], engine_a[3])
+    ws = new_workspace(legs.shape[0], nv, belly.shape[0])
     for k in range(n_steps):
         if engine.enabled:
             t0 = track[T_CONTACT]
@@ -530,7 +740,7 @@ def _advance(n_steps, x, legs, index, g_par, hc_a, br_a, soil_a, engine_a, tp, t
         m_mat, cv = mass_matrix_and_bias(x[:nq], x[nq:], legs, index, frames, g_par[G_M_PLATFORM],
                                          g_par[G_COM_PLATFORM:G_COM_PLATFORM + 3], g_par[G_I_PLATFORM:G_I_PLATFORM + 9])
         code = _step(x, m_mat, cv, frames, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tgx, tgy, traw,
-                     belly, offsets, st_hc, st_br, st_anchor, st_fn, st_soil, st_wall, out, track)
+                     belly, offsets, st_hc, st_br, st_anchor, st_fn, st_soil, st_wall, out, track, ws)
         if code != STEP_OK:
             return code, k + 1
     return STEP_OK, n_steps

@@ -9,7 +9,10 @@ named slot costs nothing over a literal index. Layouts, each slot with unit and 
 * ``TP_*``: the terrain parameters of ``Terrain.kernel_data`` (plane, grid, obstacle block);
 * ``O_*``: the per-step outputs ``_Run.out`` (step scalars), then per leg a block of
   ``OUT_PER_LEG`` slots from ``OUT_LEG`` with the offsets ``LO_*``;
-* ``T_*``: the running extremes and rest detection ``_Run.track`` (``simulate._track``).
+* ``T_*``: the running extremes and rest detection ``_Run.track`` (``simulate._track``);
+* ``WM_*``, ``WV_*``, ``W3_*``, ``CT_*``, ``FR_*``: the rows of the step's scratch arrays
+  (``simulate.Workspace``): matrices, generalised vectors, 3-vectors, the unilateral contact
+  table (``unilateral_contact.solve_unilateral_into``) and the per-pad friction data.
 """
 
 from __future__ import annotations
@@ -100,3 +103,52 @@ T_TILT = 8        # rad: maximum tilt
 T_REST_COUNT = 9  # steps the rest condition has held
 T_REST = 10       # s: time from first contact to rest (NaN until at rest)
 TRACK_SIZE = 11
+
+# --- step workspace (simulate.Workspace): scratch the step's parts write, allocated once per run ---
+# numba puts every temporary array on the heap (about 50-100 ns each), so the parts of simulate._step
+# write into these preallocated rows instead. Units generalised (m or rad, kg or kg m2 by coordinate).
+# The matrices mats (WM_SIZE, nv, nv):
+WM_K = 0          # N m-1: tangent stiffness K of the force laws
+WM_D = 1          # N s m-1: their damping D
+WM_A = 2          # kg: step matrix M / theta + dt D + theta dt^2 K (+ the sticking pad friction)
+WM_ACTIVE = 3     # kg: WM_A with the active contacts added, Cholesky-factored in place
+WM_SIZE = 4
+# --- the vectors vecs (WV_SIZE, nv) ---------------------------------------------------------
+WV_TAU = 0        # N: generalised forces tau_n at (q_n, v_n)
+WV_RHS_BASE = 1   # N s: right-hand side M v_n / theta + dt (D v_n + tau_n) (+ pad friction)
+WV_W = 2          # N s, then m s-1: right-hand side with the active contacts, then the solution w
+WV_V_NEW = 3      # m s-1: v_n+1
+WV_ROW_A = 4      # 1: scratch Jacobian rows
+WV_ROW_B = 5
+WV_SIZE = 6
+# --- the 3-vectors v3 (W3_SIZE, 3), world frame -------------------------------------------
+W3_Z_UP = 0       # 1: world +z
+W3_COM = 1        # kg m, then m: mass-weighted sum of the body COMs, then the system COM
+W3_COM_P = 2      # m: platform COM
+W3_COM_U = 3      # m: upper-tube COM of the current leg
+W3_COM_L = 4      # m: lower-tube COM of the current leg
+W3_KNEE = 5       # m: secondary-strut junction on the primary strut
+W3_ATT = 6        # m: secondary-strut attachment on the platform
+W3_E = 7          # 1: unit axis of the secondary strut, attachment to junction
+W3_F_SEC = 8      # N: force of the secondary struts on the primary strut
+W3_NRM = 9        # 1: terrain normal under the pad
+W3_T1 = 10        # 1: tangents of a contact normal (kinematics.tangent_basis_into)
+W3_T2 = 11
+W3_SIZE = 12
+# --- the contact table contacts (CT_SIZE, 2 n): pad i on the ground is column 2 i, on the obstacle
+# face 2 i + 1 (unilateral_contact.solve_unilateral_into); flags are 1.0 / 0.0 -------------
+CT_GAP = 0        # m: gap (< 0 penetrating)
+CT_K = 1          # N m-1: stiffness
+CT_C = 2          # N s m-1: damping
+CT_F0 = 3         # N: soil force of the law at the step's start
+CT_KIND = 4       # 0 rigid, 1 soil
+CT_USED = 5       # 1 if the contact exists this step
+CT_ON = 6         # 1 while active in the active-set iteration
+CT_RELEASED = 7   # 1 once released in this solve (stays released)
+CT_F = 8          # N: contact force after the solve (compression +)
+CT_SIZE = 9
+# --- the per-pad friction data fr (n, FR_SIZE); the tangent Jacobian rows are fr_rows[2 i], [2 i + 1]
+FR_T1 = 0         # 1: tangents t1, t2 of the ground normal, 3 slots each
+FR_T2 = 3
+FR_U = 6          # m: stick-spring elongation along t1, t2 (pad - anchor), 2 slots
+FR_SIZE = 8

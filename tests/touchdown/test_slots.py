@@ -12,8 +12,9 @@ from landsafe.touchdown import slots
 from landsafe.touchdown.terrain import Obstacle, Terrain
 
 WIDTH = {"G_COM_PLATFORM": 3, "G_I_PLATFORM": 9, "TP_WALL_NORMAL": 3, "TP_WALL_POINT": 3, "TP_RAMP_NORMAL": 3,
-         "O_ACC_VEC": 3, "O_COM": 3, "LO_EXT": 2, "LO_F_SEC": 2, "LO_PAD": 3}
-SIZES = {"G_": ("G_SIZE",), "TP_": ("TP_SIZE",), "O_": ("OUT_LEG",), "LO_": ("OUT_PER_LEG",), "T_": ("TRACK_SIZE",)}
+         "O_ACC_VEC": 3, "O_COM": 3, "LO_EXT": 2, "LO_F_SEC": 2, "LO_PAD": 3, "FR_T1": 3, "FR_T2": 3, "FR_U": 2}
+SIZES = {"G_": ("G_SIZE",), "TP_": ("TP_SIZE",), "O_": ("OUT_LEG",), "LO_": ("OUT_PER_LEG",), "T_": ("TRACK_SIZE",),
+         "WM_": ("WM_SIZE",), "WV_": ("WV_SIZE",), "W3_": ("W3_SIZE",), "CT_": ("CT_SIZE",), "FR_": ("FR_SIZE",)}
 
 
 @pytest.mark.parametrize("prefix", sorted(SIZES))
