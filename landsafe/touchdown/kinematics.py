@@ -18,9 +18,8 @@ from landsafe.touchdown.plant import I_Q0, I_Q1, L_HIP, L_RPF
 
 
 @numba.njit(cache=True)
-def quat_rotation(w, x, y, z):
-    """Rotation matrix of the unit quaternion (w, x, y, z)."""
-    r = np.empty((3, 3))
+def quat_rotation_into(r, w, x, y, z):
+    """r = the rotation matrix of the unit quaternion (w, x, y, z)."""
     r[0, 0] = 1 - 2 * (y * y + z * z)
     r[0, 1] = 2 * (x * y - w * z)
     r[0, 2] = 2 * (x * z + w * y)
@@ -30,6 +29,13 @@ def quat_rotation(w, x, y, z):
     r[2, 0] = 2 * (x * z - w * y)
     r[2, 1] = 2 * (y * z + w * x)
     r[2, 2] = 1 - 2 * (x * x + y * y)
+
+
+@numba.njit(cache=True)
+def quat_rotation(w, x, y, z):
+    """Rotation matrix of the unit quaternion (w, x, y, z) (``quat_rotation_into``)."""
+    r = np.empty((3, 3))
+    quat_rotation_into(r, w, x, y, z)
     return r
 
 
@@ -51,59 +57,64 @@ def place_into(out, origin, r, a, off):
 
 
 @numba.njit(cache=True)
-def leg_kinematics(q, legs, index, r_wp, p_p, i):
-    """World hip point, upper-tube rotation, universal axes a0, a1 and strut axis e_z of leg i.
+def leg_kinematics_into(hip, r_wu, a0, a1, ez, q, legs, index, r_wp, p_p, i):
+    """World hip point, upper-tube rotation, universal axes a0, a1 and strut axis e_z of leg i,
+    written into the given arrays.
 
     Scalar loops rather than 3x3 numpy products: at this size numba's matmul and the temporaries
     cost more than the arithmetic (this runs for every leg in every step)."""
-    r_wf = np.empty((3, 3))
-    hip = np.empty(3)
+    c0, s0 = math.cos(q[index[i, I_Q0]]), math.sin(q[index[i, I_Q0]])
+    c1, s1 = math.cos(q[index[i, I_Q1]]), math.sin(q[index[i, I_Q1]])
     for k in range(3):
         hip[k] = (p_p[k] + r_wp[k, 0] * legs[i, L_HIP] + r_wp[k, 1] * legs[i, L_HIP + 1]
                   + r_wp[k, 2] * legs[i, L_HIP + 2])
-        for c in range(3):
-            r_wf[k, c] = (r_wp[k, 0] * legs[i, L_RPF + c] + r_wp[k, 1] * legs[i, L_RPF + 3 + c]
-                          + r_wp[k, 2] * legs[i, L_RPF + 6 + c])
-    c0, s0 = math.cos(q[index[i, I_Q0]]), math.sin(q[index[i, I_Q0]])
-    c1, s1 = math.cos(q[index[i, I_Q1]]), math.sin(q[index[i, I_Q1]])
-    r_wu = np.empty((3, 3))  # r_wf R_x(q0) R_y(q1)
-    a0 = np.empty(3)
-    a1 = np.empty(3)
-    ez = np.empty(3)
-    for k in range(3):
-        wi0 = r_wf[k, 0]
-        wi1 = c0 * r_wf[k, 1] + s0 * r_wf[k, 2]
-        wi2 = -s0 * r_wf[k, 1] + c0 * r_wf[k, 2]
-        r_wu[k, 0] = c1 * wi0 - s1 * wi2
+        # row k of R_WF (the leg's fixed frame), then of R_WU = R_WF R_x(q0) R_y(q1)
+        f0 = r_wp[k, 0] * legs[i, L_RPF] + r_wp[k, 1] * legs[i, L_RPF + 3] + r_wp[k, 2] * legs[i, L_RPF + 6]
+        f1 = r_wp[k, 0] * legs[i, L_RPF + 1] + r_wp[k, 1] * legs[i, L_RPF + 4] + r_wp[k, 2] * legs[i, L_RPF + 7]
+        f2 = r_wp[k, 0] * legs[i, L_RPF + 2] + r_wp[k, 1] * legs[i, L_RPF + 5] + r_wp[k, 2] * legs[i, L_RPF + 8]
+        wi1 = c0 * f1 + s0 * f2
+        wi2 = -s0 * f1 + c0 * f2
+        r_wu[k, 0] = c1 * f0 - s1 * wi2
         r_wu[k, 1] = wi1
-        r_wu[k, 2] = s1 * wi0 + c1 * wi2
-        a0[k] = wi0
+        r_wu[k, 2] = s1 * f0 + c1 * wi2
+        a0[k] = f0
         a1[k] = wi1
         ez[k] = r_wu[k, 2]
+
+
+@numba.njit(cache=True)
+def leg_kinematics(q, legs, index, r_wp, p_p, i):
+    """(hip, R_WU, a0, a1, e_z) of leg i as new arrays (``leg_kinematics_into``)."""
+    hip, r_wu, a0, a1, ez = np.empty(3), np.empty((3, 3)), np.empty(3), np.empty(3), np.empty(3)
+    leg_kinematics_into(hip, r_wu, a0, a1, ez, q, legs, index, r_wp, p_p, i)
     return hip, r_wu, a0, a1, ez
 
 
 @numba.njit(cache=True)
-def leg_frames(q, legs, index):
-    """(R_WP, hips, R_WU, a0, a1, e_z) of every leg at positions q (``leg_kinematics`` stacked:
-    (n, 3) arrays and R_WU (n, 3, 3)); a step computes them once for its mass matrix and its
-    force laws."""
-    n = legs.shape[0]
-    r_wp = quat_rotation(q[0], q[1], q[2], q[3])
+def new_frames(n):
+    """Arrays for the leg frames of an n-legged lander: (R_WP, hips, R_WU, a0, a1, e_z), shapes
+    (3, 3), (n, 3), (n, 3, 3), (n, 3), (n, 3), (n, 3)."""
+    return (np.empty((3, 3)), np.empty((n, 3)), np.empty((n, 3, 3)), np.empty((n, 3)), np.empty((n, 3)),
+            np.empty((n, 3)))
+
+
+@numba.njit(cache=True)
+def leg_frames_into(frames, q, legs, index):
+    """The platform rotation and every leg's ``leg_kinematics`` at positions q, written into
+    ``frames`` (``new_frames``); a step computes them once for its mass matrix and its force laws."""
+    r_wp, hips, r_wus, a0s, a1s, ezs = frames
+    quat_rotation_into(r_wp, q[0], q[1], q[2], q[3])
     p_p = q[4:7]
-    hips = np.empty((n, 3))
-    r_wus = np.empty((n, 3, 3))
-    a0s = np.empty((n, 3))
-    a1s = np.empty((n, 3))
-    ezs = np.empty((n, 3))
-    for i in range(n):
-        hip, r_wu, a0, a1, ez = leg_kinematics(q, legs, index, r_wp, p_p, i)
-        hips[i] = hip
-        r_wus[i] = r_wu
-        a0s[i] = a0
-        a1s[i] = a1
-        ezs[i] = ez
-    return r_wp, hips, r_wus, a0s, a1s, ezs
+    for i in range(legs.shape[0]):
+        leg_kinematics_into(hips[i], r_wus[i], a0s[i], a1s[i], ezs[i], q, legs, index, r_wp, p_p, i)
+
+
+@numba.njit(cache=True)
+def leg_frames(q, legs, index):
+    """The leg frames at positions q as new arrays (``new_frames``, ``leg_frames_into``)."""
+    frames = new_frames(legs.shape[0])
+    leg_frames_into(frames, q, legs, index)
+    return frames
 
 
 @numba.njit(cache=True)

@@ -21,6 +21,8 @@ shipped lander (3 and 4 legs, cantilever and inverted tripod).
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numba
 import numpy as np
 
@@ -92,32 +94,51 @@ def _body_columns(jv, jw, r):
         jw[k, k] = 1.0
 
 
+class MassScratch(NamedTuple):
+    """Scratch of ``mass_matrix_and_bias_into``, allocated once per run (``new_mass_scratch``): the
+    kernel runs every step, and numba puts every temporary array on the heap."""
+
+    jv: np.ndarray      # (3, 9): COM velocity Jacobian of a body (platform and own-leg columns)
+    jw: np.ndarray      # (3, 9): its angular velocity Jacobian
+    work: np.ndarray    # (3, 9): I Jw
+    i_w: np.ndarray     # (3, 3): kg m2, world inertia about the COM
+    tmp: np.ndarray     # (3, 3)
+    vec: np.ndarray     # (9, 3): r, d, t, w_p, w_mid, w_u, alpha, a_hip, a_bias
+    dofs: np.ndarray    # (9,): generalised velocities of the body's Jacobian columns
+
+
+@numba.njit(cache=True)
+def new_mass_scratch():
+    """A ``MassScratch``."""
+    return MassScratch(np.zeros((3, 9)), np.zeros((3, 9)), np.zeros((3, 9)), np.zeros((3, 3)), np.zeros((3, 3)),
+                       np.zeros((9, 3)), np.zeros(9, dtype=np.int64))
+
+
 @numba.njit(cache=True)
 def mass_matrix_and_bias(q, v, legs, index, frames, platform_mass, platform_com, platform_inertia):
-    """(M(q), C(q, v) v) of the lander plant (see module docstring).
+    """(M(q), C(q, v) v) of the lander plant as new arrays (``mass_matrix_and_bias_into``)."""
+    nv = v.shape[0]
+    m_mat = np.empty((nv, nv))
+    cv = np.empty(nv)
+    mass_matrix_and_bias_into(m_mat, cv, new_mass_scratch(), q, v, legs, index, frames, platform_mass, platform_com,
+                              platform_inertia)
+    return m_mat, cv
+
+
+@numba.njit(cache=True)
+def mass_matrix_and_bias_into(m_mat, cv, sc, q, v, legs, index, frames, platform_mass, platform_com,
+                              platform_inertia):
+    """M(q) into m_mat (nv, nv) and C(q, v) v into cv (nv,) for the lander plant (see module
+    docstring), with the scratch ``sc`` (``MassScratch``).
 
     q, v : Drake positions (quaternion, origin, per leg q0, q1, s) and velocities; legs, index :
     ``LanderModel`` arrays; frames : ``kinematics.leg_frames(q, legs, index)``; platform_mass [kg];
     platform_com (3,) [m] in P; platform_inertia (9,) [kg m2] about the platform COM in P, row-major."""
-    nv = v.shape[0]
-    m_mat = np.zeros((nv, nv))
-    cv = np.zeros(nv)
-    # scratch, reused by every body
-    jv = np.zeros((3, 9))
-    jw = np.zeros((3, 9))
-    work = np.zeros((3, 9))
-    i_w = np.zeros((3, 3))
-    tmp = np.zeros((3, 3))
-    r = np.zeros(3)
-    d = np.zeros(3)
-    t = np.zeros(3)
-    w_p = np.zeros(3)
-    w_mid = np.zeros(3)
-    w_u = np.zeros(3)
-    alpha = np.zeros(3)
-    a_hip = np.zeros(3)
-    a_bias = np.zeros(3)
-    dofs = np.zeros(9, dtype=np.int64)
+    m_mat[:] = 0.0
+    cv[:] = 0.0
+    jv, jw, work, i_w, tmp, dofs = sc.jv, sc.jw, sc.work, sc.i_w, sc.tmp, sc.dofs
+    r, d, t, w_p, w_mid, w_u, alpha, a_hip, a_bias = (sc.vec[0], sc.vec[1], sc.vec[2], sc.vec[3], sc.vec[4],
+                                                      sc.vec[5], sc.vec[6], sc.vec[7], sc.vec[8])
     for k in range(6):
         dofs[k] = k
     r_wp, hips, r_wus, a0s, a1s, ezs = frames
@@ -187,4 +208,3 @@ def mass_matrix_and_bias(q, v, legs, index, frames, platform_mass, platform_com,
                     a_bias[k] += 2.0 * sdot * t[k]
             _world_inertia(i_w, tmp, r_wu, legs[i], i_off)
             _add_body(m_mat, cv, dofs, 9, jv, jw, mass, i_w, w_u, a_bias, alpha, work)
-    return m_mat, cv

@@ -58,9 +58,9 @@ from landsafe.touchdown.engine_thrust import EngineParams, engine_thrust
 from landsafe.touchdown.footpad_contact import critical_damping, stick_slip_friction
 from landsafe.touchdown.ground_clearance import clearance_radius, footprint_offsets, ground_clearance_kernel
 from landsafe.touchdown.honeycomb import HoneycombParams, honeycomb_force
-from landsafe.touchdown.kinematics import (dot, jacobian_row_into, leg_frames, leg_kinematics, place_into,
-                                           quat_rotation, tangent_basis_into)
-from landsafe.touchdown.mass_matrix import mass_matrix_and_bias
+from landsafe.touchdown.kinematics import (dot, jacobian_row_into, leg_frames_into, leg_kinematics, new_frames,
+                                           place_into, quat_rotation, tangent_basis_into)
+from landsafe.touchdown.mass_matrix import mass_matrix_and_bias_into, new_mass_scratch
 from landsafe.touchdown.plant import (C_PT, I_QS, I_VS, L_CL, L_CU, L_JLOW, L_JUNC, L_LEN, L_ML, L_MU, L_SECA, L_SECB,
                                       L_SECL, LanderModel, build_model)
 from landsafe.touchdown.slots import (CT_C, CT_F, CT_F0, CT_GAP, CT_K, CT_KIND, CT_ON, CT_SIZE, CT_USED, FR_SIZE,
@@ -201,7 +201,7 @@ def new_workspace(n, nv, n_belly):
 def _step(x, m_mat, cv, frames, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tgx, tgy, traw,
           belly, offsets, st_hc, st_br, st_anchor, st_fn, st_soil, st_wall, out, track, ws):
     """Advance x = [q; v] by one step in place, given M(q), C(q, v) v and the leg frames
-    (``leg_frames``) at its start; update force-law states, ``out`` and the run's extremes in
+    (``leg_frames_into``) at its start; update force-law states, ``out`` and the run's extremes in
     ``track`` (``_track``). Returns STEP_OK, STEP_DIVERGED (non-finite or runaway
     state), STEP_UNSTABLE (d_stab < 0 after first contact) or STEP_AT_REST.
 
@@ -732,13 +732,17 @@ def _advance(n_steps, x, legs, index, g_par, hc_a, br_a, soil_a, engine_a, tp, t
     nq = nv + 1
     engine = EngineParams(engine_a[0] != 0.0, engine_a[1], engine_a[2], engine_a[3])
     ws = new_workspace(legs.shape[0], nv, belly.shape[0])
+    frames = new_frames(legs.shape[0])
+    m_sc = new_mass_scratch()
+    m_mat = np.empty((nv, nv))
+    cv = np.empty(nv)
     for k in range(n_steps):
         if engine.enabled:
             t0 = track[T_CONTACT]
             g_par[G_THRUST] = _thrust(track[T_STEP] * g_par[G_DT], math.inf if math.isnan(t0) else t0, engine)
-        frames = leg_frames(x[:nq], legs, index)
-        m_mat, cv = mass_matrix_and_bias(x[:nq], x[nq:], legs, index, frames, g_par[G_M_PLATFORM],
-                                         g_par[G_COM_PLATFORM:G_COM_PLATFORM + 3], g_par[G_I_PLATFORM:G_I_PLATFORM + 9])
+        leg_frames_into(frames, x[:nq], legs, index)
+        mass_matrix_and_bias_into(m_mat, cv, m_sc, x[:nq], x[nq:], legs, index, frames, g_par[G_M_PLATFORM],
+                                  g_par[G_COM_PLATFORM:G_COM_PLATFORM + 3], g_par[G_I_PLATFORM:G_I_PLATFORM + 9])
         code = _step(x, m_mat, cv, frames, legs, index, g_par, hc_a, br_a, soil_a, tp, th, tgx, tgy, traw,
                      belly, offsets, st_hc, st_br, st_anchor, st_fn, st_soil, st_wall, out, track, ws)
         if code != STEP_OK:
