@@ -62,8 +62,23 @@ def test_shard_size_does_not_change_the_data(tmp_path):
 def test_incomplete_shards_are_an_error(tmp_path):
     idx = [0, 1, 2]
     ds = run_shard(sample_conditions(3, "RLL-S10-F-R-L", idx, RANGES), idx, analytic, MEASURES)
-    with pytest.raises(ValueError, match="expected 0..4"):
+    with pytest.raises(ValueError, match=r"expected 0..4 \(missing e.g. \[3, 4\], 0 duplicates\)"):
         aggregate_shards([ds], 5, RANGES)
+    # the right count is not enough: a shard run twice in place of another is refused too
+    with pytest.raises(ValueError, match=r"shards hold 6 samples, expected 0..5 \(missing e.g. \[3, 4, 5\], 3 dup"):
+        aggregate_shards([ds, ds], 6, RANGES)
+    with pytest.raises(ValueError, match="no shards"):
+        aggregate_shards([], 5, RANGES)
+
+
+def test_aggregated_reasons_are_strings_read_back_from_netcdf(tmp_path):
+    """A shard read from its file holds ``reason`` as netCDF strings; the case file needs one
+    object-of-str variable whatever the source (xarray would otherwise keep fixed-width bytes)."""
+    idx = [0, 1]
+    ds = run_shard(sample_conditions(3, "RLL-S10-F-R-L", idx, RANGES), idx, analytic, MEASURES)
+    write_netcdf(ds, tmp_path / "s.nc", {"case_id": "RLL-S10-F-R-L"})
+    agg = aggregate_shards([tmp_path / "s.nc"], 2, RANGES)
+    assert agg["reason"].dtype == object and all(isinstance(r, str) for r in agg["reason"].values)
 
 
 def test_unknown_status_becomes_failed():

@@ -53,6 +53,12 @@ def test_failing_candidates_get_a_status_not_an_exception():
     assert {c.status for c in few.candidates.values()} == {"degenerate"}
     none = identify_distribution([np.nan, np.nan], None)
     assert {c.status for c in none.candidates.values()} == {"no_data"} and none.best is None
+    assert none.n == 0 and all(name == c.name and "positive total weight" in c.reason
+                               for name, c in none.candidates.items())
+    with pytest.raises(ValueError, match=r"unknown candidate distribution\(s\) \['gamma'\]"):
+        identify_distribution(y, None, candidates=("normal", "gamma"))
+    with pytest.raises(ValueError, match="support must be 'real' or 'positive', got 'unit'"):
+        identify_distribution(y, None, support="unit")
 
 
 def test_zero_weight_samples_are_not_plotted():

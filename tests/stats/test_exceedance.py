@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from landsafe.stats.exceedance import exceedance_probability, kish_ess
+from landsafe.stats.exceedance import clopper_pearson_upper, exceedance_probability, kish_ess, wald_t_bound
 from landsafe.stats.weighted_ecdf import weighted_ecdf
 
 
@@ -93,3 +93,49 @@ def test_bad_arguments_are_named():
         exceedance_probability([1.0], None, 0.0, side="left")
     with pytest.raises(ValueError, match="differ in length"):
         exceedance_probability([1.0, 2.0], [1.0], 0.0)
+
+
+def test_kish_ess_of_normalised_and_zero_weights():
+    """(sum w)^2 / sum w^2 is scale-free: normalised weights (sum w^2 < 1) give the same ESS."""
+    assert kish_ess([0.5, 0.25, 0.25]) == pytest.approx(1 / (0.25 + 2 * 0.0625)) == kish_ess([2.0, 1.0, 1.0])
+    assert kish_ess([0.0, 0.0]) == 0.0
+
+
+def test_bound_terms_at_their_smallest_sample_sizes():
+    # eq. 6.10 needs n - 1 >= 1 degrees of freedom: at n = 2 it is the t bound with one, below it 1
+    assert wald_t_bound(0.01, 2, 0.95) == pytest.approx(0.01 + stats.t.ppf(0.95, 1) * np.sqrt(0.0099 / 2))
+    assert wald_t_bound(0.01, 1.5, 0.95) == 1.0 and wald_t_bound(0.5, 2, 0.95) == 1.0  # clipped to 1
+    # one sample, none beyond: 1 - (1 - c)^(1/1) = c; no sample: no information
+    assert clopper_pearson_upper(0.0, 1, 0.95) == pytest.approx(0.95) and clopper_pearson_upper(0.0, 0, 0.95) == 1.0
+
+
+def test_record_names_its_basis_binding_and_t_quantile():
+    y = np.r_[np.zeros(90), np.ones(10)]  # 90 of 100 beyond: eq. 6.10 is above the exact bound
+    r = exceedance_probability(y, np.full(100, 1 / 128), limit=0.0)  # total weight < 1 (binary-exact ESS = N)
+    assert r.estimate == pytest.approx(0.9) and r.ess == pytest.approx(100)
+    assert r.bound_basis == "n" and r.bound_binding == "wald" and r.upper_bound == r.upper_bound_wald
+    assert r.t_quantile == pytest.approx(stats.t.ppf(0.95, 99)) and r.confidence == 0.95
+    e = exceedance_probability(y, np.r_[np.ones(99), 0.0], limit=0.0, sample_size="ess", confidence=0.9)
+    assert e.bound_basis == "ess" and e.t_quantile == pytest.approx(stats.t.ppf(0.9, e.ess - 1))
+    one = exceedance_probability([0.0, 1.0], [1.0, 1e-9], limit=0.5)  # ESS ~ 1: no t quantile
+    assert one.bound_basis == "ess" and np.isnan(one.t_quantile)
+
+
+@pytest.mark.parametrize("kwargs, match", [({"confidence": 0.0}, "confidence"), ({"confidence": 1.0}, "confidence"),
+                                           ({"sample_size": "N"}, "sample_size"), ({"missing": "drop"}, "missing"),
+                                           ({"limit": np.inf}, "limit")])
+def test_bad_options_are_named(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        exceedance_probability([1.0, 2.0], None, **({"limit": 0.0} | kwargs))
+
+
+def test_ecdf_of_weights_below_one_ends_at_exactly_one():
+    """F is a distribution function: weights of any scale (here total < 1), and the cumulative sum
+    that rounds above 1 is held at 1; the record keeps the total weight and the NaN count."""
+    rng = np.random.default_rng(0)
+    w = next(w for w in (rng.uniform(0.0, 1.0, 7) for _ in range(100)) if np.cumsum(w / w.sum())[-1] > 1.0)
+    e = weighted_ecdf(np.r_[np.arange(7.0), np.nan], np.r_[w / 8, 1.0])
+    assert e.F[-1] == 1.0 and np.all(e.F <= 1.0) and e.total_weight == pytest.approx(w.sum() / 8)
+    assert e.n == 7 and e.n_missing == 1 and e.p == pytest.approx(w / w.sum())
+    with pytest.raises(ValueError, match="finite"):
+        weighted_ecdf([1.0, 2.0], [1.0, np.nan])

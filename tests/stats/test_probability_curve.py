@@ -112,3 +112,10 @@ def test_unfittable_points_say_why():
         fit_probability_curve([5.0, 10.0, 20.0], [0.2, 0.2, 0.2])
     with pytest.raises(ValueError, match=r"family must be one of \('lognormal', 'weibull'\), got 'gamma'"):
         fit_probability_curve([5.0, 10.0, 20.0], [0.1, 0.2, 0.3], "gamma")
+
+
+def test_slopes_below_one_degree_are_curve_points():
+    """The lognormal / Weibull QQ coordinate needs theta > 0, not theta > 1: 0.5 and 1 deg stay."""
+    theta = np.array([0.5, 1.0, 2.0])
+    c = fit_probability_curve(theta, _lognormal_points(theta, np.log(1.5), 0.8))
+    assert c.excluded == [] and c.params["median"] == pytest.approx(1.5, rel=1e-9)

@@ -23,3 +23,20 @@ def test_decreasing_trend_zero_points_and_errors():
     assert t.excluded == [{"theta": 20.0, "p": 0.0, "reason": "P = 0"}]
     with pytest.raises(FitError):
         fit_trend([5.0, 10.0], [0.0, 1e-3])
+
+
+def test_trend_edges_flat_points_one_and_a_single_theta():
+    """P = 1 is a usable trend point (eq. 6.21 is fitted to log P, log 1 = 0); equal P give r = 0
+    (no trend to correlate); one theta for all points is no trend either; shapes must agree."""
+    t = fit_trend([10.0, 20.0], [0.5, 1.0])
+    assert t.b == pytest.approx(np.log(2) / 10) and t.excluded == []
+    flat = fit_trend([10.0, 20.0, 30.0], [0.2, 0.2, 0.2])
+    assert flat.a == pytest.approx(0.2) and flat.b == pytest.approx(0.0, abs=1e-15) and flat.r == 0.0
+    with pytest.raises(FitError, match="same theta"):
+        fit_trend([1.0, 1.0, 1.0], [0.1, 0.2, 0.3])
+    with pytest.raises(FitError, match="1-D of one length"):
+        fit_trend([1.0, 2.0, 3.0], [0.1, 0.2])
+    # a NaN P with a finite theta (and the reverse) is left out, as is a negative theta only where
+    # the curve needs theta > 0: small positive slopes (0 < theta <= 1 deg) stay
+    t = fit_trend([0.5, 1.0, 2.0, np.nan, 4.0], [0.01, 0.02, np.nan, 0.1, 0.2])
+    assert [e["reason"] for e in t.excluded] == ["not finite", "not finite"] and t.used.tolist() == [1, 1, 0, 0, 1]
