@@ -115,8 +115,11 @@ def test_record_names_its_basis_binding_and_t_quantile():
     assert r.estimate == pytest.approx(0.9) and r.ess == pytest.approx(100)
     assert r.bound_basis == "n" and r.bound_binding == "wald" and r.upper_bound == r.upper_bound_wald
     assert r.t_quantile == pytest.approx(stats.t.ppf(0.95, 99)) and r.confidence == 0.95
-    e = exceedance_probability(y, np.r_[np.ones(99), 0.0], limit=0.0, sample_size="ess", confidence=0.9)
-    assert e.bound_basis == "ess" and e.t_quantile == pytest.approx(stats.t.ppf(0.9, e.ess - 1))
+    assert exceedance_probability(y, None, limit=0.0, sample_size="n").bound_basis == "n"
+    e = exceedance_probability(y, np.full(100, 1 / 128), limit=0.0, sample_size="ess", confidence=0.9)
+    assert e.bound_basis == "ess" and e.t_quantile == pytest.approx(stats.t.ppf(0.9, 99))
+    two = exceedance_probability([0.0, 1.0], None, limit=0.5)  # n_b = 2: one degree of freedom
+    assert two.t_quantile == pytest.approx(stats.t.ppf(0.95, 1))
     one = exceedance_probability([0.0, 1.0], [1.0, 1e-9], limit=0.5)  # ESS ~ 1: no t quantile
     assert one.bound_basis == "ess" and np.isnan(one.t_quantile)
 

@@ -29,7 +29,9 @@ def test_trend_edges_flat_points_one_and_a_single_theta():
     """P = 1 is a usable trend point (eq. 6.21 is fitted to log P, log 1 = 0); equal P give r = 0
     (no trend to correlate); one theta for all points is no trend either; shapes must agree."""
     t = fit_trend([10.0, 20.0], [0.5, 1.0])
-    assert t.b == pytest.approx(np.log(2) / 10) and t.excluded == []
+    assert t.b == pytest.approx(np.log(2) / 10) and t.r == pytest.approx(1.0) and t.excluded == []
+    with pytest.raises(FitError, match=r"trend fit needs >= 2 points with P > 0 \(got 1\)"):
+        fit_trend([10.0, 20.0], [0.0, 0.5])
     flat = fit_trend([10.0, 20.0, 30.0], [0.2, 0.2, 0.2])
     assert flat.a == pytest.approx(0.2) and flat.b == pytest.approx(0.0, abs=1e-15) and flat.r == 0.0
     with pytest.raises(FitError, match="same theta"):
