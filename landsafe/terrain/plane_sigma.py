@@ -57,7 +57,7 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["C_GRID", "ALPHA", "noise_variance", "calibrated_sigmas"]
+__all__ = ["C_GRID", "ALPHA", "noise_variance", "noise_variance_rows", "calibrated_sigmas"]
 
 # Truncation points c (threshold / noise sigma) of the table; dense where f and V0 bend (c ~ 1-3).
 C_GRID = np.array([0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.35, 1.5, 1.7, 1.9, 2.1, 2.4, 2.7, 3.0, 3.4, 3.9, 4.5,
@@ -67,6 +67,7 @@ ALPHA = 0.05
 # feature filling at most a quarter of the window (J <= n^2 / 4) lies sqrt(3) sigma_w or more
 # from the mean, and noise needs G > 2.5 sigma_w; so only nodes beyond are ordered (speed).
 CANDIDATE = 1.5
+_ROWS_DEPTH = 3     # deepest candidate list noise_variance_rows runs branch-free (speed)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -108,6 +109,97 @@ def noise_variance(e, mean, ss, cal, buf):
             mk = s1 / kept
             sig2 = max(s2k / kept - mk * mk, 0.0) / cal[3, 2 + j]
     return sig2
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def noise_variance_rows(e, mean, ss, cal, top, val, acc, buf, sig2, m):
+    """:func:`noise_variance` of windows 0 .. m - 1 at once (the kernel's row chunks): ``e[k, j]``
+    is the deviation of node k of window j; ``mean``, ``ss`` and the result ``sig2`` are per
+    window. Bitwise the per-window value: the same candidates in the same order, the same sums in
+    the same order. Scratch: ``top``, ``val`` (J x m), ``acc`` (8 x m), ``buf`` (2 J).
+
+    The windows are the vectorised inner loop and every step is branch-free: the stable
+    descending insertion runs on every node of every window, into a list only as deep as the most
+    candidates of any of the m windows. That pays while the list is short (on noise at n = 3 one
+    or two nodes lie beyond ``CANDIDATE`` sigma_w); deeper lists (n >= 5: J >= 6, several
+    candidates per window) cost more in this form than the per-window function's branches, which
+    then does the windows one by one.
+    """
+    nn = e.shape[0]
+    n_out = int(cal[3, 1])
+    g2 = cal[3, 0] * cal[3, 0]
+    floor, cnt = acc[0, :m], acc[1, :m]
+    for j in range(m):
+        floor[j] = CANDIDATE * math.sqrt(ss[j] / nn)
+        cnt[j] = 0.0
+    for k in range(nn):
+        ek = e[k, :m]
+        for j in range(m):
+            cnt[j] += 1.0 if abs(ek[j] - mean[j]) > floor[j] else 0.0
+    most = 0.0
+    for j in range(m):
+        most = max(most, cnt[j])
+    depth = min(int(most), n_out)
+    if depth > _ROWS_DEPTH:
+        for j in range(m):
+            sig2[j] = noise_variance(e[:, j], mean[j], ss[j], cal, buf)
+        return
+    for q in range(depth):
+        for j in range(m):
+            top[q, j] = floor[j]
+            val[q, j] = 0.0
+    for k in range(nn):
+        ek = e[k, :m]
+        # place q after inserting d: unchanged if top[q] >= d (an equal value stays above), d if
+        # only top[q - 1] >= d, else top[q - 1] moves down; q descending still reads the old q - 1.
+        # All loads come first so that the selects need no branch (and vectorise).
+        for q in range(depth - 1, 0, -1):
+            tq, vq, tp, vp = top[q, :m], val[q, :m], top[q - 1, :m], val[q - 1, :m]
+            for j in range(m):
+                ev, t0, t1, v0, v1 = ek[j], tq[j], tp[j], vq[j], vp[j]
+                d = abs(ev - mean[j])
+                stay, here = t0 >= d, t1 >= d
+                a = ev if here else v1
+                b = d if here else t1
+                vq[j] = v0 if stay else a
+                tq[j] = t0 if stay else b
+        if depth > 0:
+            tq, vq = top[0, :m], val[0, :m]
+            for j in range(m):
+                ev, t0, v0 = ek[j], tq[j], vq[j]
+                d = abs(ev - mean[j])
+                stay = t0 >= d
+                vq[j] = v0 if stay else ev
+                tq[j] = t0 if stay else d
+    # the test, step j = q + 1 of all windows at once, on the sums of e and e^2 and the count of
+    # the nodes kept; the same at the last rejection (j* of the module docstring) in *_out
+    s1, s2k, kept, last, s1_out, s2_out, kept_out = acc[2, :m], acc[3, :m], acc[4, :m], acc[5, :m], acc[6, :m], \
+        acc[7, :m], floor
+    for j in range(m):
+        s1[j], s2k[j], kept[j] = mean[j] * nn, ss[j] + mean[j] * mean[j] * nn, float(nn)
+        last[j] = s1_out[j] = s2_out[j] = kept_out[j] = 0.0
+    for q in range(depth):
+        vq = val[q, :m]
+        for j in range(m):
+            ec, a1, a2, ak, c = vq[j], s1[j], s2k[j], kept[j], cnt[j]
+            l0, o1, o2, ok = last[j], s1_out[j], s2_out[j], kept_out[j]
+            mk = a1 / ak
+            var_k = max(a2 / ak - mk * mk, 0.0)
+            out = (q < c) & ((ec - mk) * (ec - mk) > g2 * var_k)             # R_j > G
+            a1, a2, ak = a1 - ec, a2 - ec * ec, ak - 1.0
+            s1[j], s2k[j], kept[j] = a1, a2, ak
+            last[j] = q + 1.0 if out else l0
+            s1_out[j] = a1 if out else o1
+            s2_out[j] = a2 if out else o2
+            kept_out[j] = ak if out else ok
+    for j in range(m):
+        if not (ss[j] > 0.0):
+            sig2[j] = 0.0                                             # exactly planar: no scatter
+        elif last[j] == 0.0:
+            sig2[j] = ss[j] / nn / cal[3, 2]
+        else:
+            mk = s1_out[j] / kept_out[j]
+            sig2[j] = max(s2_out[j] / kept_out[j] - mk * mk, 0.0) / cal[3, 2 + int(last[j])]
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")

@@ -47,7 +47,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from landsafe.terrain.plane_sigma import calibrated_sigmas, noise_variance
+from landsafe.terrain.plane_sigma import calibrated_sigmas, noise_variance_rows
 
 __all__ = ["triplets", "triplet_spacings", "footprint_mask", "outlier_free_probability", "robust_filter",
            "fit_window", "kernel_tables", "WindowFit", "PLANAR_TOLERANCE", "N_PLANE_PARAMETERS"]
@@ -445,25 +445,27 @@ def _consensus_chunk(zpad, i, j0, n, mats, tri, x, y, inv_p2, k_lo, w, buf, smal
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _outlier_bound(zpad, i, j0, n, x, y, k_sigma, zc, gxr, gyr, br, mean, var, sigw, m):
-    """Outlier threshold k sigma_w of each window: sigma_w = standard deviation of the deviations e
-    of all n^2 nodes from the reference plane (7.2). Each window's sums run over its nodes in
-    order, as in a per-window loop; the windows are the vectorised inner loop."""
+def _outlier_bound(zpad, i, j0, n, x, y, k_sigma, zc, gxr, gyr, br, mean, var, sigw, e, m):
+    """Outlier threshold k sigma_w of each window: sigma_w = standard deviation of the deviations
+    e of all n^2 nodes from the reference plane (7.2), kept in ``e[k, j]`` (node k, window j) for
+    the noise sigma. Each window's sums run over its nodes in order, as in a per-window loop; the
+    windows are the vectorised inner loop."""
     nn = n * n
     for j in range(m):
         mean[j] = var[j] = 0.0
     for k in range(nn):
         v = zpad[i + k // n, j0 + k % n:j0 + k % n + m]
         xk, yk = x[k], y[k]
+        ek = e[k, :m]
         for j in range(m):
-            mean[j] += (v[j] - zc[j]) - (gxr[j] * xk + gyr[j] * yk + br[j])
+            ek[j] = (v[j] - zc[j]) - (gxr[j] * xk + gyr[j] * yk + br[j])
+            mean[j] += ek[j]
     for j in range(m):
         mean[j] /= nn
     for k in range(nn):
-        v = zpad[i + k // n, j0 + k % n:j0 + k % n + m]
-        xk, yk = x[k], y[k]
+        ek = e[k, :m]
         for j in range(m):
-            d = ((v[j] - zc[j]) - (gxr[j] * xk + gyr[j] * yk + br[j])) - mean[j]
+            d = ek[j] - mean[j]
             var[j] += d * d
     for j in range(m):
         # the comparison |e_i| <= sigma_w is the same for vertical and normal distances
@@ -577,20 +579,6 @@ def _residuals(zpad, i, j0, n, x, y, foot, zc, gx, gy, b0, rss, pbest, rbest, kb
                 rss[j] += r * r * uk[j]
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _noise_chunk(zpad, i, j0, n, x, y, cal, e, buf, st, m):
-    """The feature-robust noise sigma^2 of each window (:func:`~landsafe.terrain.plane_sigma.noise_variance`)
-    from its deviations from the reference plane, the ones sigma_w is taken over."""
-    nn = n * n
-    for j in range(m):
-        if not (st[_BAD, j] == 0.0):
-            continue
-        zc, gxr, gyr, br = st[_ZC, j], st[_GXR, j], st[_GYR, j], st[_BR, j]
-        for k in range(nn):
-            e[k] = (zpad[i + k // n, j0 + j + k % n] - zc) - (gxr * x[k] + gyr * y[k] + br)
-        st[_SIG2, j] = noise_variance(e, st[_MEAN, j], st[_VAR, j], cal, buf)
-
-
 @numba.njit(cache=True, nogil=True, inline="always", error_model="numpy")
 def _residual_variance(rss, eta):
     """sigma^2 of eq. 7.6 (SPEC-INDEX reading: divided by eta - phi); the one place where the
@@ -664,7 +652,9 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, cal, rejec
     w = np.empty(nn)
     buf = np.empty(nn)
     small = np.empty(nn)
-    e = np.empty(nn)
+    e = np.empty((nn, ch))
+    n_out = int(cal[3, 1])
+    top, val, acc = np.empty((n_out, ch)), np.empty((n_out, ch)), np.empty((8, ch))
     use_all = np.empty(nn, dtype=np.bool_)
     inv = np.empty((3, 3))
     planes = np.empty((tri.shape[0], 4))
@@ -688,8 +678,8 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, cal, rejec
                     guess = _consensus_chunk(zpad, i, j0, n, mats, tri, x, y, inv_p2, k_lo, w, buf, small,
                                              planes, alive, st, m, guess)
                 _outlier_bound(zpad, i, j0, n, x, y, k_sigma, st[_ZC, :m], st[_GXR, :m], st[_GYR, :m], st[_BR, :m],
-                               st[_MEAN, :m], st[_VAR, :m], st[_SIGW, :m], m)
-                _noise_chunk(zpad, i, j0, n, x, y, cal, e, buf, st, m)
+                               st[_MEAN, :m], st[_VAR, :m], st[_SIGW, :m], e, m)
+                noise_variance_rows(e, st[_MEAN, :m], st[_VAR, :m], cal, top, val, acc, buf, st[_SIG2, :m], m)
             _inlier_sums(zpad, i, j0, n, x, y, st[_ZC, :m], st[_GXR, :m], st[_GYR, :m], st[_BR, :m], st[_SIGW, :m],
                          st[_S1, :m], st[_SXX, :m], st[_SXZ, :m], st[_SYZ, :m], st[_SZ, :m], use, m)
             _solve_chunk(zpad, i, j0, n, x, y, w, use_all, inv, st, use, m)

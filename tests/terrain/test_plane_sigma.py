@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from landsafe.terrain.plane_sigma import C_GRID, calibrated_sigmas, noise_variance
+from landsafe.terrain.plane_sigma import C_GRID, calibrated_sigmas, noise_variance, noise_variance_rows
 from landsafe.terrain.robust_plane import _triplet_tables, footprint_mask, kernel_tables, robust_filter
 from landsafe.terrain.sigma_calibration import _table, forced_threshold_fits, unit_noise_table
 
@@ -86,3 +86,45 @@ def test_calibrated_sigmas_limits():
     two = e.copy()
     two[[1, 2]] = 5.0                                                  # two equal ones: not masked
     assert _noise_variance(two, cal) == pytest.approx(np.var(np.delete(two, [1, 2])) / cal[3, 4])
+
+
+def _windows_for_noise_test(n, rng):
+    """Deviations (n^2 x windows): Gaussian noise with feature nodes; few candidates (nodes at
+    +-1 with at most three features, the candidate list of the branch-free pass); equal |e - mean|
+    of opposite sign (mean exactly 0: the order of ties decides which e is left out first); an
+    exactly planar window; a nodata window."""
+    nn = n * n
+    gauss = rng.normal(size=(nn, 30))
+    gauss[rng.random(gauss.shape) < 0.05] += rng.uniform(3.0, 8.0)
+    few = np.where(np.arange(nn)[:, None] % 2 == 0, 1.0, -1.0) * np.ones((nn, 30))
+    for j in range(30):
+        few[rng.choice(nn, j % 4, replace=False), j] = rng.choice([-6.0, 6.0, 9.0], j % 4)
+    # a pair of equal |e - mean| of opposite sign (e = c +- 6 about the mean c = 0.5 given to both;
+    # c +- 6 exact), among noise; in the second window the pair comes in the other node order
+    tie = rng.normal(0.5, 0.3, nn)
+    tie[[1, nn - 2]] = 6.5, -5.5
+    ties = np.stack([tie, tie[::-1], np.zeros(nn), np.full(nn, np.nan)], axis=1)   # planar, nodata
+    return np.ascontiguousarray(np.hstack([gauss, few, ties]))
+
+
+@pytest.mark.parametrize("n", [3, 5, 7, 15])
+def test_noise_variance_rows_is_the_per_window_value(n):
+    """The chunked noise sigma is bitwise that of noise_variance, window by window, on both of its
+    paths (branch-free list, per window) and across chunk splits."""
+    cal = kernel_tables(n, 2.0, 2.0 * n - 0.5)[-1]
+    e = _windows_for_noise_test(n, np.random.default_rng(n))
+    nn, m = e.shape
+    j_max = int(cal[3, 1])
+    mean = e.sum(axis=0) / nn
+    mean[-4:-2] = 0.5
+    ss = ((e - mean) ** 2).sum(axis=0)
+    want = np.array([noise_variance(np.ascontiguousarray(e[:, j]), mean[j], ss[j], cal, np.empty(2 * j_max))
+                     for j in range(m)])
+    assert (want[:-4] != ss[:-4] / nn / cal[3, 2]).any()           # some features were left out
+    assert want[-2] == want[-1] == 0.0                               # planar; nodata (no scatter known)
+    for lo, hi in [(0, m), (30, 60), (60, m)]:
+        got = np.empty(hi - lo)
+        noise_variance_rows(np.ascontiguousarray(e[:, lo:hi]), mean[lo:hi].copy(), ss[lo:hi].copy(), cal,
+                            np.empty((j_max, hi - lo)), np.empty((j_max, hi - lo)), np.empty((8, hi - lo)),
+                            np.empty(2 * j_max), got, hi - lo)
+        np.testing.assert_array_equal(got, want[lo:hi])
