@@ -67,6 +67,7 @@ ALPHA = 0.05
 # feature filling at most a quarter of the window (J <= n^2 / 4) lies sqrt(3) sigma_w or more
 # from the mean, and noise needs G > 2.5 sigma_w; so only nodes beyond are ordered (speed).
 CANDIDATE = 1.5
+_SEARCH_STEP = 1 << ((C_GRID.size - 3).bit_length() - 1)   # top step of the binary search in C_GRID
 _ROWS_DEPTH = 3     # deepest candidate list noise_variance_rows runs branch-free (speed)
 
 
@@ -202,23 +203,31 @@ def noise_variance_rows(e, mean, ss, cal, top, val, acc, buf, sig2, m):
             sig2[j] = max(s2_out[j] / kept_out[j] - mk * mk, 0.0) / cal[3, 2 + int(last[j])]
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
+@numba.njit(cache=True, nogil=True, inline="always", error_model="numpy")
 def calibrated_sigmas(sig2, thr, qg, quad, r_abs, cal):
     """(sigma_g^2 in (height / pixel)^2, sigma_R^2) of one window (module docstring, steps 2-4).
 
     ``sig2``: :func:`noise_variance`; ``thr``: the inlier threshold k sigma_w (m; inf when all
     nodes were used); ``qg``: u^T (X^T X)^-1 u (pixels^-2); ``quad``: x*^T (X^T X)^-1 x*
     (eq. 7.12); ``r_abs``: |R|.
+
+    Branch-free (every value computed, the one that applies kept), so that the kernel's loop over
+    the windows of a chunk vectorises with it inlined.
     """
     last = C_GRID.size - 1
-    if thr == math.inf:
-        i, u = last, 0.0
-    else:
-        c = thr / math.sqrt(sig2) if sig2 > 0.0 else C_GRID[last - 1]
-        i = 0
-        while i < last - 2 and C_GRID[i + 1] <= c:
-            i += 1
-        u = min(max((c - C_GRID[i]) / (C_GRID[i + 1] - C_GRID[i]), 0.0), 1.0)
+    c = thr / math.sqrt(sig2) if sig2 > 0.0 else C_GRID[last - 1]
+    # the last grid point at or below c among 0 .. last - 2 (0 if none): a binary search on the
+    # ascending grid, a fixed number of steps
+    i = 0
+    step = _SEARCH_STEP
+    while step > 0:
+        k = min(i + step, last - 2)
+        i = k if C_GRID[k] <= c else i
+        step //= 2
+    u = min(max((c - C_GRID[i]) / (C_GRID[i + 1] - C_GRID[i]), 0.0), 1.0)
+    untruncated = thr == math.inf
+    i = last if untruncated else i
+    u = 0.0 if untruncated else u
     j = min(i + 1, last)
     f = cal[0, i] + u * (cal[0, j] - cal[0, i])
     v0 = cal[1, i] + u * (cal[1, j] - cal[1, i])

@@ -524,28 +524,50 @@ def _unpack_moments(pa, pb, h):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
+def _solve_rows(pa, pb, sxz, syz, sz, h, gx, gy, b0, eta, i00, i01, i02, i11, i12, i22, m):
+    """:func:`_solve_normal` on the unpacked inlier sums of windows 0 .. m - 1, the windows as the
+    vectorised inner loop (the same arithmetic, branch-free); ``eta`` is set to 0 where the
+    solution is undefined (fewer than phi + 1 inliers, collinear ones, or nodata)."""
+    for j in range(m):
+        sxx, sxy, sx, syy, sy, s1 = _unpack_moments(pa[j], pb[j], h)
+        c00 = syy * s1 - sy * sy
+        c01 = sy * sx - sxy * s1
+        c02 = sxy * sy - syy * sx
+        c11 = sxx * s1 - sx * sx
+        c12 = sxy * sx - sxx * sy
+        c22 = sxx * syy - sxy * sxy
+        det = sxx * c00 + sxy * c01 + sx * c02
+        f = 1.0 / det
+        a00, a01, a02, a11, a12, a22 = c00 * f, c01 * f, c02 * f, c11 * f, c12 * f, c22 * f
+        zx, zy, z1 = sxz[j], syz[j], sz[j]
+        g_x = a00 * zx + a01 * zy + a02 * z1
+        ok = (s1 > N_PLANE_PARAMETERS) & (det > 1e-9 * (sxx * syy * s1)) & math.isfinite(g_x)
+        gx[j] = g_x
+        gy[j] = a01 * zx + a11 * zy + a12 * z1
+        b0[j] = a02 * zx + a12 * zy + a22 * z1
+        eta[j] = s1 if ok else 0.0
+        i00[j], i01[j], i02[j], i11[j], i12[j], i22[j] = a00, a01, a02, a11, a12, a22
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def _solve_chunk(zpad, i, j0, n, x, y, w, use_all, inv, st, use, m):
     """Mean plane k = (g_x, g_y, b) and (X^T X)^-1 of each window (eq. 7.2-7.4). With fewer than
     phi + 1 inliers, or collinear ones, the window is fitted on all n^2 nodes (``use`` set to 1)."""
     nn = n * n
-    h = (n - 1) // 2
+    _solve_rows(st[_S1, :m], st[_SXX, :m], st[_SXZ, :m], st[_SYZ, :m], st[_SZ, :m], float((n - 1) // 2), st[_GX, :m],
+                st[_GY, :m], st[_B0, :m], st[_ETA, :m], st[_I00, :m], st[_I01, :m], st[_I02, :m], st[_I11, :m],
+                st[_I12, :m], st[_I22, :m], m)
     for j in range(m):
-        if not (st[_BAD, j] == 0.0):
+        if not (st[_BAD, j] == 0.0 and st[_ETA, j] == 0.0):
             continue
-        sxx, sxy, sx, syy, sy, eta = _unpack_moments(st[_S1, j], st[_SXX, j], float(h))
-        gx, gy, b0 = math.nan, math.nan, math.nan
-        if eta > N_PLANE_PARAMETERS:
-            gx, gy, b0 = _solve_normal(sxx, sxy, sx, syy, sy, eta, st[_SXZ, j], st[_SYZ, j], st[_SZ, j], inv)
-        if not math.isfinite(gx):
-            _gather(zpad, i, j0 + j, n, st[_ZC, j], w)
-            for k in range(nn):
-                use_all[k] = True
-            gx, gy, b0 = _least_squares(w, x, y, use_all, inv)
-            eta = nn
-            st[_SIGW, j] = math.inf       # no threshold applied: plane_sigma's untruncated limit
-            for k in range(nn):
-                use[k, j] = 1.0
-        st[_GX, j], st[_GY, j], st[_B0, j], st[_ETA, j] = gx, gy, b0, eta
+        _gather(zpad, i, j0 + j, n, st[_ZC, j], w)
+        for k in range(nn):
+            use_all[k] = True
+        st[_GX, j], st[_GY, j], st[_B0, j] = _least_squares(w, x, y, use_all, inv)
+        st[_ETA, j] = nn
+        st[_SIGW, j] = math.inf       # no threshold applied: plane_sigma's untruncated limit
+        for k in range(nn):
+            use[k, j] = 1.0
         st[_I00, j], st[_I01, j], st[_I02, j] = inv[0, 0], inv[0, 1], inv[0, 2]
         st[_I11, j], st[_I12, j], st[_I22, j] = inv[1, 1], inv[1, 2], inv[2, 2]
 
@@ -587,43 +609,48 @@ def _residual_variance(rss, eta):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
+def _write_rows(pixel_size, angle_scale, x, y, reject, cal, bad, rss, eta, gx, gy, i00, i01, i02, i11, i12, i22,
+                kbest, sig2, sigw, pbest, rbest, slope, slope_sigma, rough, rough_sigma, n_inliers, m):
+    """:func:`_write_outputs` on the state rows of windows 0 .. m - 1 into output rows, the
+    windows as the vectorised inner loop: every value is computed and the one that applies
+    kept (NaN for nodata); the arctangent, a library call, runs in a loop of its own."""
+    for j in range(m):
+        ok = bad[j] == 0.0
+        a00, a01, a02, a11, a12, a22 = i00[j], i01[j], i02[j], i11[j], i12[j], i22[j]
+        s2 = _residual_variance(rss[j], eta[j])
+        mx, my = gx[j] / pixel_size, gy[j] / pixel_size               # m/m
+        g = math.sqrt(mx * mx + my * my)
+        ux, uy = mx / g, my / g
+        qg = ux * ux * a00 + 2.0 * ux * uy * a01 + uy * uy * a11 if g > 0.0 else 0.5 * (a00 + a11)
+        kb = int(kbest[j])
+        xs, ys = x[kb], y[kb]
+        quad = (xs * (a00 * xs + a01 * ys + a02)
+                + ys * (a01 * xs + a11 * ys + a12)
+                + (a02 * xs + a12 * ys + a22))                        # eq. 7.12, row (x, y, 1)
+        var_g, var_r = s2 * qg, (1.0 + quad) * s2                     # eq. 7.5 along the fall line, 7.13
+        if reject:
+            var_g, var_r = calibrated_sigmas(sig2[j], sigw[j], qg, quad, pbest[j], cal)
+        slope[j] = g if ok else math.nan                              # the gradient, for the loop below
+        # eq. 7.8: cos^2(arctan g) = 1 / (1 + g^2)
+        slope_sigma[j] = math.sqrt(var_g) / pixel_size / (1.0 + g * g) * angle_scale if ok else math.nan
+        rough[j] = rbest[j] if ok else math.nan
+        rough_sigma[j] = math.sqrt(var_r) if ok else math.nan
+        n_inliers[j] = eta[j] if ok else math.nan
+    for j in range(m):
+        slope[j] = math.atan(slope[j]) * angle_scale                  # eq. 7.7
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def _write_outputs(i, j0, pixel_size, angle_scale, x, y, reject, cal, st, m, slope, slope_sigma, rough, rough_sigma,
                    n_inliers):
     """Slope and sigma_S (eq. 7.5, 7.7, 7.8), roughness and sigma_R (eq. 7.10-7.13) and eta of the
     windows j0 .. j0 + m - 1 of row i; NaN where the window touches nodata. With outlier detection
     the sigmas are calibrated for its truncation (:mod:`landsafe.terrain.plane_sigma`)."""
-    for j in range(m):
-        jj = j0 + j
-        if not (st[_BAD, j] == 0.0):
-            slope[i, jj] = math.nan
-            slope_sigma[i, jj] = math.nan
-            rough[i, jj] = math.nan
-            rough_sigma[i, jj] = math.nan
-            n_inliers[i, jj] = math.nan
-            continue
-        i00, i01, i02, i11, i12, i22 = st[_I00, j], st[_I01, j], st[_I02, j], st[_I11, j], st[_I12, j], st[_I22, j]
-        s2 = _residual_variance(st[_RSS, j], st[_ETA, j])
-        mx, my = st[_GX, j] / pixel_size, st[_GY, j] / pixel_size     # m/m
-        g = math.sqrt(mx * mx + my * my)
-        s = math.atan(g)                                              # eq. 7.7
-        if g > 0.0:
-            ux, uy = mx / g, my / g
-            qg = ux * ux * i00 + 2.0 * ux * uy * i01 + uy * uy * i11
-        else:
-            qg = 0.5 * (i00 + i11)
-        kb = int(st[_KBEST, j])
-        xs, ys = x[kb], y[kb]
-        quad = (xs * (i00 * xs + i01 * ys + i02)
-                + ys * (i01 * xs + i11 * ys + i12)
-                + (i02 * xs + i12 * ys + i22))                        # eq. 7.12, row (x, y, 1)
-        var_g, var_r = s2 * qg, (1.0 + quad) * s2                     # eq. 7.5 along the fall line, 7.13
-        if reject:
-            var_g, var_r = calibrated_sigmas(st[_SIG2, j], st[_SIGW, j], qg, quad, st[_PBEST, j], cal)
-        slope[i, jj] = s * angle_scale
-        slope_sigma[i, jj] = math.sqrt(var_g) / pixel_size / (1.0 + g * g) * angle_scale   # eq. 7.8: cos^2(arctan g) = 1 / (1 + g^2)
-        rough[i, jj] = st[_RBEST, j]
-        rough_sigma[i, jj] = math.sqrt(var_r)
-        n_inliers[i, jj] = st[_ETA, j]
+    jj = slice(j0, j0 + m)
+    _write_rows(pixel_size, angle_scale, x, y, reject, cal, st[_BAD, :m], st[_RSS, :m], st[_ETA, :m], st[_GX, :m],
+                st[_GY, :m], st[_I00, :m], st[_I01, :m], st[_I02, :m], st[_I11, :m], st[_I12, :m], st[_I22, :m],
+                st[_KBEST, :m], st[_SIG2, :m], st[_SIGW, :m], st[_PBEST, :m], st[_RBEST, :m], slope[i, jj],
+                slope_sigma[i, jj], rough[i, jj], rough_sigma[i, jj], n_inliers[i, jj], m)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
