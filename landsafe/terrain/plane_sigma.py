@@ -57,7 +57,7 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["C_GRID", "ALPHA", "noise_variance", "noise_variance_rows", "calibrated_sigmas"]
+__all__ = ["C_GRID", "ALPHA", "noise_variance", "noise_variance_rows", "calibrated_sigmas", "calibrated_sigmas_rows"]
 
 # Truncation points c (threshold / noise sigma) of the table; dense where f and V0 bend (c ~ 1-3).
 C_GRID = np.array([0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.35, 1.5, 1.7, 1.9, 2.1, 2.4, 2.7, 3.0, 3.4, 3.9, 4.5,
@@ -67,7 +67,6 @@ ALPHA = 0.05
 # feature filling at most a quarter of the window (J <= n^2 / 4) lies sqrt(3) sigma_w or more
 # from the mean, and noise needs G > 2.5 sigma_w; so only nodes beyond are ordered (speed).
 CANDIDATE = 1.5
-_SEARCH_STEP = 1 << ((C_GRID.size - 3).bit_length() - 1)   # top step of the binary search in C_GRID
 _ROWS_DEPTH = 3     # deepest candidate list noise_variance_rows runs branch-free (speed)
 
 
@@ -203,34 +202,58 @@ def noise_variance_rows(e, mean, ss, cal, top, val, acc, buf, sig2, m):
             sig2[j] = max(s2_out[j] / kept_out[j] - mk * mk, 0.0) / cal[3, 2 + int(last[j])]
 
 
-@numba.njit(cache=True, nogil=True, inline="always", error_model="numpy")
+@numba.njit(cache=True, nogil=True, error_model="numpy")
 def calibrated_sigmas(sig2, thr, qg, quad, r_abs, cal):
     """(sigma_g^2 in (height / pixel)^2, sigma_R^2) of one window (module docstring, steps 2-4).
 
     ``sig2``: :func:`noise_variance`; ``thr``: the inlier threshold k sigma_w (m; inf when all
     nodes were used); ``qg``: u^T (X^T X)^-1 u (pixels^-2); ``quad``: x*^T (X^T X)^-1 x*
     (eq. 7.12); ``r_abs``: |R|.
-
-    Branch-free (every value computed, the one that applies kept), so that the kernel's loop over
-    the windows of a chunk vectorises with it inlined.
     """
     last = C_GRID.size - 1
-    c = thr / math.sqrt(sig2) if sig2 > 0.0 else C_GRID[last - 1]
-    # the last grid point at or below c among 0 .. last - 2 (0 if none): a binary search on the
-    # ascending grid, a fixed number of steps
-    i = 0
-    step = _SEARCH_STEP
-    while step > 0:
-        k = min(i + step, last - 2)
-        i = k if C_GRID[k] <= c else i
-        step //= 2
-    u = min(max((c - C_GRID[i]) / (C_GRID[i + 1] - C_GRID[i]), 0.0), 1.0)
-    untruncated = thr == math.inf
-    i = last if untruncated else i
-    u = 0.0 if untruncated else u
+    if thr == math.inf:
+        i, u = last, 0.0
+    else:
+        c = thr / math.sqrt(sig2) if sig2 > 0.0 else C_GRID[last - 1]
+        i = 0
+        while i < last - 2 and C_GRID[i + 1] <= c:
+            i += 1
+        u = min(max((c - C_GRID[i]) / (C_GRID[i + 1] - C_GRID[i]), 0.0), 1.0)
     j = min(i + 1, last)
     f = cal[0, i] + u * (cal[0, j] - cal[0, i])
     v0 = cal[1, i] + u * (cal[1, j] - cal[1, i])
     q = cal[2, i] + u * (cal[2, j] - cal[2, i])
     var_r = (1.0 + f * quad) * sig2 if r_abs * r_abs > q * q * sig2 else v0 * sig2
     return f * sig2 * qg, var_r
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def calibrated_sigmas_rows(sig2, thr, qg, quad, r_abs, cal, cw, iw, var_g, var_r, m):
+    """:func:`calibrated_sigmas` of windows 0 .. m - 1 (the kernel's row chunks) into ``var_g``,
+    ``var_r``; the same arithmetic, bitwise. The windows are the vectorised inner loop except for
+    the table look-up itself (a gather): c in noise units, its interval in C_GRID by counting the
+    grid points at or below it (the grid ascends, so this is the scalar search's index), then the
+    interpolation. Scratch: ``cw``, ``iw`` (m).
+    """
+    last = C_GRID.size - 1
+    for j in range(m):
+        cw[j] = thr[j] / math.sqrt(sig2[j]) if sig2[j] > 0.0 else C_GRID[last - 1]
+        iw[j] = 0.0
+    for r in range(1, last - 1):
+        cr = C_GRID[r]
+        for j in range(m):
+            iw[j] += 1.0 if cr <= cw[j] else 0.0
+    for j in range(m):
+        i = int(iw[j])
+        u = min(max((cw[j] - C_GRID[i]) / (C_GRID[i + 1] - C_GRID[i]), 0.0), 1.0)
+        if thr[j] == math.inf:
+            i, u = last, 0.0
+        k = min(i + 1, last)
+        # f, V0 and Q at c, for the loop below (cw, iw, var_g hold them)
+        cw[j] = cal[0, i] + u * (cal[0, k] - cal[0, i])
+        iw[j] = cal[1, i] + u * (cal[1, k] - cal[1, i])
+        var_g[j] = cal[2, i] + u * (cal[2, k] - cal[2, i])
+    for j in range(m):
+        f, v0, q, s = cw[j], iw[j], var_g[j], sig2[j]
+        var_r[j] = (1.0 + f * quad[j]) * s if r_abs[j] * r_abs[j] > q * q * s else v0 * s
+        var_g[j] = f * s * qg[j]

@@ -47,7 +47,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from landsafe.terrain.plane_sigma import calibrated_sigmas, noise_variance_rows
+from landsafe.terrain.plane_sigma import calibrated_sigmas_rows, noise_variance_rows
 
 __all__ = ["triplets", "triplet_spacings", "footprint_mask", "outlier_free_probability", "robust_filter",
            "fit_window", "kernel_tables", "WindowFit", "PLANAR_TOLERANCE", "N_PLANE_PARAMETERS"]
@@ -394,8 +394,9 @@ def _consensus(w, x, y, mats, tri, inv_p2, k_lo, buf, small, planes, alive, boun
 
 # Rows of the per-pixel state of one chunk of windows (see :func:`robust_filter`).
 (_ZC, _BAD, _BEST, _GXR, _GYR, _BR, _SIGW, _MEAN, _VAR, _S1, _SXX, _SXZ, _SYZ, _SZ,
- _GX, _GY, _B0, _I00, _I01, _I02, _I11, _I12, _I22, _ETA, _RSS, _PBEST, _RBEST, _KBEST, _SIG2) = range(29)
-_N_STATE = 29
+ _GX, _GY, _B0, _I00, _I01, _I02, _I11, _I12, _I22, _ETA, _RSS, _PBEST, _RBEST, _KBEST, _SIG2, _QG, _QUAD, _CW,
+ _IW, _VARG, _VARR) = range(35)
+_N_STATE = 35
 _CHUNK = 128    # windows of a row processed together: their state rows stay in the L1 cache
 
 
@@ -609,47 +610,56 @@ def _residual_variance(rss, eta):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _write_rows(pixel_size, angle_scale, x, y, reject, cal, bad, rss, eta, gx, gy, i00, i01, i02, i11, i12, i22,
-                kbest, sig2, sigw, pbest, rbest, slope, slope_sigma, rough, rough_sigma, n_inliers, m):
+def _write_rows(n, pixel_size, angle_scale, reject, cal, bad, rss, eta, gx, gy, i00, i01, i02, i11, i12, i22, kbest,
+                sig2, sigw, pbest, rbest, qg, quad, cw, iw, var_g, var_r, slope, slope_sigma, rough, rough_sigma,
+                n_inliers, m):
     """:func:`_write_outputs` on the state rows of windows 0 .. m - 1 into output rows, the
     windows as the vectorised inner loop: every value is computed and the one that applies
     kept (NaN for nodata); the arctangent, a library call, runs in a loop of its own."""
+    h = (n - 1) // 2
     for j in range(m):
-        ok = bad[j] == 0.0
         a00, a01, a02, a11, a12, a22 = i00[j], i01[j], i02[j], i11[j], i12[j], i22[j]
-        s2 = _residual_variance(rss[j], eta[j])
         mx, my = gx[j] / pixel_size, gy[j] / pixel_size               # m/m
         g = math.sqrt(mx * mx + my * my)
         ux, uy = mx / g, my / g
-        qg = ux * ux * a00 + 2.0 * ux * uy * a01 + uy * uy * a11 if g > 0.0 else 0.5 * (a00 + a11)
-        kb = int(kbest[j])
-        xs, ys = x[kb], y[kb]
-        quad = (xs * (a00 * xs + a01 * ys + a02)
-                + ys * (a01 * xs + a11 * ys + a12)
-                + (a02 * xs + a12 * ys + a22))                        # eq. 7.12, row (x, y, 1)
-        var_g, var_r = s2 * qg, (1.0 + quad) * s2                     # eq. 7.5 along the fall line, 7.13
-        if reject:
-            var_g, var_r = calibrated_sigmas(sig2[j], sigw[j], qg, quad, pbest[j], cal)
-        slope[j] = g if ok else math.nan                              # the gradient, for the loop below
+        qg[j] = ux * ux * a00 + 2.0 * ux * uy * a01 + uy * uy * a11 if g > 0.0 else 0.5 * (a00 + a11)
+        # node offsets of p* (the x, y of the kernel tables) from its index, exactly
+        row = math.floor(kbest[j] / n)
+        xs, ys = kbest[j] - row * n - h, h - row
+        quad[j] = (xs * (a00 * xs + a01 * ys + a02)
+                   + ys * (a01 * xs + a11 * ys + a12)
+                   + (a02 * xs + a12 * ys + a22))                     # eq. 7.12, row (x, y, 1)
+        slope[j] = g                                                  # the gradient, for the last loop
+    if reject:
+        calibrated_sigmas_rows(sig2, sigw, qg, quad, pbest, cal, cw, iw, var_g, var_r, m)
+    else:
+        for j in range(m):
+            s2 = _residual_variance(rss[j], eta[j])
+            var_g[j], var_r[j] = s2 * qg[j], (1.0 + quad[j]) * s2     # eq. 7.5 along the fall line, 7.13
+    for j in range(m):
+        ok = bad[j] == 0.0
+        g = slope[j]
         # eq. 7.8: cos^2(arctan g) = 1 / (1 + g^2)
-        slope_sigma[j] = math.sqrt(var_g) / pixel_size / (1.0 + g * g) * angle_scale if ok else math.nan
+        slope_sigma[j] = math.sqrt(var_g[j]) / pixel_size / (1.0 + g * g) * angle_scale if ok else math.nan
         rough[j] = rbest[j] if ok else math.nan
-        rough_sigma[j] = math.sqrt(var_r) if ok else math.nan
+        rough_sigma[j] = math.sqrt(var_r[j]) if ok else math.nan
         n_inliers[j] = eta[j] if ok else math.nan
+        slope[j] = g if ok else math.nan
     for j in range(m):
         slope[j] = math.atan(slope[j]) * angle_scale                  # eq. 7.7
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _write_outputs(i, j0, pixel_size, angle_scale, x, y, reject, cal, st, m, slope, slope_sigma, rough, rough_sigma,
+def _write_outputs(i, j0, n, pixel_size, angle_scale, reject, cal, st, m, slope, slope_sigma, rough, rough_sigma,
                    n_inliers):
     """Slope and sigma_S (eq. 7.5, 7.7, 7.8), roughness and sigma_R (eq. 7.10-7.13) and eta of the
     windows j0 .. j0 + m - 1 of row i; NaN where the window touches nodata. With outlier detection
     the sigmas are calibrated for its truncation (:mod:`landsafe.terrain.plane_sigma`)."""
     jj = slice(j0, j0 + m)
-    _write_rows(pixel_size, angle_scale, x, y, reject, cal, st[_BAD, :m], st[_RSS, :m], st[_ETA, :m], st[_GX, :m],
+    _write_rows(n, pixel_size, angle_scale, reject, cal, st[_BAD, :m], st[_RSS, :m], st[_ETA, :m], st[_GX, :m],
                 st[_GY, :m], st[_I00, :m], st[_I01, :m], st[_I02, :m], st[_I11, :m], st[_I12, :m], st[_I22, :m],
-                st[_KBEST, :m], st[_SIG2, :m], st[_SIGW, :m], st[_PBEST, :m], st[_RBEST, :m], slope[i, jj],
+                st[_KBEST, :m], st[_SIG2, :m], st[_SIGW, :m], st[_PBEST, :m], st[_RBEST, :m], st[_QG, :m],
+                st[_QUAD, :m], st[_CW, :m], st[_IW, :m], st[_VARG, :m], st[_VARR, :m], slope[i, jj],
                 slope_sigma[i, jj], rough[i, jj], rough_sigma[i, jj], n_inliers[i, jj], m)
 
 
@@ -712,7 +722,7 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, cal, rejec
             _solve_chunk(zpad, i, j0, n, x, y, w, use_all, inv, st, use, m)
             _residuals(zpad, i, j0, n, x, y, foot, st[_ZC, :m], st[_GX, :m], st[_GY, :m], st[_B0, :m], st[_RSS, :m],
                        st[_PBEST, :m], st[_RBEST, :m], st[_KBEST, :m], use, m)
-            _write_outputs(i, j0, pixel_size, angle_scale, x, y, reject, cal, st, m, slope, slope_sigma, rough,
+            _write_outputs(i, j0, n, pixel_size, angle_scale, reject, cal, st, m, slope, slope_sigma, rough,
                            rough_sigma, n_inliers)
 
 

@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from landsafe.terrain.plane_sigma import C_GRID, calibrated_sigmas, noise_variance, noise_variance_rows
+from landsafe.terrain.plane_sigma import (C_GRID, calibrated_sigmas, calibrated_sigmas_rows, noise_variance,
+                                         noise_variance_rows)
 from landsafe.terrain.robust_plane import _triplet_tables, footprint_mask, kernel_tables, robust_filter
 from landsafe.terrain.sigma_calibration import _table, forced_threshold_fits, unit_noise_table
 
@@ -128,3 +129,25 @@ def test_noise_variance_rows_is_the_per_window_value(n):
                             np.empty((j_max, hi - lo)), np.empty((j_max, hi - lo)), np.empty((8, hi - lo)),
                             np.empty(2 * j_max), got, hi - lo)
         np.testing.assert_array_equal(got, want[lo:hi])
+
+
+def test_calibrated_sigmas_rows_is_the_per_window_value():
+    """The chunked sigmas are bitwise calibrated_sigmas, window by window: c on grid points,
+    between them, below and above the grid, no threshold (inf), no noise (sig2 = 0), |R| either
+    side of Q(c) sigma."""
+    cal = unit_noise_table(3, footprint_mask(3, 2.0, 5.6))
+    rng = np.random.default_rng(7)
+    m = 200
+    sig2 = rng.uniform(0.5, 2.0, m)
+    c = np.concatenate([C_GRID[:-1], rng.uniform(0.0, 10.0, m - C_GRID.size - 2), [0.1, 50.0, 1.0]])
+    thr = c * np.sqrt(sig2)
+    thr[::7] = math.inf
+    sig2[::11] = 0.0
+    qg, quad = rng.uniform(0.05, 0.5, m), rng.uniform(0.1, 1.0, m)
+    r_abs = rng.uniform(0.0, 4.0, m) * np.sqrt(sig2)
+    want = np.array([calibrated_sigmas(sig2[j], thr[j], qg[j], quad[j], r_abs[j], cal) for j in range(m)])
+    var_g, var_r = np.empty(m), np.empty(m)
+    calibrated_sigmas_rows(sig2, thr, qg, quad, r_abs, cal, np.empty(m), np.empty(m), var_g, var_r, m)
+    np.testing.assert_array_equal(var_g, want[:, 0])
+    np.testing.assert_array_equal(var_r, want[:, 1])
+    assert len({round(v / s, 9) for v, s in zip(want[:, 1], sig2) if s > 0}) > 100    # many table values met
