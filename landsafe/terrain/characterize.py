@@ -126,7 +126,9 @@ def characterize(dem, footprint_m: float, reject_outliers: bool = True, outlier_
                                   attrs={"units": units, "long_name": long_name})
     attrs = dict(footprint_m=float(footprint_m), window_size=n, pixel_size=p, outlier_rejection=int(reject_outliers),
                  outlier_threshold=float(outlier_threshold))
-    return xr.Dataset(data, attrs=attrs).rio.write_crs(dem.rio.crs).rio.write_transform(dem.rio.transform())
+    # in place: the Dataset is new, and rioxarray's default deep-copies it (five rasters) per call
+    ds = xr.Dataset(data, attrs=attrs)
+    return ds.rio.write_crs(dem.rio.crs, inplace=True).rio.write_transform(dem.rio.transform(), inplace=True)
 
 
 def characterize_file(dem_path: str | Path, out_paths: dict[str, str | Path], footprint_m: float, *,
