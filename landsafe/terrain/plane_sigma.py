@@ -67,7 +67,7 @@ ALPHA = 0.05
 # feature filling at most a quarter of the window (J <= n^2 / 4) lies sqrt(3) sigma_w or more
 # from the mean, and noise needs G > 2.5 sigma_w; so only nodes beyond are ordered (speed).
 CANDIDATE = 1.5
-_ROWS_DEPTH = 3     # deepest candidate list noise_variance_rows runs branch-free (speed)
+_ROWS_DEPTH = 3     # deepest candidate list noise_variance_rows fills from all nodes, not gathered candidates (speed)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -112,23 +112,48 @@ def noise_variance(e, mean, ss, cal, buf):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def noise_variance_rows(e, mean, ss, cal, top, val, acc, buf, sig2, m):
+def _insert_rows(ek, mean, live, top, val, depth, m):
+    """One node ``ek`` of each window into its descending candidate list top / val (depth x m),
+    where ``live`` (a bound) exceeds the index the node has among the window's values."""
+    # place q after inserting d: unchanged if top[q] >= d (an equal value stays above), d if
+    # only top[q - 1] >= d, else top[q - 1] moves down; q descending still reads the old q - 1.
+    # All loads come first so that the selects need no branch (and vectorise).
+    for q in range(depth - 1, 0, -1):
+        tq, vq, tp, vp = top[q, :m], val[q, :m], top[q - 1, :m], val[q - 1, :m]
+        for j in range(m):
+            ev, t0, t1, v0, v1 = ek[j], tq[j], tp[j], vq[j], vp[j]
+            d = abs(ev - mean[j]) if live[j] else -1.0
+            stay, here = t0 >= d, t1 >= d
+            a = ev if here else v1
+            b = d if here else t1
+            vq[j] = v0 if stay else a
+            tq[j] = t0 if stay else b
+    tq, vq = top[0, :m], val[0, :m]
+    for j in range(m):
+        ev, t0, v0 = ek[j], tq[j], vq[j]
+        d = abs(ev - mean[j]) if live[j] else -1.0
+        stay = t0 >= d
+        vq[j] = v0 if stay else ev
+        tq[j] = t0 if stay else d
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def noise_variance_rows(e, mean, ss, cal, top, val, acc, cand, sig2, m):
     """:func:`noise_variance` of windows 0 .. m - 1 at once (the kernel's row chunks): ``e[k, j]``
     is the deviation of node k of window j; ``mean``, ``ss`` and the result ``sig2`` are per
     window. Bitwise the per-window value: the same candidates in the same order, the same sums in
-    the same order. Scratch: ``top``, ``val`` (J x m), ``acc`` (8 x m), ``buf`` (2 J).
+    the same order. Scratch: ``top``, ``val`` (J x m), ``acc`` (8 x m), ``cand`` (n^2 x m).
 
-    The windows are the vectorised inner loop and every step is branch-free: the stable
-    descending insertion runs on every node of every window, into a list only as deep as the most
-    candidates of any of the m windows. That pays while the list is short (on noise at n = 3 one
-    or two nodes lie beyond ``CANDIDATE`` sigma_w); deeper lists (n >= 5: J >= 6, several
-    candidates per window) cost more in this form than the per-window function's branches, which
-    then does the windows one by one.
+    The windows are the vectorised inner loop and the steps are branch-free: the stable
+    descending insertion runs for every window, into a list only as deep as the most candidates
+    of any of the m windows (at most J). While that is short (on noise at n = 3 one or two nodes
+    lie beyond ``CANDIDATE`` sigma_w) it runs over all nodes; deeper (n >= 5) over each window's
+    candidates alone, gathered first in node order (their count is the pass length).
     """
     nn = e.shape[0]
     n_out = int(cal[3, 1])
     g2 = cal[3, 0] * cal[3, 0]
-    floor, cnt = acc[0, :m], acc[1, :m]
+    floor, cnt, pos = acc[0, :m], acc[1, :m], acc[2, :m]
     for j in range(m):
         floor[j] = CANDIDATE * math.sqrt(ss[j] / nn)
         cnt[j] = 0.0
@@ -140,37 +165,30 @@ def noise_variance_rows(e, mean, ss, cal, top, val, acc, buf, sig2, m):
     for j in range(m):
         most = max(most, cnt[j])
     depth = min(int(most), n_out)
-    if depth > _ROWS_DEPTH:
-        for j in range(m):
-            sig2[j] = noise_variance(e[:, j], mean[j], ss[j], cal, buf)
-        return
     for q in range(depth):
         for j in range(m):
             top[q, j] = floor[j]
             val[q, j] = 0.0
-    for k in range(nn):
-        ek = e[k, :m]
-        # place q after inserting d: unchanged if top[q] >= d (an equal value stays above), d if
-        # only top[q - 1] >= d, else top[q - 1] moves down; q descending still reads the old q - 1.
-        # All loads come first so that the selects need no branch (and vectorise).
-        for q in range(depth - 1, 0, -1):
-            tq, vq, tp, vp = top[q, :m], val[q, :m], top[q - 1, :m], val[q - 1, :m]
+    if depth == 0:
+        pass
+    elif depth <= _ROWS_DEPTH:
+        for j in range(m):
+            pos[j] = 1.0                                              # every node is live
+        for k in range(nn):
+            _insert_rows(e[k, :m], mean, pos, top, val, depth, m)
+    else:
+        for j in range(m):
+            pos[j] = 0.0
+        for k in range(nn):             # branch-free gather: every node is written, candidates advance
+            ek = e[k, :m]
             for j in range(m):
-                ev, t0, t1, v0, v1 = ek[j], tq[j], tp[j], vq[j], vp[j]
-                d = abs(ev - mean[j])
-                stay, here = t0 >= d, t1 >= d
-                a = ev if here else v1
-                b = d if here else t1
-                vq[j] = v0 if stay else a
-                tq[j] = t0 if stay else b
-        if depth > 0:
-            tq, vq = top[0, :m], val[0, :m]
+                v = ek[j]
+                cand[int(pos[j]), j] = v
+                pos[j] += 1.0 if abs(v - mean[j]) > floor[j] else 0.0
+        for k in range(int(most)):
             for j in range(m):
-                ev, t0, v0 = ek[j], tq[j], vq[j]
-                d = abs(ev - mean[j])
-                stay = t0 >= d
-                vq[j] = v0 if stay else ev
-                tq[j] = t0 if stay else d
+                pos[j] = k < cnt[j]
+            _insert_rows(cand[k, :m], mean, pos, top, val, depth, m)
     # the test, step j = q + 1 of all windows at once, on the sums of e and e^2 and the count of
     # the nodes kept; the same at the last rejection (j* of the module docstring) in *_out
     s1, s2k, kept, last, s1_out, s2_out, kept_out = acc[2, :m], acc[3, :m], acc[4, :m], acc[5, :m], acc[6, :m], \

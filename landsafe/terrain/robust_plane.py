@@ -691,7 +691,7 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, cal, rejec
     small = np.empty(nn)
     e = np.empty((nn, ch))
     n_out = int(cal[3, 1])
-    top, val, acc = np.empty((n_out, ch)), np.empty((n_out, ch)), np.empty((8, ch))
+    top, val, acc, cand = np.empty((n_out, ch)), np.empty((n_out, ch)), np.empty((8, ch)), np.empty((nn, ch))
     use_all = np.empty(nn, dtype=np.bool_)
     inv = np.empty((3, 3))
     planes = np.empty((tri.shape[0], 4))
@@ -716,7 +716,7 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, cal, rejec
                                              planes, alive, st, m, guess)
                 _outlier_bound(zpad, i, j0, n, x, y, k_sigma, st[_ZC, :m], st[_GXR, :m], st[_GYR, :m], st[_BR, :m],
                                st[_MEAN, :m], st[_VAR, :m], st[_SIGW, :m], e, m)
-                noise_variance_rows(e, st[_MEAN, :m], st[_VAR, :m], cal, top, val, acc, buf, st[_SIG2, :m], m)
+                noise_variance_rows(e, st[_MEAN, :m], st[_VAR, :m], cal, top, val, acc, cand, st[_SIG2, :m], m)
             _inlier_sums(zpad, i, j0, n, x, y, st[_ZC, :m], st[_GXR, :m], st[_GYR, :m], st[_BR, :m], st[_SIGW, :m],
                          st[_S1, :m], st[_SXX, :m], st[_SXZ, :m], st[_SYZ, :m], st[_SZ, :m], use, m)
             _solve_chunk(zpad, i, j0, n, x, y, w, use_all, inv, st, use, m)

@@ -111,7 +111,7 @@ def _windows_for_noise_test(n, rng):
 @pytest.mark.parametrize("n", [3, 5, 7, 15])
 def test_noise_variance_rows_is_the_per_window_value(n):
     """The chunked noise sigma is bitwise that of noise_variance, window by window, on both of its
-    paths (branch-free list, per window) and across chunk splits."""
+    paths (list filled from all nodes, from gathered candidates) and across chunk splits."""
     cal = kernel_tables(n, 2.0, 2.0 * n - 0.5)[-1]
     e = _windows_for_noise_test(n, np.random.default_rng(n))
     nn, m = e.shape
@@ -127,7 +127,7 @@ def test_noise_variance_rows_is_the_per_window_value(n):
         got = np.empty(hi - lo)
         noise_variance_rows(np.ascontiguousarray(e[:, lo:hi]), mean[lo:hi].copy(), ss[lo:hi].copy(), cal,
                             np.empty((j_max, hi - lo)), np.empty((j_max, hi - lo)), np.empty((8, hi - lo)),
-                            np.empty(2 * j_max), got, hi - lo)
+                            np.empty((nn, hi - lo)), got, hi - lo)
         np.testing.assert_array_equal(got, want[lo:hi])
 
 
