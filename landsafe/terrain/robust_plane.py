@@ -131,16 +131,22 @@ def _median6_values(a0, a1, a2, a3, a4, a5):
     return 0.5 * (lo + hi)
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _solve_normal(sxx, sxy, sx, syy, sy, s1, sxz, syz, sz, inv):
-    """Inverse of the symmetric X^T X (eq. 7.4) into ``inv``; returns k = (g_x, g_y, b) or NaNs."""
+@numba.njit(cache=True, nogil=True, inline="always", error_model="numpy")
+def _cofactors(sxx, sxy, sx, syy, sy, s1):
+    """Cofactors (c00, c01, c02, c11, c12, c22) and determinant of the symmetric X^T X (eq. 7.4)."""
     c00 = syy * s1 - sy * sy
     c01 = sy * sx - sxy * s1
     c02 = sxy * sy - syy * sx
     c11 = sxx * s1 - sx * sx
     c12 = sxy * sx - sxx * sy
     c22 = sxx * syy - sxy * sxy
-    det = sxx * c00 + sxy * c01 + sx * c02
+    return c00, c01, c02, c11, c12, c22, sxx * c00 + sxy * c01 + sx * c02
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy")
+def _solve_normal(sxx, sxy, sx, syy, sy, s1, sxz, syz, sz, inv):
+    """Inverse of the symmetric X^T X (eq. 7.4) into ``inv``; returns k = (g_x, g_y, b) or NaNs."""
+    c00, c01, c02, c11, c12, c22, det = _cofactors(sxx, sxy, sx, syy, sy, s1)
     scale = sxx * syy * s1
     if not (det > 1e-9 * scale):  # collinear or too few nodes
         return math.nan, math.nan, math.nan
@@ -531,13 +537,7 @@ def _solve_rows(pa, pb, sxz, syz, sz, h, gx, gy, b0, eta, i00, i01, i02, i11, i1
     solution is undefined (fewer than phi + 1 inliers, collinear ones, or nodata)."""
     for j in range(m):
         sxx, sxy, sx, syy, sy, s1 = _unpack_moments(pa[j], pb[j], h)
-        c00 = syy * s1 - sy * sy
-        c01 = sy * sx - sxy * s1
-        c02 = sxy * sy - syy * sx
-        c11 = sxx * s1 - sx * sx
-        c12 = sxy * sx - sxx * sy
-        c22 = sxx * syy - sxy * sxy
-        det = sxx * c00 + sxy * c01 + sx * c02
+        c00, c01, c02, c11, c12, c22, det = _cofactors(sxx, sxy, sx, syy, sy, s1)
         f = 1.0 / det
         a00, a01, a02, a11, a12, a22 = c00 * f, c01 * f, c02 * f, c11 * f, c12 * f, c22 * f
         zx, zy, z1 = sxz[j], syz[j], sz[j]
