@@ -113,8 +113,9 @@ def noise_variance(e, mean, ss, cal, buf):
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
 def _insert_rows(ek, mean, live, top, val, depth, m):
-    """One node ``ek`` of each window into its descending candidate list top / val (depth x m),
-    where ``live`` (a bound) exceeds the index the node has among the window's values."""
+    """One node ``ek[j]`` of each window j into its descending candidate list (|e - mean| in
+    ``top``, e in ``val``; depth x m), for the windows where ``live[j]`` is nonzero (elsewhere
+    the node ranks below every list entry, so nothing moves)."""
     # place q after inserting d: unchanged if top[q] >= d (an equal value stays above), d if
     # only top[q - 1] >= d, else top[q - 1] moves down; q descending still reads the old q - 1.
     # All loads come first so that the selects need no branch (and vectorise).
@@ -169,14 +170,12 @@ def noise_variance_rows(e, mean, ss, cal, top, val, acc, cand, sig2, m):
         for j in range(m):
             top[q, j] = floor[j]
             val[q, j] = 0.0
-    if depth == 0:
-        pass
-    elif depth <= _ROWS_DEPTH:
+    if 0 < depth <= _ROWS_DEPTH:
         for j in range(m):
             pos[j] = 1.0                                              # every node is live
         for k in range(nn):
             _insert_rows(e[k, :m], mean, pos, top, val, depth, m)
-    else:
+    elif depth > _ROWS_DEPTH:
         for j in range(m):
             pos[j] = 0.0
         for k in range(nn):             # branch-free gather: every node is written, candidates advance
