@@ -37,7 +37,9 @@ TILE = 256
 
 def as_raster(values, *, crs_wkt: str, transform: Affine, units: str = "1", long_name: str = "",
               name: str | None = None, attrs: Mapping[str, Any] | None = None):
-    """A 2-D array on the grid ``transform`` (pixel -> CRS) as a labelled DataArray with its CRS."""
+    """A 2-D array on the grid ``transform`` (pixel -> CRS) as a labelled DataArray with its CRS.
+
+    The DataArray holds ``values`` itself, not a copy (copy it first to keep the two apart)."""
     import rioxarray  # noqa: F401  (registers the .rio accessor)
     import xarray as xr
 
@@ -53,7 +55,8 @@ def as_raster(values, *, crs_wkt: str, transform: Affine, units: str = "1", long
     y = t.f + t.e * (np.arange(rows) + 0.5)
     da = xr.DataArray(values, dims=("y", "x"), coords={"y": y, "x": x}, name=name,
                       attrs={"units": units, "long_name": long_name, **dict(attrs or {})})
-    return da.rio.write_crs(crs_wkt).rio.write_transform(t)
+    # in place: da is new, and rioxarray's default deep-copies the array twice
+    return da.rio.write_crs(crs_wkt, inplace=True).rio.write_transform(t, inplace=True)
 
 
 def _grid(da) -> tuple[str, Affine]:

@@ -93,3 +93,10 @@ def test_cell_means_are_the_means_of_the_pixel_centres_inside():
     np.testing.assert_array_equal(a, 1.0)
     with pytest.raises(ValueError, match="2-D"):
         cell_means(v.ravel(), pix, cells, (2, 2))
+
+
+def test_as_raster_wraps_without_copying():
+    """The raster layer holds the caller's array (no deep copies of large rasters) with its grid."""
+    values = np.arange(12.0).reshape(3, 4)
+    da = as_raster(values, crs_wkt=WKT, transform=T)
+    assert np.shares_memory(da.values, values) and da.rio.transform() == T and da.rio.crs == WKT
