@@ -16,7 +16,7 @@ import numpy as np
 
 from landsafe.lander.geometry import leg_points
 from landsafe.lander.spec import LanderSpec
-from landsafe.numerics import left_sum
+from landsafe.numerics import left_sum, norm, product
 
 
 class MassProperties(NamedTuple):
@@ -49,7 +49,7 @@ def cuboid_inertia(mass: float, lx: float, ly: float, lz: float) -> np.ndarray:
 
 def _along(axial: float, transverse: float, axis) -> np.ndarray:
     u = np.asarray(axis, dtype=float)
-    u = u / np.linalg.norm(u)
+    u = u / norm(u)
     return transverse * np.eye(3) + (axial - transverse) * np.outer(u, u)
 
 
@@ -96,6 +96,6 @@ def mass_properties(spec: LanderSpec) -> MassProperties:
     inertia = np.zeros((3, 3))
     for _, m, c, i_c in bodies:
         d = c - com
-        inertia += i_c + m * (d @ d * np.eye(3) - np.outer(d, d))
+        inertia += i_c + m * (product(d, d) * np.eye(3) - np.outer(d, d))
     return MassProperties(mass, com, inertia, float(com[0] - spec.ground_height),
                           spec.ground_clearance, spec.footprint_diameter)

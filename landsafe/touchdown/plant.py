@@ -43,7 +43,7 @@ from pydrake.multibody.tree import (FixedOffsetFrame, PrismaticJoint, Rotational
 from landsafe.lander.geometry import leg_points
 from landsafe.lander.mass_properties import body_list
 from landsafe.lander.spec import LanderSpec
-from landsafe.numerics import left_sum
+from landsafe.numerics import left_sum, norm, product
 
 # Body frame B (x up, y to leg 1, z = x cross y; the spec's geometry, leg 2 on +z) -> plant frame P
 # (z up, x to leg 1): P = C_PB @ B.
@@ -68,7 +68,7 @@ _BELLY_POINTS_PER_RING = 24
 
 
 def _b2p(vec) -> np.ndarray:
-    return C_PB @ np.asarray(vec, dtype=float)
+    return product(C_PB, vec)
 
 
 def _composite(parts):
@@ -78,7 +78,7 @@ def _composite(parts):
     inertia = np.zeros((3, 3))
     for m, c, i_c in parts:
         d = c - com
-        inertia += i_c + m * (d @ d * np.eye(3) - np.outer(d, d))
+        inertia += i_c + m * (product(d, d) * np.eye(3) - np.outer(d, d))
     return mass, com, inertia
 
 
@@ -90,9 +90,9 @@ def _spatial_inertia(mass: float, com, inertia_about_com) -> SpatialInertia:
 
 def _hip_rotation(axis_p: np.ndarray) -> np.ndarray:
     """R_PF: columns are F's axes in P; z_F points from the pad joint to the attachment."""
-    z = -axis_p / np.linalg.norm(axis_p)
+    z = -axis_p / norm(axis_p)
     x = np.cross([0.0, 0.0, 1.0], axis_p)
-    x /= np.linalg.norm(x)
+    x /= norm(x)
     y = np.cross(z, x)
     return np.column_stack([x, y, z])
 
@@ -136,7 +136,7 @@ class LanderModel:
         inertia = self.plant.CalcSpatialInertia(self.context, world, self._body_indices())
         i_com = inertia.Shift(com_w).CalcRotationalInertia().CopyToFullMatrix3()
         c_bp = C_PB.T
-        return mass, c_bp @ com_w, c_bp @ i_com @ c_bp.T
+        return mass, product(c_bp, com_w), product(product(c_bp, i_com), c_bp.T)
 
     def _body_names(self) -> list[str]:
         return ["platform"] + [f"{kind}_{i + 1}" for i in range(self.n_legs) for kind in ("upper", "lower")]
@@ -169,7 +169,7 @@ def _build(spec: LanderSpec, plant: MultibodyPlant | None = None, before_finaliz
     # Unit gravity: generalised gravity forces scale linearly with g, so one plant serves every
     # gravity level (the simulator's kernel assembles them for GRAVITY[code]; tests compare).
     plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, -1.0])
-    bodies = {name: (m, _b2p(c), C_PB @ i_c @ C_PB.T) for name, m, c, i_c in body_list(spec)}
+    bodies = {name: (m, _b2p(c), product(product(C_PB, i_c), C_PB.T)) for name, m, c, i_c in body_list(spec)}
     n = spec.n_legs
     leg_names = set()
     for i in range(n):
@@ -195,7 +195,7 @@ def _build(spec: LanderSpec, plant: MultibodyPlant | None = None, before_finaliz
 
         def in_f(name, origin=hip):
             m, c, i_c = bodies[name]
-            return m, r_fp @ (c - origin), r_fp @ i_c @ r_pf
+            return m, product(r_fp, c - origin), product(product(r_fp, i_c), r_pf)
 
         m_u, c_u, i_u = in_f(f"leg{i + 1}_upper_tube")
         m_l, c_l, i_l = _composite([in_f(f"leg{i + 1}_lower_tube"), in_f(f"leg{i + 1}_footpad")])
@@ -216,8 +216,8 @@ def _build(spec: LanderSpec, plant: MultibodyPlant | None = None, before_finaliz
         junction = _b2p(pts.junction)
         legs[i, L_SECA:L_SECA + 3] = sec_a
         legs[i, L_SECB:L_SECB + 3] = sec_b
-        legs[i, L_SECL] = np.linalg.norm(junction - sec_a)
-        legs[i, L_SECL + 1] = np.linalg.norm(junction - sec_b)
+        legs[i, L_SECL] = norm(junction - sec_a)
+        legs[i, L_SECL + 1] = norm(junction - sec_b)
         legs[i, L_MU] = m_u
         legs[i, L_CU:L_CU + 3] = c_u
         legs[i, L_ML] = m_l

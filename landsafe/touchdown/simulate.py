@@ -563,10 +563,11 @@ def _start_measures(out, q, r_wp, belly, tp, traw, offsets, g_par, max_pad_speed
     for kk in range(3):
         com[kk] /= g_par[G_M_TOTAL]
     out[O_DSTAB] = stability_distance_kernel(com, pads)
-    np.dot(belly, r_wp.T, belly_w)  # BLAS, as the product before the workspace: same rounding
+    # a loop, not BLAS: OpenBLAS's kernels (chosen by CPU) round differently (numerics.py)
     for k in range(belly.shape[0]):
         for kk in range(3):
-            belly_w[k, kk] += q[4 + kk]
+            belly_w[k, kk] = (belly[k, 0] * r_wp[kk, 0] + belly[k, 1] * r_wp[kk, 1] + belly[k, 2] * r_wp[kk, 2]
+                              + q[4 + kk])
     out[O_DGC] = ground_clearance_kernel(belly_w, pads, tp, traw, offsets)
     out[O_PAD_SPEED] = max_pad_speed
     out[O_COM:O_COM + 3] = com

@@ -3,11 +3,12 @@
 A refactor of the kernel (``simulate._step`` and its parts, the workspace, the contact solve) must
 keep every result identical; the end-to-end golden test (tests/workflow/test_golden.py) checks the
 campaign outputs to 10 significant digits, this one checks the final state x = [q; v] of a few
-touchdowns exactly (``np.array_equal``) and their measures to 1e-12 relative (the ground clearance
-goes through a BLAS product, whose rounding may depend on the CPU). The runs cover the drop tests
-with the obstacle face and the oiled plate, rigid and soil contact, a slope, the engine thrust of
-eq. 3.9 and a three-legged lander. The reference file was made by the code before the step split
-(issue 14); a change of results that is meant regenerates it:
+touchdowns exactly (``np.array_equal``) and their measures to 1e-12 relative. Nothing in the
+chain goes through BLAS, so the numbers are those of any CPU (test_cpu_independence.py). The runs
+cover the drop tests with the obstacle face and the oiled plate, rigid and soil contact, a slope,
+the engine thrust of eq. 3.9 and a three-legged lander. The step split of issue 14 kept every
+bit; the reference was made again when BLAS left the lander model (landsafe/numerics.py). A
+change of results that is meant regenerates it:
 
     python tests/touchdown/test_kernel_reference.py --regenerate
 """
