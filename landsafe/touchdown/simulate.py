@@ -51,6 +51,7 @@ import numba
 import numpy as np
 
 from landsafe.lander.spec import LanderSpec
+from landsafe.numerics import norm, product
 from landsafe.touchdown.bending_rod import BendingRodParams, BendingRodState, bending_rod_force
 from landsafe.touchdown.bendix_soil import SOIL_VIRGIN, SoilContactParams, SoilState, bendix_soil_force
 from landsafe.touchdown.config import TouchdownConfig
@@ -819,7 +820,7 @@ def attitude_matrix(roll: float, pitch: float, yaw: float) -> np.ndarray:
     rz = np.array([[cr, -sr, 0.0], [sr, cr, 0.0], [0.0, 0.0, 1.0]])
     rx = np.array([[1.0, 0.0, 0.0], [0.0, cp, -sp], [0.0, sp, cp]])
     ry = np.array([[cy, 0.0, sy], [0.0, 1.0, 0.0], [-sy, 0.0, cy]])
-    return rz @ rx @ ry
+    return product(product(rz, rx), ry)
 
 
 def attitude_angles(r_wp: np.ndarray) -> tuple[float, float, float]:
@@ -932,7 +933,7 @@ class _Run:
             gaps = _foot_gaps(x, model.legs, model.index, self.g_par, self.tp, self.th, self.tgx, self.tgy)
         nq = model.nq
         omega_t = np.array([c.rate_p, c.rate_q, c.rate_r])  # thesis body axes (plant.C_PT)
-        x[nq:nq + 3] = r_wp @ (C_PT @ omega_t)
+        x[nq:nq + 3] = product(r_wp, product(C_PT, omega_t))
         x[nq + 3:nq + 6] = [c.v_horizontal * math.cos(c.azimuth), c.v_horizontal * math.sin(c.azimuth),
                             -c.v_vertical]
         if not np.all(np.isfinite(x)):  # bad input (terrain, conditions), not a diverged run
@@ -1028,7 +1029,7 @@ def _integrate(run: _Run, record: bool) -> TouchdownResult:
         if record and code != STEP_DIVERGED and (steps - 1) % s.record_every == 0:
             rows.append(_record_row((steps - 1) * dt, x, nq, out, n))
     status, reason, measures = run_outcome(code, track, (steps - 1) * dt, quat_rotation(x[0], x[1], x[2], x[3]),
-                                           float(np.linalg.norm(x[4:6] - start_xy)))
+                                           norm(x[4:6] - start_xy))
     result = TouchdownResult(status, reason, measures, steps * dt, steps, final_state=x.copy())
     if record and rows:
         result.timeseries = _dataset(rows, n, run.model.spec.name)
@@ -1038,7 +1039,7 @@ def _integrate(run: _Run, record: bool) -> TouchdownResult:
 def _record_row(t, x, nq, out, n):
     r_wp = quat_rotation(x[0], x[1], x[2], x[3])
     phi, theta, psi = attitude_angles(r_wp)
-    omega_t = C_PT.T @ (r_wp.T @ x[nq:nq + 3])
+    omega_t = product(C_PT.T, product(r_wp.T, x[nq:nq + 3]))
     legs_out = out[OUT_LEG:].reshape(n, OUT_PER_LEG)
     return (t, phi, theta, psi, omega_t[0], omega_t[1], omega_t[2], out[O_TILT], *x[4:7], *x[nq + 3:nq + 6],
             out[O_DSTAB], out[O_DGC], out[O_ACC], legs_out.copy())

@@ -33,6 +33,7 @@ import numba
 import numpy as np
 from scipy import ndimage
 
+from landsafe.numerics import norm
 from landsafe.terrain.features import HalfSphereBoulder, PikeCrater
 from landsafe.touchdown.slots import (TP_BLOCK_RISE, TP_GX, TP_GY, TP_HAS_GRID, TP_HAS_WALL, TP_NX, TP_NY,
                                       TP_PAD_RADIUS, TP_PIXEL, TP_RAMP_NORMAL, TP_SIZE, TP_WALL_HEIGHT, TP_WALL_NORMAL,
@@ -112,7 +113,7 @@ class Terrain:
         """Unit normal of the tilted plane (world, pointing up)."""
         gx, gy = self.plane_gradient
         n = np.array([-gx, -gy, 1.0])
-        return n / np.linalg.norm(n)
+        return n / norm(n)
 
     # -- exact (un-dilated) height field, numpy ----------------------------------------------
     def height(self, x, y) -> np.ndarray:

@@ -28,6 +28,7 @@ from landsafe.lander import load_lander_spec
 from landsafe.touchdown import simulate_touchdown
 from landsafe.touchdown.plant import build_model
 from landsafe.touchdown.terrain import plane_terrain
+from landsafe.touchdown.validation import run_drop_test
 out = {}
 for name in ("lem4c", "rll"):
     spec = load_lander_spec(Path("config/landers") / f"{name}.yaml")
@@ -36,6 +37,9 @@ for name in ("lem4c", "rll"):
     r = simulate_touchdown(spec, plane_terrain(15.0), sample_conditions(2, seed=7)[1], "R", "L")
     out[name]["final_state"] = r.final_state.tolist()
     out[name]["ground_clearance"] = r.measures["ground_clearance"]
+    soil = simulate_touchdown(spec, plane_terrain(0.0), sample_conditions(2, seed=7)[0], "S", "L")
+    out[name]["soil"] = [*soil.final_state.tolist(), soil.measures["final_drift"]]
+out["drop test 3"] = run_drop_test(load_lander_spec(Path("config/landers/lem4c.yaml")), 3).final_state.tolist()
 print(json.dumps(out))
 """
 
@@ -56,6 +60,7 @@ def _probe(coretype: str | None) -> dict:
 @pytest.mark.skipif(platform.machine() not in ("x86_64", "AMD64"), reason="OpenBLAS core types are x86-64 names")
 def test_model_and_touchdown_do_not_depend_on_the_blas_kernel():
     default, sse3 = _probe(None), _probe("Prescott")
+    assert sse3["drop test 3"] == default.pop("drop test 3"), "drop test 3 differs with OpenBLAS's SSE3 kernels"
     for lander in default:
         for key, value in default[lander].items():
             assert sse3[lander][key] == value, f"{lander}: {key} differs with OpenBLAS's SSE3 kernels"

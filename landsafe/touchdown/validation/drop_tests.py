@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from landsafe.lander.spec import LanderSpec
+from landsafe.numerics import product
 from landsafe.touchdown.config import TouchdownConfig, ValidationConfig
 from landsafe.touchdown.plant import build_model
 from landsafe.touchdown.simulate import TouchdownConditions, TouchdownResult, attitude_matrix, simulate_touchdown
@@ -69,7 +70,7 @@ def drop_test_setup(spec: LanderSpec, test: DropTest, cfg: ValidationConfig):
     obstacle = None
     if test.obstacle:
         model = build_model(spec)
-        pads = model.foot_nominal @ attitude_matrix(roll, 0.0, 0.0).T
+        pads = product(model.foot_nominal, attitude_matrix(roll, 0.0, 0.0).T)
         lead = float(pads[:, 0].max())
         obstacle = Obstacle(distance=lead + spec.leg.footpad.radius + cfg.obstacle_gap, height=cfg.obstacle_height)
     terrain = Terrain(slope=math.radians(test.slope_deg), obstacle=obstacle)
