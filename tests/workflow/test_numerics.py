@@ -31,3 +31,23 @@ def test_platform_mass_is_the_left_to_right_sum():
 
     spec = load_lander_spec(Path(__file__).resolve().parents[2] / "config" / "landers" / "rll.yaml")
     assert build_model(spec).platform_mass == 709.1999999999998
+
+
+def test_product_is_matmul_with_exactly_added_terms():
+    """numerics.product: a @ b for the shapes the lander model uses, each entry the correctly
+    rounded sum of the rounded products (no BLAS: the same bits on every CPU)."""
+    import numpy as np
+    import pytest
+
+    from landsafe.numerics import norm, product
+
+    rng = np.random.default_rng(4)
+    a, b, v = rng.normal(size=(3, 3)), rng.normal(size=(3, 2)), rng.normal(size=3)
+    assert product(a, b).shape == (3, 2) and np.allclose(product(a, b), a @ b, rtol=1e-15, atol=1e-15)
+    assert product(a, v).shape == (3,) and np.allclose(product(a, v), a @ v, rtol=1e-15, atol=1e-15)
+    assert product(v, a).shape == (3,) and np.allclose(product(v, a), v @ a, rtol=1e-15, atol=1e-15)
+    # the terms 1e16, 1, -1e16 add exactly to 1 (added left to right they give 0)
+    assert product([1e16, 1.0, -1e16], [1.0, 1.0, 1.0]) == 1.0
+    assert norm([3.0, 4.0]) == 5.0
+    with pytest.raises(ValueError, match=r"shapes \(3, 3\) and \(2,\) do not chain"):
+        product(a, [1.0, 2.0])
