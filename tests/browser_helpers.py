@@ -91,8 +91,8 @@ def _run(exe: str, args: list[str], timeout: float = 180, attempts: int = 3) -> 
     """Run chromium with a fresh profile; a run that outlives ``timeout`` seconds is killed with its
     whole process group and started again, up to ``attempts`` times.
 
-    Why: headless chromium with ``--virtual-time-budget`` now and then never ends (a CI run hung
-    for 180 s on a page that renders in 2-6 s); what the tests assert is unchanged by a retry."""
+    Why: headless chromium with ``--virtual-time-budget`` can hang (see ``screenshot``); a retry
+    changes nothing the tests assert."""
     for attempt in range(1, attempts + 1):
         with tempfile.TemporaryDirectory() as profile:
             proc = subprocess.Popen([exe, *_FLAGS, f"--user-data-dir={profile}", *args], stdout=subprocess.PIPE,
@@ -122,10 +122,14 @@ def probe_text(exe: str, page: Path, script: str, budget_ms: int = 300000) -> st
     return html.unescape(match.group(1))
 
 
-def screenshot(exe: str, page: Path, png: Path, size=(1000, 700), budget_ms: int = 8000) -> Path:
-    """A screenshot of ``page`` after ``budget_ms`` of (virtual) time."""
-    proc = _run(exe, [f"--window-size={size[0]},{size[1]}", f"--virtual-time-budget={budget_ms}",
-                      f"--screenshot={png}", page.as_uri()], timeout=90)
+def screenshot(exe: str, page: Path, png: Path, size=(1000, 700)) -> Path:
+    """A screenshot of ``page`` once it has loaded, in real time.
+
+    Why no ``--virtual-time-budget``: on a Meshcat page (WebGL, a requestAnimationFrame loop) chromium
+    156's virtual time deadlocks for some budgets: 2000 ms hung on every try here, 8000 ms rendered
+    in 4-9 s here and hung three times running in CI. Without it the same page gives the same pixels
+    in 2-3 s."""
+    proc = _run(exe, [f"--window-size={size[0]},{size[1]}", f"--screenshot={png}", page.as_uri()], timeout=90)
     assert png.is_file(), f"chromium wrote no screenshot: {proc.stderr[-2000:]}"
     return png
 
