@@ -25,8 +25,9 @@ n = 2h + 1 > 3: the same 12 triangles on the coarse 3 x 3 lattice {-s, 0, s}^2 o
 for the spacings s = h and s = ceil(h / 2) (24 triplets for n >= 5). N stays bounded, so the
 consensus costs O(N n^2) = O(n^2) per window, as does the least-squares step; eq. 7.1 gives the
 probability that at least one triplet is outlier-free. For n >= 5 most triplets are ruled out
-by a vectorised count against a bound instead of their median (:func:`_consensus`); the winner
-is the same as that of a median per triplet. Steps 2-4 run over chunks of windows of a row with
+by counting, first on float32 residuals with a margin for their rounding, how many nodes lie
+within a bound carried from the previous window, instead of taking their median
+(:func:`consensus_windows`); the winner is the same as that of a median per triplet. Steps 2-4 run over chunks of windows of a row with
 the windows as the vectorised inner loop, each window's sums still in node order (see
 :func:`robust_filter`); the residual variance of eq. 7.6 is estimated in one place,
 :func:`_residual_variance`.
@@ -234,27 +235,6 @@ def _lmeds_row3(zpad, i, j0, mats, tri, others, x, y, inv_p2, best, bgx, bgy, bb
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _count_below(w, x, y, tri, t, gx, gy, b0, thr, or_equal):
-    """Number of the other nodes of triplet t whose squared vertical residual is below thr
-    (``or_equal``: at or below). The loop runs over all n^2 nodes (contiguous, vectorised) and
-    takes the triplet's own three back out, evaluated by the same expression."""
-    below = 0
-    if or_equal:
-        for k in range(w.size):
-            r = w[k] - (gx * x[k] + gy * y[k] + b0)
-            below += r * r <= thr
-    else:
-        for k in range(w.size):
-            r = w[k] - (gx * x[k] + gy * y[k] + b0)
-            below += r * r < thr
-    for q in range(3):
-        k = tri[t, q]
-        r = w[k] - (gx * x[k] + gy * y[k] + b0)
-        below -= (r * r <= thr) if or_equal else (r * r < thr)
-    return below
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
 def _two_smallest_from(buf, m, r):
     """Sum of the r-th and (r + 1)-th smallest (0-based) of buf[:m], r + 1 < m: the values whose
     rank (number below, ties broken by position) is r and r + 1; branch-free, O(m^2) for the few
@@ -270,72 +250,108 @@ def _two_smallest_from(buf, m, r):
     return total
 
 
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _median_by_counts(w, x, y, tri, t, gx, gy, b0, thr, k_lo, sq, small):
-    """Median of the squared vertical residuals of the other nodes of triplet t (the value of
-    np.median of them), found by vectorised counts instead of a selection.
+_I64_MIN = np.iinfo(np.int64).min
+_I64_MAX = np.iinfo(np.int64).max
 
-    All n^2 squared residuals go to ``sq`` with the triplet's own three set to -1 (below every
-    square), so the two middle values of the others are the (k_lo + 3)-th and (k_lo + 4)-th
-    smallest (0-based). A bracket [lo, hi) known to hold both is narrowed by counting below a
-    pivot (first thr, the bound, else 0.45 of the mean square; then interpolated in |r|) until
-    either a pivot falls between the two (they are the largest value below it and the least at
-    or above it) or the bracket holds just the two (its least and largest value): one more
-    vectorised pass, no selection. Only ties the counts cannot split (equal values across the
-    middle) are gathered into ``small`` and selected.
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
+def _median_of_row(sqs, bits, t, tri, nn, thr, p1, c1, p2, c2, sq, sqb, small):
+    """np.median of the squared vertical residuals of the other nodes of triplet t, stored in
+    row t of ``sqs`` (nodes :nn; NaN in the padding), found by vectorised counts, no selection.
+
+    The row goes to ``sq`` with the triplet's own three set to -1 (below every square), so the
+    two middle values of the others are the (rank = (nn - 4) // 2 + 3)-th and next smallest
+    (0-based). (p1, c1) and (p2, c2) are pivots with the number of values of ``sq`` below them
+    already known (the consensus counted them); they narrow the bracket [lo, hi) that holds both
+    middle values, and one that falls between the two ends the search at once. Otherwise the
+    bracket is narrowed by counting below a pivot interpolated in |r| (first ``thr``, else 0.45
+    of the mean square) until a pivot falls between the two (they are the largest value below it
+    and the least at or above it) or the bracket holds just the two (its least and largest
+    value); only ties that the counts cannot split are gathered into ``small`` and selected.
+    The value does not depend on the pivots. Non-negative doubles order as their bit patterns
+    (``bits``: ``sqs`` viewed as int64; ``sqb``: scratch of the same type), so the extreme values
+    are vectorised integer reductions.
     """
-    nn = w.size
-    top = 0.0
-    total = 0.0
+    npad = sqs.shape[1]
+    rank = (nn - 4) // 2 + 3
+    top_bits = _I64_MIN
     for k in range(nn):
-        r = w[k] - (gx * x[k] + gy * y[k] + b0)
-        sq[k] = r * r
-        top = max(top, sq[k])
-        total += sq[k]
+        top_bits = max(top_bits, bits[t, k])
+    sqb[0] = top_bits
+    top = sqb.view(np.float64)[0]
+    for k in range(npad):
+        sq[k] = sqs[t, k]
     for q in range(3):
         sq[tri[t, q]] = -1.0
-    rank = k_lo + 3
     lo, c_lo = -0.5, 3
     hi, c_hi = 2.0 * top + 1e-300, nn
-    # no usable bound: the median of a squared normal sample is about 0.45 of its mean
-    pivot = thr if thr < hi else 0.45 * total / (nn - 3)
+    pivot = math.nan
+    for p, c in ((p1, c1), (p2, c2)):
+        if lo < p < hi:
+            if c <= rank:
+                lo, c_lo = p, c
+            elif c >= rank + 2:
+                hi, c_hi = p, c
+            else:
+                pivot = p
+    split = pivot == pivot
+    if not split:
+        if c_lo > 3 or c_hi < nn:
+            f = min(max((rank + 1.0 - c_lo) / (c_hi - c_lo), 0.05), 0.95)
+            a = math.sqrt(max(lo, 0.0))
+            pivot = (a + f * (math.sqrt(hi) - a)) ** 2
+        elif thr < hi:
+            pivot = thr
+        else:
+            # no usable bound: the median of a squared normal sample is about 0.45 of its mean
+            total = 0.0
+            for k in range(nn):
+                total += sqs[t, k]
+            pivot = 0.45 * total / (nn - 3)
     for _ in range(40):
+        if split:
+            break
         if c_lo == rank and c_hi == rank + 2:
             # [lo, hi) holds exactly the two middle values: its least and its largest
-            a, b = math.inf, -math.inf
-            for k in range(nn):
+            least, most = _I64_MAX, _I64_MIN
+            for k in range(npad):
                 v = sq[k]
                 inside = (lo <= v) & (v < hi)
-                a = min(a, v if inside else math.inf)
-                b = max(b, v if inside else -math.inf)
-            return 0.5 * (a + b)
+                least = min(least, bits[t, k] if inside else _I64_MAX)
+                most = max(most, bits[t, k] if inside else _I64_MIN)
+            sqb[0], sqb[1] = least, most
+            return 0.5 * (sqb.view(np.float64)[0] + sqb.view(np.float64)[1])
         if not (lo < pivot < hi):
             pivot = 0.5 * (lo + hi)
             if not (lo < pivot < hi):
                 break
         below = 0
-        for k in range(nn):
+        for k in range(npad):
             below += sq[k] < pivot
         if below <= rank:
             lo, c_lo = pivot, below
         elif below >= rank + 2:
             hi, c_hi = pivot, below
         else:
-            # the lower middle value is the largest below the pivot, the upper one the least above
-            a, b = -math.inf, math.inf
-            for k in range(nn):
-                v = sq[k]
-                a = max(a, v if v < pivot else -math.inf)
-                b = min(b, v if v >= pivot else math.inf)
-            return 0.5 * (a + b)
+            split = True
+            break
         # linear interpolation of the rank in |r| between the bracket ends, kept off the ends
-        f = (rank + 1.0 - c_lo) / (c_hi - c_lo)
-        f = min(max(f, 0.05), 0.95)
+        f = min(max((rank + 1.0 - c_lo) / (c_hi - c_lo), 0.05), 0.95)
         a = math.sqrt(max(lo, 0.0))
         pivot = (a + f * (math.sqrt(hi) - a)) ** 2
+    if split:
+        # the lower middle value is the largest below the pivot (never an own -1: rank >= 3),
+        # the upper one the least at or above it
+        below_max, above_min = _I64_MIN, _I64_MAX
+        for k in range(npad):
+            v = sq[k]
+            below_max = max(below_max, bits[t, k] if (v < pivot) & (v >= 0.0) else _I64_MIN)
+            above_min = min(above_min, bits[t, k] if v >= pivot else _I64_MAX)
+        sqb[0], sqb[1] = below_max, above_min
+        return 0.5 * (sqb.view(np.float64)[0] + sqb.view(np.float64)[1])
     # ties the counts cannot split: select among the values of the bracket
     m = 0
-    for k in range(nn):     # branch-free gather: every value is written, the kept ones advance m
+    for k in range(npad):     # branch-free gather: every value is written, the kept ones advance m
         v = sq[k]
         small[m] = v
         m += (lo <= v) & (v < hi)
@@ -343,59 +359,167 @@ def _median_by_counts(w, x, y, tri, t, gx, gy, b0, thr, k_lo, sq, small):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _consensus(w, x, y, mats, tri, inv_p2, k_lo, buf, small, planes, alive, bound):
-    """LMedS reference plane of one window: the first triplet (in table order) of least median.
+def consensus_windows(src, i, j0, step, m, n, centred, carry, guess, mats, tri, x, y, inv_p2, gx_out, gy_out,
+                      b_out, med_out):
+    """LMedS reference planes (step 1 of 7.2) of the n x n windows of ``src`` with top-left node
+    (i, j0 + j * step), j = 0 .. m - 1: the first triplet (in table order) of least median of the
+    point-to-plane distances of the other nodes (vertical residuals scaled by cos(slope), in
+    units of the heights). Writes g_x, g_y, b (per pixel, heights relative to the centre node if
+    ``centred``) and the least median; a window with a NaN or infinite height gets 0, 0, 0, NaN.
 
-    Distances are vertical residuals scaled by cos(slope of the candidate plane), i.e.
-    point-to-plane distances (in m). Exact, with few medians: ``bound`` (1.5 times the previous
-    window's least median; inf for none) is the first bound. Every living triplet's distances
-    are counted below the bound (for a triplet before the current winner in table order, and
-    while no median has been reached: at or below it). With at most k_lo below, its median
-    exceeds the bound (strictly where an equal one would win) and it is dropped for good, as the
-    bound only falls. Of the others, the one with the most below (the likeliest winner) gets its
-    median (:func:`_median_by_counts`), and becomes the bound if it
-    wins; the survivors are counted again. If no median lies at or below the first bound, the
-    search starts again from inf. The winner is the triplet the plain loop "first minimum
-    wins" finds, up to rounding of the bound times the norm.
-    ``planes`` (N x 4) and ``alive`` (N) are scratch. Returns (g_x, g_y, b, least median).
+    Exact, with few medians. ``carry``: the bound starts at 1.5 times the previous window's least
+    median (windows of a row overlap, so it is close; ``guess``: that of the window before the
+    first, inf for none); else at inf. Per window:
+
+    1. float32 residuals of every triplet against the bound, with a margin that covers their
+       rounding (|r_32 - r| <= 2e-6 (max |w| + h (|g_x| + |g_y|) + |b|), a generous multiple of
+       the 9 float32 roundings involved): a triplet with at most k_lo = (n^2 - 4) / 2 others
+       within it has, in double precision too, its median above the bound and is ruled out
+       (most are; the float32 pass is twice as wide per vector);
+    2. the others' squared residuals in double precision, stored, with their counts below the
+       bound (for a triplet before the current winner in table order, and while no median has
+       been reached: at or below it) and below the previous window's least median;
+    3. of the triplets left, the one with the most below the previous least median (the
+       likeliest winner; then the most below the bound) gets its median (:func:`_median_of_row`,
+       which starts from both counts) and becomes the bound if it wins; the others are counted
+       again on their stored squares, and those with at most k_lo below are dropped for good
+       (the bound only falls). If no median lies at or below the first bound, the search starts
+       again from inf.
+
+    The winner is the triplet the plain loop "first minimum wins" finds, up to rounding of the
+    bound times the norm. Returns the last window's least median (the bound of the next chunk).
     """
+    nn = n * n
+    npad = -(-nn // 16) * 16             # whole float32 / float64 vectors, no scalar remainder
+    h = (n - 1) // 2
+    k_lo = (nn - 4) // 2
     n_tri = tri.shape[0]
-    for t in range(n_tri):
-        za, zb, zt = w[tri[t, 0]], w[tri[t, 1]], w[tri[t, 2]]
-        gx = mats[t, 0, 0] * za + mats[t, 0, 1] * zb + mats[t, 0, 2] * zt
-        gy = mats[t, 1, 0] * za + mats[t, 1, 1] * zb + mats[t, 1, 2] * zt
-        planes[t, 0], planes[t, 1] = gx, gy
-        planes[t, 2] = mats[t, 2, 0] * za + mats[t, 2, 1] * zb + mats[t, 2, 2] * zt
-        planes[t, 3] = 1.0 + (gx * gx + gy * gy) * inv_p2
-        alive[t] = True
-    best = bound
-    bt = n_tri          # no median reached yet: an equal one wins, whatever its place
-    while True:
-        pick = -1
-        most = k_lo
-        for t in range(n_tri):
-            if alive[t]:
-                below = _count_below(w, x, y, tri, t, planes[t, 0], planes[t, 1], planes[t, 2],
-                                     best * planes[t, 3], t < bt)
-                if below <= k_lo:
-                    alive[t] = False
-                elif below > most:
-                    pick, most = t, below
-        if pick < 0:
-            if bt < n_tri:
-                break
-            # no median is at or below the guessed bound: start again without one
-            best = math.inf
-            for t in range(n_tri):
-                alive[t] = True
+    xp, yp = np.zeros(npad), np.zeros(npad)
+    xp[:nn], yp[:nn] = x, y
+    xp32, yp32 = xp.astype(np.float32), yp.astype(np.float32)
+    w, w32 = np.full(npad, np.nan), np.full(npad, np.nan, dtype=np.float32)   # NaN pads count nowhere
+    sq, small, sqb = np.empty(npad), np.empty(npad), np.empty(2, dtype=np.int64)
+    sqs = np.empty((n_tri, npad))
+    bits = sqs.view(np.int64)
+    gxs, gys, bs, norms, scales = np.empty(n_tri), np.empty(n_tri), np.empty(n_tri), np.empty(n_tri), np.empty(n_tri)
+    own = np.empty((n_tri, 3))
+    c32 = np.empty(n_tri, dtype=np.int64)
+    below, near_count = np.empty(n_tri, dtype=np.int64), np.empty(n_tri, dtype=np.int64)
+    alive, stored = np.empty(n_tri, dtype=np.int64), np.empty(n_tri, dtype=np.bool_)
+    for j in range(m):
+        jj = j0 + j * step
+        zc = src[i + h, jj + h] if centred else 0.0
+        bad = 0.0
+        w_max = 0.0
+        for a in range(n):
+            for c in range(n):
+                v = src[i + a, jj + c] - zc
+                w[a * n + c] = v
+                w32[a * n + c] = np.float32(v)
+                bad += v - v
+                w_max = max(w_max, abs(v))
+        if not (bad == 0.0):
+            guess = math.inf
+            gx_out[j] = gy_out[j] = b_out[j] = 0.0
+            med_out[j] = math.nan
             continue
-        gx, gy, b0, norm = planes[pick, 0], planes[pick, 1], planes[pick, 2], planes[pick, 3]
-        med = _median_by_counts(w, x, y, tri, pick, gx, gy, b0, best * norm, k_lo, buf, small)
-        med /= norm
-        alive[pick] = False
-        if med < best or (med == best and pick < bt):
-            best, bt = med, pick
-    return planes[bt, 0], planes[bt, 1], planes[bt, 2], best
+        if not carry:
+            guess = math.inf
+        for t in range(n_tri):
+            za, zb, zt = w[tri[t, 0]], w[tri[t, 1]], w[tri[t, 2]]
+            gx = mats[t, 0, 0] * za + mats[t, 0, 1] * zb + mats[t, 0, 2] * zt
+            gy = mats[t, 1, 0] * za + mats[t, 1, 1] * zb + mats[t, 1, 2] * zt
+            b0 = mats[t, 2, 0] * za + mats[t, 2, 1] * zb + mats[t, 2, 2] * zt
+            gxs[t], gys[t], bs[t] = gx, gy, b0
+            norms[t] = 1.0 + (gx * gx + gy * gy) * inv_p2
+            scales[t] = w_max + h * (abs(gx) + abs(gy)) + abs(b0)
+            for q in range(3):
+                k = tri[t, q]
+                r = w[k] - (gx * x[k] + gy * y[k] + b0)
+                own[t, q] = r * r
+            stored[t] = False
+        best = 1.5 * guess
+        near = guess
+        bt = n_tri          # no median reached yet: an equal one wins, whatever its place
+        n_alive = 0
+        if best < math.inf:
+            for t in range(n_tri):
+                lim = np.float32((math.sqrt(best * norms[t]) + 2e-6 * scales[t] + 1e-30) * (1.0 + 1e-6))
+                gx32, gy32, b32 = np.float32(gxs[t]), np.float32(gys[t]), np.float32(bs[t])
+                c = 0
+                for k in range(npad):
+                    r32 = w32[k] - (gx32 * xp32[k] + gy32 * yp32[k] + b32)
+                    c += abs(r32) <= lim
+                # the own three are within the margin; beyond float32's range no test
+                c32[t] = c - 3 if scales[t] < 1e30 else nn
+            for t in range(n_tri):
+                alive[n_alive] = t
+                n_alive += c32[t] > k_lo
+        else:
+            for t in range(n_tri):
+                alive[t] = t
+            n_alive = n_tri
+        while True:
+            kept = 0
+            for u in range(n_alive):
+                t = alive[u]
+                thr = best * norms[t]
+                edge = np.nextafter(thr, math.inf) if t < bt else thr      # s < edge: s <= thr for t < bt
+                c = 0
+                if not stored[t]:
+                    gx, gy, b0 = gxs[t], gys[t], bs[t]
+                    edge_near = np.nextafter(near * norms[t], math.inf)
+                    c_near = 0
+                    for k in range(npad):
+                        r = w[k] - (gx * xp[k] + gy * yp[k] + b0)
+                        s = r * r
+                        sqs[t, k] = s
+                        c += s < edge
+                        c_near += s < edge_near
+                    for q in range(3):
+                        c_near -= own[t, q] < edge_near
+                    near_count[t] = c_near
+                    stored[t] = True
+                else:
+                    for k in range(npad):
+                        c += sqs[t, k] < edge
+                for q in range(3):
+                    c -= own[t, q] < edge
+                below[t] = c
+                alive[kept] = t
+                kept += c > k_lo
+            n_alive = kept
+            pick = -1
+            for u in range(n_alive):
+                t = alive[u]
+                if pick < 0 or near_count[t] > near_count[pick] or (
+                        near_count[t] == near_count[pick] and below[t] > below[pick]):
+                    pick = t
+            if pick < 0:
+                if bt < n_tri:
+                    break
+                # no median is at or below the guessed bound: start again without one
+                best = math.inf
+                for t in range(n_tri):
+                    alive[t] = t
+                n_alive = n_tri
+                continue
+            norm = norms[pick]
+            thr = best * norm
+            edge = np.nextafter(thr, math.inf) if pick < bt else thr
+            med = _median_of_row(sqs, bits, pick, tri, nn, thr, np.nextafter(near * norm, math.inf),
+                                 3 + near_count[pick], edge, 3 + below[pick], sq, sqb, small) / norm
+            kept = 0
+            for u in range(n_alive):
+                t = alive[u]
+                alive[kept] = t
+                kept += t != pick
+            n_alive = kept
+            if med < best or (med == best and pick < bt):
+                best, bt = med, pick
+        guess = best
+        gx_out[j], gy_out[j], b_out[j], med_out[j] = gxs[bt], gys[bt], bs[bt], best
+    return guess
 
 
 # Rows of the per-pixel state of one chunk of windows (see :func:`robust_filter`).
@@ -432,23 +556,6 @@ def _gather(zpad, i, j, n, zc, w):
         for c in range(n):
             w[k] = row[c] - zc
             k += 1
-
-
-@numba.njit(cache=True, nogil=True, error_model="numpy")
-def _consensus_chunk(zpad, i, j0, n, mats, tri, x, y, inv_p2, k_lo, w, buf, small, planes, alive, st, m,
-                     guess):
-    """Reference planes (n >= 5) of windows j0 .. j0 + m - 1 of row i by :func:`_consensus`, one window
-    at a time; ``guess`` (the previous window's least median) carries the bound along the row."""
-    zc, bad = st[_ZC, :m], st[_BAD, :m]
-    for j in range(m):
-        if not (bad[j] == 0.0):
-            guess = math.inf
-            st[_GXR, j] = st[_GYR, j] = st[_BR, j] = 0.0
-            continue
-        _gather(zpad, i, j0 + j, n, zc[j], w)
-        st[_GXR, j], st[_GYR, j], st[_BR, j], guess = _consensus(w, x, y, mats, tri, inv_p2, k_lo, buf, small,
-                                                                 planes, alive, 1.5 * guess)
-    return guess
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -687,16 +794,11 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, cal, rejec
     st = np.empty((_N_STATE, ch))
     use = np.empty((nn, ch))
     w = np.empty(nn)
-    buf = np.empty(nn)
-    small = np.empty(nn)
     e = np.empty((nn, ch))
     n_out = int(cal[3, 1])
     top, val, acc, cand = np.empty((n_out, ch)), np.empty((n_out, ch)), np.empty((8, ch)), np.empty((nn, ch))
     use_all = np.empty(nn, dtype=np.bool_)
     inv = np.empty((3, 3))
-    planes = np.empty((tri.shape[0], 4))
-    alive = np.empty(tri.shape[0], dtype=np.bool_)
-    k_lo = (nn - 4) // 2      # the lower middle of the n^2 - 3 other nodes' distances is the (k_lo+1)-th
     inv_p2 = 1.0 / (pixel_size * pixel_size)
     for i in range(rows):
         guess = math.inf
@@ -712,8 +814,8 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, cal, rejec
                     _lmeds_row3(zpad, i, j0, mats, tri, others, x, y, inv_p2, st[_BEST, :m], st[_GXR, :m],
                                 st[_GYR, :m], st[_BR, :m])
                 else:
-                    guess = _consensus_chunk(zpad, i, j0, n, mats, tri, x, y, inv_p2, k_lo, w, buf, small,
-                                             planes, alive, st, m, guess)
+                    guess = consensus_windows(zpad, i, j0, 1, m, n, True, True, guess, mats, tri, x, y, inv_p2,
+                                              st[_GXR, :m], st[_GYR, :m], st[_BR, :m], st[_BEST, :m])
                 _outlier_bound(zpad, i, j0, n, x, y, k_sigma, st[_ZC, :m], st[_GXR, :m], st[_GYR, :m], st[_BR, :m],
                                st[_MEAN, :m], st[_VAR, :m], st[_SIGW, :m], e, m)
                 noise_variance_rows(e, st[_MEAN, :m], st[_VAR, :m], cal, top, val, acc, cand, st[_SIG2, :m], m)

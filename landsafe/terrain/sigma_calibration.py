@@ -31,7 +31,7 @@ import numba
 import numpy as np
 
 from landsafe.terrain.plane_sigma import ALPHA, C_GRID
-from landsafe.terrain.robust_plane import _consensus, _least_squares, _triplet_tables
+from landsafe.terrain.robust_plane import _least_squares, _triplet_tables, consensus_windows
 
 __all__ = ["unit_noise_table", "forced_threshold_fits", "removable", "N_WINDOWS", "SEED", "FAR"]
 
@@ -53,16 +53,23 @@ def forced_threshold_fits(W, thr, mats, tri, others, x, y, foot, inv_p2, out, de
     Writes out[t] = (g_x, g_y, s^2 of eq. 7.6, trace (X^T X)^-1 of the gradient / 2, R, eta,
     max |e_i - mean e| / sigma_w, sigma_w^2), gradients in height units per pixel; dev[t] = e.
     """
-    nn = W.shape[1]
-    k_lo = (nn - 4) // 2
-    buf, small, e = np.empty(nn), np.empty(nn), np.empty(nn)
-    planes = np.empty((tri.shape[0], 4))
-    alive = np.empty(tri.shape[0], dtype=np.bool_)
+    n_win, nn = W.shape
+    n = int(round(math.sqrt(nn)))
+    e = np.empty(nn)
     use = np.empty(nn, dtype=np.bool_)
     inv = np.empty((3, 3))
-    for t in range(W.shape[0]):
+    # the windows side by side, n columns apart, as consensus_windows reads them; each on its own
+    side = np.empty((n, n * n_win))
+    for t in range(n_win):
+        for a in range(n):
+            for c in range(n):
+                side[a, t * n + c] = W[t, a * n + c]
+    ref = np.empty((4, n_win))
+    consensus_windows(side, 0, 0, n, n_win, n, False, False, math.inf, mats, tri, x, y, inv_p2, ref[0], ref[1],
+                      ref[2], ref[3])
+    for t in range(n_win):
         w = W[t]
-        bgx, bgy, bb, _ = _consensus(w, x, y, mats, tri, inv_p2, k_lo, buf, small, planes, alive, math.inf)
+        bgx, bgy, bb = ref[0, t], ref[1, t], ref[2, t]
         mean = 0.0
         for k in range(nn):
             e[k] = w[k] - (bgx * x[k] + bgy * y[k] + bb)
