@@ -78,6 +78,15 @@ def characterize_array(z: np.ndarray, pixel_size: float, footprint_m: float, rej
         robust_filter(zpad[r0:r1 + 2 * h], float(pixel_size), n, *tables, bool(reject_outliers),
                       float(outlier_threshold), angle_scale, *(o[r0:r1] for o in outs.values()))
 
+    def own_band(r0: int, r1: int) -> None:
+        # on private copies: the kernel counts references on the arrays it is given (views,
+        # calls), and two threads counting on the same arrays contend for their cache lines
+        own = [np.empty((r1 - r0, shape[1])) for _ in outs]
+        robust_filter(zpad[r0:r1 + 2 * h].copy(), float(pixel_size), n, *(t.copy() for t in tables),
+                      bool(reject_outliers), float(outlier_threshold), angle_scale, *own)
+        for out, part in zip(outs.values(), own):
+            out[r0:r1] = part
+
     if int(threads) == 1 or shape[0] < 2:
         band(0, shape[0])
     else:
@@ -85,7 +94,7 @@ def characterize_array(z: np.ndarray, pixel_size: float, footprint_m: float, rej
         # equal static shares would leave a thread idle
         bands = np.linspace(0, shape[0], min(_BANDS_PER_THREAD * int(threads), shape[0]) + 1).round().astype(int)
         with ThreadPoolExecutor(max_workers=int(threads)) as pool:
-            list(pool.map(band, bands[:-1], bands[1:]))
+            list(pool.map(own_band, bands[:-1], bands[1:]))
     return outs
 
 
@@ -120,16 +129,25 @@ def characterize(dem, footprint_m: float, reject_outliers: bool = True, outlier_
                               degrees=True)
     if not np.isfinite(outs["slope"]).any():
         warnings.warn(f"no window of {n} x {n} nodes is free of nodata: every output is NaN", stacklevel=2)
+    coords = {d: dem.coords[d] for d in dem.dims}
+    grid = "spatial_ref" in dem.coords and "grid_mapping" in dem.encoding | dem.attrs
+    if grid:
+        # the DTM's grid mapping as it stands (CRS and transform of the same grid): writing the
+        # CRS again costs ~15 ms a call in pyproj's CF conversion, whatever the raster's size
+        coords["spatial_ref"] = dem.coords["spatial_ref"]
     data = {}
     for name, (units, long_name) in OUTPUTS.items():
-        data[name] = xr.DataArray(outs[name], dims=dem.dims, coords={d: dem.coords[d] for d in dem.dims},
+        data[name] = xr.DataArray(outs[name], dims=dem.dims, coords=coords,
                                   attrs={"units": units, "long_name": long_name})
+        if grid:
+            data[name].encoding["grid_mapping"] = "spatial_ref"
     attrs = dict(footprint_m=float(footprint_m), window_size=n, pixel_size=p, outlier_rejection=int(reject_outliers),
                  outlier_threshold=float(outlier_threshold))
-    # in place: the Dataset is new, and rioxarray's default deep-copies it (five rasters) per call
     ds = xr.Dataset(data, attrs=attrs)
+    if grid:
+        return ds
+    # in place: the Dataset is new, and rioxarray's default deep-copies it (five rasters) per call
     return ds.rio.write_crs(dem.rio.crs, inplace=True).rio.write_transform(dem.rio.transform(), inplace=True)
-
 
 def characterize_file(dem_path: str | Path, out_paths: dict[str, str | Path], footprint_m: float, *,
                       provenance: dict, block_rows: int = 512, reject_outliers: bool = True,
