@@ -443,15 +443,22 @@ def consensus_windows(src, i, j0, step, m, n, centred, carry, guess, mats, tri, 
         bt = n_tri          # no median reached yet: an equal one wins, whatever its place
         n_alive = 0
         if best < math.inf:
-            for t in range(n_tri):
+            for t in range(0, n_tri, 2):       # two triplets a pass (12 per spacing: even), nodes loaded once
                 lim = np.float32((math.sqrt(best * norms[t]) + 2e-6 * scales[t] + 1e-30) * (1.0 + 1e-6))
                 gx32, gy32, b32 = np.float32(gxs[t]), np.float32(gys[t]), np.float32(bs[t])
+                u = t + 1
+                lim_u = np.float32((math.sqrt(best * norms[u]) + 2e-6 * scales[u] + 1e-30) * (1.0 + 1e-6))
+                gx32_u, gy32_u, b32_u = np.float32(gxs[u]), np.float32(gys[u]), np.float32(bs[u])
                 c = 0
+                c_u = 0
                 for k in range(npad):
                     r32 = w32[k] - (gx32 * xp32[k] + gy32 * yp32[k] + b32)
                     c += abs(r32) <= lim
+                    r32 = w32[k] - (gx32_u * xp32[k] + gy32_u * yp32[k] + b32_u)
+                    c_u += abs(r32) <= lim_u
                 # the own three are within the margin; beyond float32's range no test
                 c32[t] = c - 3 if scales[t] < 1e30 else nn
+                c32[u] = c_u - 3 if scales[u] < 1e30 else nn
             for t in range(n_tri):
                 alive[n_alive] = t
                 n_alive += c32[t] > k_lo
