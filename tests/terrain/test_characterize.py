@@ -76,6 +76,25 @@ def test_nodata_all_nan_no_crs_and_warning(tmp_path):
         characterize(make_dem(np.zeros((2, 9)), 2.0), 5.6)
 
 
+def test_outputs_carry_the_dtm_grid():
+    """Every output of characterize, and the Dataset, has the DTM's CRS and transform (taken over
+    from its grid mapping, or written when the DTM has none), and writes to a GeoTIFF with them."""
+    from affine import Affine
+
+    z = np.random.default_rng(4).normal(0, 0.1, (12, 15))
+    dem = make_dem(z, 2.0, x0=1001.0, y0=4999.0)
+    ds = characterize(dem, 5.6)
+    want = Affine(2.0, 0.0, 1001.0, 0.0, -2.0, 4999.0)
+    assert dem.rio.transform() == want
+    for name in OUTPUTS:
+        assert ds[name].rio.crs == dem.rio.crs and ds[name].rio.transform() == want, name
+    assert ds.rio.crs == dem.rio.crs and ds.rio.transform() == want
+    bare = dem.drop_vars("spatial_ref")
+    bare.encoding.pop("grid_mapping", None)
+    bare = bare.rio.write_crs(dem.rio.crs).rio.write_transform(want)
+    assert characterize(bare, 5.6).slope.rio.transform() == want
+
+
 def test_block_path_identical_to_in_memory(tmp_path):
     rng = np.random.default_rng(2)
     z = np.cumsum(rng.normal(0, 0.4, (61, 47)), axis=0) + raster(PikeCrater(20.0, (40.0, -30.0)), (61, 47), 2.0, (0, -120))
