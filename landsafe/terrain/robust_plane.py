@@ -185,7 +185,7 @@ def _lmeds_row3(zpad, i, j0, mats, tri, others, x, y, inv_p2, best, bgx, bgy, bb
     """LMedS reference planes of the 3 x 3 windows j0 .. j0 + best.size - 1 of output row ``i``
     (the hot n = 3 case).
 
-    The same arithmetic as the general :func:`_consensus`, reordered to run the triplets in the
+    The same arithmetic as the general :func:`consensus_windows`, reordered to run the triplets in the
     outer loop and the pixels in a branch-free inner loop over contiguous row views (the compiler
     vectorises it); first minimum wins, as there.
     """
