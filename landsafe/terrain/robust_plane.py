@@ -27,10 +27,10 @@ consensus costs O(N n^2) = O(n^2) per window, as does the least-squares step; eq
 probability that at least one triplet is outlier-free. For n >= 5 most triplets are ruled out
 by counting, first on float32 residuals with a margin for their rounding, how many nodes lie
 within a bound carried from the previous window, instead of taking their median
-(:func:`consensus_windows`); the winner is the same as that of a median per triplet. Steps 2-4 run over chunks of windows of a row with
-the windows as the vectorised inner loop, each window's sums still in node order (see
-:func:`robust_filter`); the residual variance of eq. 7.6 is estimated in one place,
-:func:`_residual_variance`.
+(:func:`consensus_windows`); the winner is the same as that of a median per triplet. Steps 2-4
+run over chunks of windows of a row with the windows as the vectorised inner loop, each
+window's sums still in node order (see :func:`robust_filter`); the residual variance of eq. 7.6
+is estimated in one place, :func:`_residual_variance`.
 
 Numerical conventions: heights are taken relative to the window's centre node (so a constant
 offset cancels and a flat window gives exactly zero), node coordinates are in pixels inside the
@@ -185,9 +185,9 @@ def _lmeds_row3(zpad, i, j0, mats, tri, others, x, y, inv_p2, best, bgx, bgy, bb
     """LMedS reference planes of the 3 x 3 windows j0 .. j0 + best.size - 1 of output row ``i``
     (the hot n = 3 case).
 
-    The same arithmetic as the general :func:`consensus_windows`, reordered to run the triplets in the
-    outer loop and the pixels in a branch-free inner loop over contiguous row views (the compiler
-    vectorises it); first minimum wins, as there.
+    The same arithmetic as the general :func:`consensus_windows`, reordered to run the triplets in
+    the outer loop and the pixels in a branch-free inner loop over contiguous row views (the
+    compiler vectorises it); first minimum wins, as there.
     """
     m = best.size
     for j in range(m):
