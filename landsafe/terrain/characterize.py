@@ -130,17 +130,18 @@ def characterize(dem, footprint_m: float, reject_outliers: bool = True, outlier_
     if not np.isfinite(outs["slope"]).any():
         warnings.warn(f"no window of {n} x {n} nodes is free of nodata: every output is NaN", stacklevel=2)
     coords = {d: dem.coords[d] for d in dem.dims}
-    grid = "spatial_ref" in dem.coords and "grid_mapping" in dem.encoding | dem.attrs
+    grid = dem.encoding.get("grid_mapping", dem.attrs.get("grid_mapping"))
+    grid = grid if grid in dem.coords else None
     if grid:
         # the DTM's grid mapping as it stands (CRS and transform of the same grid): writing the
         # CRS again costs ~15 ms a call in pyproj's CF conversion, whatever the raster's size
-        coords["spatial_ref"] = dem.coords["spatial_ref"]
+        coords[grid] = dem.coords[grid]
     data = {}
     for name, (units, long_name) in OUTPUTS.items():
         data[name] = xr.DataArray(outs[name], dims=dem.dims, coords=coords,
                                   attrs={"units": units, "long_name": long_name})
         if grid:
-            data[name].encoding["grid_mapping"] = "spatial_ref"
+            data[name].encoding["grid_mapping"] = grid
     attrs = dict(footprint_m=float(footprint_m), window_size=n, pixel_size=p, outlier_rejection=int(reject_outliers),
                  outlier_threshold=float(outlier_threshold))
     ds = xr.Dataset(data, attrs=attrs)

@@ -89,6 +89,9 @@ def test_outputs_carry_the_dtm_grid():
     for name in OUTPUTS:
         assert ds[name].rio.crs == dem.rio.crs and ds[name].rio.transform() == want, name
     assert ds.rio.crs == dem.rio.crs and ds.rio.transform() == want
+    renamed = dem.rename({"spatial_ref": "crs"})
+    renamed.encoding["grid_mapping"] = "crs"
+    assert characterize(renamed, 5.6).roughness.rio.crs == dem.rio.crs
     bare = dem.drop_vars("spatial_ref")
     bare.encoding.pop("grid_mapping", None)
     bare = bare.rio.write_crs(dem.rio.crs).rio.write_transform(want)
