@@ -294,12 +294,14 @@ def _median_of_row(sqs, bits, t, tri, nn, thr, p1, c1, p2, c2, sq, sqb, small):
                 hi, c_hi = p, c
             else:
                 pivot = p
-    split = pivot == pivot
-    if not split:
+    # the two middle values, once found, are the largest value in [a, b) and the least in [c, d)
+    found = pivot == pivot
+    a, b, c, d = 0.0, pivot, pivot, math.inf
+    if not found:
         if c_lo > 3 or c_hi < nn:
             f = min(max((rank + 1.0 - c_lo) / (c_hi - c_lo), 0.05), 0.95)
-            a = math.sqrt(max(lo, 0.0))
-            pivot = (a + f * (math.sqrt(hi) - a)) ** 2
+            r_lo = math.sqrt(max(lo, 0.0))
+            pivot = (r_lo + f * (math.sqrt(hi) - r_lo)) ** 2
         elif thr < hi:
             pivot = thr
         else:
@@ -309,18 +311,13 @@ def _median_of_row(sqs, bits, t, tri, nn, thr, p1, c1, p2, c2, sq, sqb, small):
                 total += sqs[t, k]
             pivot = 0.45 * total / (nn - 3)
     for _ in range(40):
-        if split:
+        if found:
             break
         if c_lo == rank and c_hi == rank + 2:
-            # [lo, hi) holds exactly the two middle values: its least and its largest
-            least, most = _I64_MAX, _I64_MIN
-            for k in range(npad):
-                v = sq[k]
-                inside = (lo <= v) & (v < hi)
-                least = min(least, bits[t, k] if inside else _I64_MAX)
-                most = max(most, bits[t, k] if inside else _I64_MIN)
-            sqb[0], sqb[1] = least, most
-            return 0.5 * (sqb.view(np.float64)[0] + sqb.view(np.float64)[1])
+            # [lo, hi) holds exactly the two middle values: its largest and its least
+            a, b, c, d = lo, hi, lo, hi
+            found = True
+            break
         if not (lo < pivot < hi):
             pivot = 0.5 * (lo + hi)
             if not (lo < pivot < hi):
@@ -333,21 +330,22 @@ def _median_of_row(sqs, bits, t, tri, nn, thr, p1, c1, p2, c2, sq, sqb, small):
         elif below >= rank + 2:
             hi, c_hi = pivot, below
         else:
-            split = True
+            # the pivot splits them: the largest below it (never an own -1: rank >= 3) and the
+            # least at or above it
+            a, b, c, d = 0.0, pivot, pivot, math.inf
+            found = True
             break
         # linear interpolation of the rank in |r| between the bracket ends, kept off the ends
         f = min(max((rank + 1.0 - c_lo) / (c_hi - c_lo), 0.05), 0.95)
-        a = math.sqrt(max(lo, 0.0))
-        pivot = (a + f * (math.sqrt(hi) - a)) ** 2
-    if split:
-        # the lower middle value is the largest below the pivot (never an own -1: rank >= 3),
-        # the upper one the least at or above it
-        below_max, above_min = _I64_MIN, _I64_MAX
+        r_lo = math.sqrt(max(lo, 0.0))
+        pivot = (r_lo + f * (math.sqrt(hi) - r_lo)) ** 2
+    if found:
+        largest, least = _I64_MIN, _I64_MAX
         for k in range(npad):
             v = sq[k]
-            below_max = max(below_max, bits[t, k] if (v < pivot) & (v >= 0.0) else _I64_MIN)
-            above_min = min(above_min, bits[t, k] if v >= pivot else _I64_MAX)
-        sqb[0], sqb[1] = below_max, above_min
+            largest = max(largest, bits[t, k] if (a <= v) & (v < b) else _I64_MIN)
+            least = min(least, bits[t, k] if (c <= v) & (v < d) else _I64_MAX)
+        sqb[0], sqb[1] = largest, least
         return 0.5 * (sqb.view(np.float64)[0] + sqb.view(np.float64)[1])
     # ties the counts cannot split: select among the values of the bracket
     m = 0
