@@ -74,27 +74,28 @@ def characterize_array(z: np.ndarray, pixel_size: float, footprint_m: float, rej
     tables = kernel_tables(n, pixel_size, footprint_m)
     angle_scale = 180.0 / math.pi if degrees else 1.0
 
+    threaded = int(threads) > 1 and shape[0] >= 2
+
     def band(r0: int, r1: int) -> None:
-        robust_filter(zpad[r0:r1 + 2 * h], float(pixel_size), n, *tables, bool(reject_outliers),
-                      float(outlier_threshold), angle_scale, *(o[r0:r1] for o in outs.values()))
+        src, tabs, dst = zpad[r0:r1 + 2 * h], tables, [o[r0:r1] for o in outs.values()]
+        if threaded:
+            # private copies: the kernel counts references on the arrays it is given (views,
+            # calls), and two threads counting on the same arrays contend for their cache lines
+            src, tabs, dst = src.copy(), [t.copy() for t in tables], [np.empty_like(o) for o in dst]
+        robust_filter(src, float(pixel_size), n, *tabs, bool(reject_outliers), float(outlier_threshold), angle_scale,
+                      *dst)
+        if threaded:
+            for out, part in zip(outs.values(), dst):
+                out[r0:r1] = part
 
-    def own_band(r0: int, r1: int) -> None:
-        # on private copies: the kernel counts references on the arrays it is given (views,
-        # calls), and two threads counting on the same arrays contend for their cache lines
-        own = [np.empty((r1 - r0, shape[1])) for _ in outs]
-        robust_filter(zpad[r0:r1 + 2 * h].copy(), float(pixel_size), n, *(t.copy() for t in tables),
-                      bool(reject_outliers), float(outlier_threshold), angle_scale, *own)
-        for out, part in zip(outs.values(), own):
-            out[r0:r1] = part
-
-    if int(threads) == 1 or shape[0] < 2:
+    if not threaded:
         band(0, shape[0])
     else:
         # more bands than threads, taken as threads come free: nodata and flat areas cost less, so
         # equal static shares would leave a thread idle
         bands = np.linspace(0, shape[0], min(_BANDS_PER_THREAD * int(threads), shape[0]) + 1).round().astype(int)
         with ThreadPoolExecutor(max_workers=int(threads)) as pool:
-            list(pool.map(own_band, bands[:-1], bands[1:]))
+            list(pool.map(band, bands[:-1], bands[1:]))
     return outs
 
 
