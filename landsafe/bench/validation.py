@@ -29,6 +29,14 @@
                 and strut friction, obstacle face): min d_stab, and every 5 ms from the leading
                 pads' contact the angular momentum about their line, its body-spin part and
                 E_rot / E_b (docs/touchdown.md, "The leading impact of drop test 2").
+``--tipping [--drake-steps {ends,all,none}]``  the tipping-barrier benchmark (issue 21 item 4,
+                ``landsafe.touchdown.validation.tipping_barrier``): LEM-4C standing in the 2-2 mode on a
+                20 deg rigid slope, spun about its downhill pad line: the analytic critical spin of the
+                energy method, its planar-integration check, and the critical spin found by bisection
+                on each step of the compliance ladder (locked legs and held pads, then honeycomb,
+                bending rods, strut friction, pad contact given back one at a time), compiled engine
+                on every step, Drake on the two ends (about 10 min) or ``all`` (about 30 min); then
+                the stated model per pad friction (docs/touchdown.md, "Tipping barrier").
 ``--friction SPEC [-n N]``  N Table 6-1 lunar touchdowns of SPEC on rigid planes (0 and 15 deg)
                 per pad friction coefficient: quantiles of the secondary tension stroke
                 (docs/lander.md, RLL).
@@ -50,6 +58,7 @@ from landsafe.touchdown.plant import build_model
 from landsafe.touchdown.terrain import Obstacle, Terrain, plane_terrain
 from landsafe.touchdown.validation.drop_tests import DROP_TESTS, drop_test_setup
 from landsafe.touchdown.validation.pivot_energy import pivot_energy
+from landsafe.touchdown.validation.tipping_barrier import planar_critical_spin, tipping_barrier, tipping_table
 
 CONTACT_GRID = {0.0: (5e8, 2e9, 1e10), 0.1: (5e8, 2e9, 1e10), 0.2: (2e7, 1e8, 5e8, 2e9, 1e10),
                 1.0: (2e7, 1e8, 5e8, 2e9, 1e10)}
@@ -367,6 +376,28 @@ def pivot_table(n: int) -> list[dict]:
     return rows
 
 
+def print_tipping(drake_steps: str) -> None:
+    """The tipping-barrier benchmark's figures and table (module docstring)."""
+    spec = load_lander_spec(LEM4C)
+    b = tipping_barrier(spec)
+    print(f"LEM-4C, 2-2 mode on a {math.degrees(b.slope):.0f} deg slope, g {b.gravity} m/s2: m {b.mass:.2f} kg, "
+          f"rho {b.rho:.4f} m, COM {b.height:.4f} m above the pad line, dh {b.rise:.4f} m, I_L {b.inertia:.2f} kg m2, "
+          f"E_b {b.barrier:.1f} J")
+    print(f"omega_c = sqrt(2 m g dh / I_L) = {b.omega_c:.4f} rad/s (L_c = I_L omega_c = {b.angular_momentum:.0f} N m s); "
+          f"planar pivot integration {planar_critical_spin(b):.4f} rad/s", flush=True)
+
+    def cell(c):
+        return (f"{c.omega:.4f} ({c.omega / b.omega_c:.3f}) | {1e3 * c.pad_slide:.3f} | {1e3 * c.pad_sink:.3f} | "
+                f"{1e3 * c.max_stroke:.2f}")
+
+    print("| step | compiled omega_crit [rad/s] (/ omega_c) | pad slide [mm] | pad sink [mm] | max stroke [mm] | "
+          "Drake omega_crit [rad/s] (/ omega_c) | pad slide [mm] | pad sink [mm] | max stroke [mm] |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for r in tipping_table(spec, drake_steps):
+        drake = cell(r["drake"]) if "drake" in r else " | | | "
+        print(f"| {r['step']} | {cell(r['compiled'])} | {drake} |", flush=True)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m landsafe.bench validation", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -380,13 +411,19 @@ def main(argv: list[str] | None = None) -> int:
     group.add_argument("--set-down", action="store_true", help="set-down ladder with its per-step account")
     group.add_argument("--leading-impact", action="store_true", help="drop test 2's leading impact per candidate")
     group.add_argument("--pivot", action="store_true", help="pivot-energy diagnostic per run")
+    group.add_argument("--tipping", action="store_true", help="tipping-barrier benchmark: critical spin per compliance step")
     group.add_argument("--friction", metavar="SPEC", help="secondary tension vs pad friction for a lander spec")
     parser.add_argument("-n", type=int, default=60, help="with --friction: touchdowns per case (default 60); with --pivot: lunar "
                                                          "touchdowns per slope (default 60)")
     parser.add_argument("--engine", choices=("compiled", "drake"), default="compiled",
                         help="with --calibrate: touchdown engine of the drop tests (drake: 10-20 s CPU per test)")
+    parser.add_argument("--drake-steps", choices=("ends", "all", "none"), default="ends",
+                        help="with --tipping: compliance steps also run on the Drake engine (default: the locked "
+                             "and the stated model)")
     args = parser.parse_args(argv)
-    if args.contact:
+    if args.tipping:
+        print_tipping(args.drake_steps)
+    elif args.contact:
         for r in contact_sweep():
             print(f"damping {r['zeta']:.1f}  k {r['k']:.0e} N/m  dt {r['dt']:.1e} s  test {r['test']}: {r['status']:8s} "
                   f"s_p {1e3 * r['primary_stroke']:5.1f} mm  s_sc {1e3 * r['secondary_compression']:5.0f} mm  "
