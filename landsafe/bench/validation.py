@@ -387,11 +387,11 @@ def print_tipping(drake_steps: str) -> None:
           f"planar pivot integration {planar_critical_spin(b):.4f} rad/s", flush=True)
 
     def cell(c):
-        return (f"{c.omega:.4f} ({c.omega / b.omega_c:.3f}) | {1e3 * c.pad_slide:.3f} | {1e3 * c.pad_sink:.3f} | "
+        return (f"{c.omega:.4f} ({c.omega / b.omega_c:.3f}) | {1e3 * c.pad_slide:.3f} | {1e3 * c.pad_normal:.3f} | "
                 f"{1e3 * c.max_stroke:.2f}")
 
-    print("| step | compiled omega_crit [rad/s] (/ omega_c) | pad slide [mm] | pad sink [mm] | max stroke [mm] | "
-          "Drake omega_crit [rad/s] (/ omega_c) | pad slide [mm] | pad sink [mm] | max stroke [mm] |")
+    print("| step | compiled omega_crit [rad/s] (/ omega_c) | pad slide [mm] | pad normal [mm] | max stroke [mm] | "
+          "Drake omega_crit [rad/s] (/ omega_c) | pad slide [mm] | pad normal [mm] | max stroke [mm] |")
     print("|---|---|---|---|---|---|---|---|---|")
     for r in tipping_table(spec, drake_steps):
         drake = cell(r["drake"]) if "drake" in r else " | | | "

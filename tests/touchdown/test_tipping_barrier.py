@@ -18,7 +18,7 @@ from landsafe.touchdown.validation.tipping_barrier import (LOCK, _start, complia
                                                            spin_drake, spun_state, tipping_barrier)
 
 PAD_SLIDE_MAX = 1.0e-4  # m: held pads move less than this along the slope ...
-PAD_SINK_MAX = 5.0e-5   # m: ... and into it
+PAD_NORMAL_MAX = 5.0e-5   # m: ... and normal to it
 
 
 def test_barrier_on_flat_ground_is_the_closed_form(lem4c):
@@ -100,7 +100,7 @@ def test_compiled_engine_tips_exactly_over_the_barrier(lem4c, factor, tips):
     b = tipping_barrier(lem4c)
     run = spin_compiled(compliance_steps(lem4c)[0], b, factor * b.omega_c)
     assert run.decided and run.tipped is tips
-    assert run.pad_slide < PAD_SLIDE_MAX and run.pad_sink < PAD_SINK_MAX
+    assert run.pad_slide < PAD_SLIDE_MAX and run.pad_normal < PAD_NORMAL_MAX
 
 
 @pytest.mark.parametrize("factor, tips", [(1.03, True), (0.97, False)])
@@ -109,4 +109,4 @@ def test_drake_engine_tips_exactly_over_the_barrier(lem4c, factor, tips):
     b = tipping_barrier(lem4c)
     run = spin_drake(compliance_steps(lem4c)[0], b, factor * b.omega_c, t_max=1.5)
     assert run.decided and run.tipped is tips
-    assert run.pad_slide < PAD_SLIDE_MAX and run.pad_sink < PAD_SINK_MAX
+    assert run.pad_slide < PAD_SLIDE_MAX and run.pad_normal < PAD_NORMAL_MAX

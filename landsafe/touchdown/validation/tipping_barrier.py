@@ -199,7 +199,7 @@ class SpinRun:
     decided: bool         # one of the two happened before t_max
     time: float           # when [s]
     pad_slide: float      # largest downhill-pad joint displacement along the slope [m]
-    pad_sink: float       # largest downhill-pad joint displacement into the slope [m]
+    pad_normal: float       # largest downhill-pad joint displacement into the slope [m]
     max_stroke: float     # largest primary stroke of the downhill legs [m]
 
 
@@ -277,7 +277,7 @@ def spun_state(run: _Run, barrier: TippingBarrier, omega: float) -> np.ndarray:
 def _pad_motion(pads0: np.ndarray, pads: np.ndarray, normal: np.ndarray) -> tuple[float, float]:
     d = pads - pads0
     along = d - np.outer(d @ normal, normal)
-    return float(np.linalg.norm(along, axis=1).max()), float(max(0.0, -(d @ normal).min()))
+    return float(np.linalg.norm(along, axis=1).max()), float(np.abs(d @ normal).max())
 
 
 def spin_compiled(variant: Variant, barrier: TippingBarrier, omega: float, t_max: float = 4.0) -> SpinRun:
@@ -288,21 +288,21 @@ def spin_compiled(variant: Variant, barrier: TippingBarrier, omega: float, t_max
     nq, n = run.model.nq, run.model.n_legs
     dt = variant.settings.dt
     steps = int(math.ceil(t_max / dt))
-    taken, slide, sink, tipped, decided = 0, 0.0, 0.0, False, False
+    taken, slide, normal_motion, tipped, decided = 0, 0.0, 0.0, False, False
     legs = list(DOWNHILL_PADS)
     while taken < steps:
         code, k = run.advance(min(CHUNK, steps - taken))
         taken += k
         pads = run.out[OUT_LEG:].reshape(n, OUT_PER_LEG)[legs, LO_PAD:LO_PAD + 3]
         s, d = _pad_motion(pads0, pads, terrain.plane_normal)
-        slide, sink = max(slide, s), max(sink, d)
+        slide, normal_motion = max(slide, s), max(normal_motion, d)
         if code == STEP_UNSTABLE:
             tipped = decided = True
             break
         if code in (STEP_DIVERGED, STEP_AT_REST) or run.x[nq:nq + 3] @ barrier.axis < 0.0:
             decided = code != STEP_DIVERGED
             break
-    return SpinRun(omega, tipped, decided, taken * dt, slide, sink, float(run.track[T_SP]))
+    return SpinRun(omega, tipped, decided, taken * dt, slide, normal_motion, float(run.track[T_SP]))
 
 
 def spin_drake(variant: Variant, barrier: TippingBarrier, omega: float, t_max: float = 4.0) -> SpinRun:
@@ -321,7 +321,7 @@ def spin_drake(variant: Variant, barrier: TippingBarrier, omega: float, t_max: f
 
     class Drive(_Drive):
         back = False
-        slide = sink = 0.0
+        slide = normal = 0.0
 
         def _monitor(self, root):
             status = super()._monitor(root)
@@ -329,7 +329,7 @@ def spin_drake(variant: Variant, barrier: TippingBarrier, omega: float, t_max: f
                 return status
             pads = self.out[OUT_LEG:].reshape(self.n, OUT_PER_LEG)[legs, LO_PAD:LO_PAD + 3]
             s, d = _pad_motion(pads0, pads, normal)
-            self.slide, self.sink = max(self.slide, s), max(self.sink, d)
+            self.slide, self.normal = max(self.slide, s), max(self.normal, d)
             if self.code == STEP_OK and self.b.plant.GetVelocities(self.pc)[0:3] @ axis < 0.0:
                 self.back = True
                 return EventStatus.ReachedTermination(self.b.diagram, "came back")
@@ -340,7 +340,7 @@ def spin_drake(variant: Variant, barrier: TippingBarrier, omega: float, t_max: f
     tipped = result.status == "unstable"
     decided = tipped or drive.back or drive.code == STEP_AT_REST
     stroke = result.measures["primary_stroke"]
-    return SpinRun(omega, tipped, decided, result.simulated_time, drive.slide, drive.sink,
+    return SpinRun(omega, tipped, decided, result.simulated_time, drive.slide, drive.normal,
                    float(stroke) if math.isfinite(stroke) else math.nan)
 
 
@@ -356,7 +356,7 @@ class CriticalSpin:
     hi: float
     runs: int
     pad_slide: float
-    pad_sink: float
+    pad_normal: float
     max_stroke: float
 
     @property
@@ -393,12 +393,12 @@ def critical_spin(variant: Variant, barrier: TippingBarrier, engine: str = "comp
         mid = 0.5 * (lo + hi)
         lo, hi = (lo, mid) if tips(mid) else (mid, hi)
     bracket = [r for r in runs if r.omega in (lo, hi)]
-    return CriticalSpin(lo, hi, len(runs), max(r.pad_slide for r in bracket), max(r.pad_sink for r in bracket),
+    return CriticalSpin(lo, hi, len(runs), max(r.pad_slide for r in bracket), max(r.pad_normal for r in bracket),
                         max(r.max_stroke for r in bracket))
 
 
-FRICTIONS = (0.5, 0.7, 1.0, 2.0, 5.0)
-"""Pad friction coefficients of the benchmark's last table (the stated model otherwise)."""
+FRICTIONS = (0.7, 1.0, 2.0)
+"""Pad friction coefficients of the benchmark's last rows (the stated model otherwise; the ladder has 0.5 and 5)."""
 
 
 def tipping_table(spec: LanderSpec, drake_steps: str = "ends", settings: TouchdownConfig | None = None,
