@@ -388,7 +388,7 @@ def print_tipping(drake_steps: str) -> None:
 
     def cell(c):
         return (f"{c.omega:.4f} ({c.omega / b.omega_c:.3f}) | {1e3 * c.pad_slide:.3f} | {1e3 * c.pad_normal:.3f} | "
-                f"{1e3 * c.max_stroke:.2f}")
+                f"{1e3 * c.max_stroke:.2f}" + (f" ({c.undecided} of {c.runs} runs undecided)" if c.undecided else ""))
 
     print("| step | compiled omega_crit [rad/s] (/ omega_c) | pad slide [mm] | pad normal [mm] | max stroke [mm] | "
           "Drake omega_crit [rad/s] (/ omega_c) | pad slide [mm] | pad normal [mm] | max stroke [mm] |")

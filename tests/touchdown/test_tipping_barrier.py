@@ -15,7 +15,8 @@ from landsafe.touchdown.terrain import Terrain
 from landsafe.touchdown.validation.pivot_energy import line_energy
 from landsafe.touchdown.validation.tipping_barrier import (LOCK, _start, compliance_steps, critical_spin, locked,
                                                            planar_critical_spin, planar_tips, spin_compiled,
-                                                           spin_drake, spun_state, tipping_barrier)
+                                                           spin_drake, spun_state, tipping_barrier,
+                                                           tipping_table)
 
 PAD_SLIDE_MAX = 1.0e-4  # m: held pads move less than this along the slope ...
 PAD_NORMAL_MAX = 5.0e-5   # m: ... and normal to it
@@ -91,6 +92,8 @@ def test_lock_changes_only_the_compliances_and_the_ladder_ends_at_the_stated_mod
     assert len({s.label for s in steps}) == len(steps)
     with pytest.raises(ValueError, match="engine"):
         critical_spin(steps[0], tipping_barrier(lem4c), engine="bullet")
+    with pytest.raises(ValueError, match="drake_steps"):
+        tipping_table(lem4c, drake_steps="some")
 
 
 @pytest.mark.parametrize("factor, tips", [(1.03, True), (0.97, False)])
@@ -99,7 +102,7 @@ def test_compiled_engine_tips_exactly_over_the_barrier(lem4c, factor, tips):
     comes back; the held pads neither slide nor sink noticeably."""
     b = tipping_barrier(lem4c)
     run = spin_compiled(compliance_steps(lem4c)[0], b, factor * b.omega_c)
-    assert run.decided and run.tipped is tips
+    assert run.decided and not run.diverged and run.tipped is tips
     assert run.pad_slide < PAD_SLIDE_MAX and run.pad_normal < PAD_NORMAL_MAX
 
 
@@ -108,5 +111,5 @@ def test_drake_engine_tips_exactly_over_the_barrier(lem4c, factor, tips):
     """The same two runs on the Drake engine (about 20 s each)."""
     b = tipping_barrier(lem4c)
     run = spin_drake(compliance_steps(lem4c)[0], b, factor * b.omega_c, t_max=1.5)
-    assert run.decided and run.tipped is tips
+    assert run.decided and not run.diverged and run.tipped is tips
     assert run.pad_slide < PAD_SLIDE_MAX and run.pad_normal < PAD_NORMAL_MAX

@@ -197,6 +197,7 @@ class SpinRun:
     omega: float          # initial spin [rad s-1]
     tipped: bool          # the stability distance went negative (True) / the rate about the line did (False)
     decided: bool         # one of the two happened before t_max
+    diverged: bool        # the engine flagged the run as failed (non-finite or runaway state)
     time: float           # when [s]
     pad_slide: float      # largest downhill-pad joint displacement along the slope [m]
     pad_normal: float       # largest downhill-pad joint displacement into the slope [m]
@@ -288,7 +289,7 @@ def spin_compiled(variant: Variant, barrier: TippingBarrier, omega: float, t_max
     nq, n = run.model.nq, run.model.n_legs
     dt = variant.settings.dt
     steps = int(math.ceil(t_max / dt))
-    taken, slide, normal_motion, tipped, decided = 0, 0.0, 0.0, False, False
+    taken, slide, normal_motion, tipped, decided, diverged = 0, 0.0, 0.0, False, False, False
     legs = list(DOWNHILL_PADS)
     while taken < steps:
         code, k = run.advance(min(CHUNK, steps - taken))
@@ -300,9 +301,10 @@ def spin_compiled(variant: Variant, barrier: TippingBarrier, omega: float, t_max
             tipped = decided = True
             break
         if code in (STEP_DIVERGED, STEP_AT_REST) or run.x[nq:nq + 3] @ barrier.axis < 0.0:
-            decided = code != STEP_DIVERGED
+            diverged = code == STEP_DIVERGED
+            decided = not diverged
             break
-    return SpinRun(omega, tipped, decided, taken * dt, slide, normal_motion, float(run.track[T_SP]))
+    return SpinRun(omega, tipped, decided, diverged, taken * dt, slide, normal_motion, float(run.track[T_SP]))
 
 
 def spin_drake(variant: Variant, barrier: TippingBarrier, omega: float, t_max: float = 4.0) -> SpinRun:
@@ -340,7 +342,7 @@ def spin_drake(variant: Variant, barrier: TippingBarrier, omega: float, t_max: f
     tipped = result.status == "unstable"
     decided = tipped or drive.back or drive.code == STEP_AT_REST
     stroke = result.measures["primary_stroke"]
-    return SpinRun(omega, tipped, decided, result.simulated_time, drive.slide, drive.normal,
+    return SpinRun(omega, tipped, decided, result.status == "failed", result.simulated_time, drive.slide, drive.normal,
                    float(stroke) if math.isfinite(stroke) else math.nan)
 
 
@@ -355,6 +357,7 @@ class CriticalSpin:
     lo: float
     hi: float
     runs: int
+    undecided: int        # runs that neither tipped nor came back by t_max (counted as not tipped)
     pad_slide: float
     pad_normal: float
     max_stroke: float
@@ -377,7 +380,7 @@ def critical_spin(variant: Variant, barrier: TippingBarrier, engine: str = "comp
 
     def tips(omega):
         r = spin(variant, barrier, omega, t_max)
-        if not r.decided and not math.isfinite(r.max_stroke):
+        if r.diverged:
             raise RuntimeError(f"{variant.label}: the run at omega {omega:.4f} rad/s diverged on {engine}")
         runs.append(r)
         return r.tipped
@@ -393,7 +396,7 @@ def critical_spin(variant: Variant, barrier: TippingBarrier, engine: str = "comp
         mid = 0.5 * (lo + hi)
         lo, hi = (lo, mid) if tips(mid) else (mid, hi)
     bracket = [r for r in runs if r.omega in (lo, hi)]
-    return CriticalSpin(lo, hi, len(runs), max(r.pad_slide for r in bracket), max(r.pad_normal for r in bracket),
+    return CriticalSpin(lo, hi, len(runs), sum(not r.decided for r in runs), max(r.pad_slide for r in bracket), max(r.pad_normal for r in bracket),
                         max(r.max_stroke for r in bracket))
 
 
