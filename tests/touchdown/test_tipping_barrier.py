@@ -32,7 +32,8 @@ def test_barrier_on_flat_ground_is_the_closed_form(lem4c):
     h = mp.com[0] - joint[0]
     b = tipping_barrier(lem4c, slope=0.0, gravity=9.81)
     assert b.rise == pytest.approx(math.hypot(a, h) - h, rel=1e-12)
-    assert b.inertia == pytest.approx(0.5 * (mp.inertia[1, 1] + mp.inertia[2, 2]) - mp.inertia[1, 2] + mp.mass * (a * a + h * h), rel=1e-12)
+    i_line = 0.5 * (mp.inertia[1, 1] + mp.inertia[2, 2]) - mp.inertia[1, 2]
+    assert b.inertia == pytest.approx(i_line + mp.mass * (a * a + h * h), rel=1e-12)
     assert b.omega_c == pytest.approx(math.sqrt(2.0 * mp.mass * 9.81 * b.rise / b.inertia), rel=1e-12)
 
 

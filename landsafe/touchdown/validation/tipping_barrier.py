@@ -199,9 +199,10 @@ class SpinRun:
     decided: bool         # one of the two happened before t_max
     diverged: bool        # the engine flagged the run as failed (non-finite or runaway state)
     time: float           # when [s]
-    pad_slide: float      # largest downhill-pad joint displacement along the slope [m]
-    pad_normal: float       # largest downhill-pad joint displacement into the slope [m]
-    max_stroke: float     # largest primary stroke of the downhill legs [m]
+    pad_slide: float      # largest downhill-pad joint displacement along the slope [m] (compiled: every
+                          # CHUNK steps)
+    pad_normal: float     # largest downhill-pad joint displacement normal to the slope, sink or lift [m]
+    max_stroke: float     # largest primary stroke over the legs (the run's primary_stroke measure) [m]
 
 
 def locked(spec: LanderSpec, settings: TouchdownConfig, lock: Lock = LOCK) -> Variant:
@@ -396,8 +397,8 @@ def critical_spin(variant: Variant, barrier: TippingBarrier, engine: str = "comp
         mid = 0.5 * (lo + hi)
         lo, hi = (lo, mid) if tips(mid) else (mid, hi)
     bracket = [r for r in runs if r.omega in (lo, hi)]
-    return CriticalSpin(lo, hi, len(runs), sum(not r.decided for r in runs), max(r.pad_slide for r in bracket), max(r.pad_normal for r in bracket),
-                        max(r.max_stroke for r in bracket))
+    return CriticalSpin(lo, hi, len(runs), sum(not r.decided for r in runs), max(r.pad_slide for r in bracket),
+                        max(r.pad_normal for r in bracket), max(r.max_stroke for r in bracket))
 
 
 FRICTIONS = (0.7, 1.0, 2.0)
