@@ -35,7 +35,7 @@
                 energy method, its planar-integration check, and the critical spin found by bisection
                 on each step of the compliance ladder (locked legs and held pads, then honeycomb,
                 bending rods, strut friction, pad contact given back one at a time), compiled engine
-                on every step, Drake on the two ends (about 10 min) or ``all`` (about 30 min); then
+                on every step, Drake on the two ends (about 7 min) or ``all`` (about 17 min); then
                 the stated model per pad friction (docs/touchdown.md, "Tipping barrier").
 ``--friction SPEC [-n N]``  N Table 6-1 lunar touchdowns of SPEC on rigid planes (0 and 15 deg)
                 per pad friction coefficient: quantiles of the secondary tension stroke
