@@ -18,17 +18,22 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--samples", type=int, default=6)
     parser.add_argument("--lander", required=True, help="lander spec YAML")
     parser.add_argument("--seed", type=int, default=20260101)
+    parser.add_argument("--proposal", choices=("mixture", "gnc", "shell"), default="mixture",
+                        help="sampling proposal (default: the config default, mixture)")
+    parser.add_argument("--first", type=int, default=0, help="index of the first sample (skip warm-up samples)")
     args = parser.parse_args(argv)
 
     from landsafe.campaigns.aggregate import status_counts
     from landsafe.campaigns.shards import run_case_shard
 
-    sampling = {"n_samples": args.samples, "shard_size": args.samples}
+    sampling = {"n_samples": args.first + args.samples, "shard_size": args.samples, "proposal": args.proposal}
+    if args.first % args.samples:
+        parser.error("--first must be a multiple of --samples (whole shards)")
     t0 = time.perf_counter()
-    ds = run_case_shard(args.case, 0, args.seed, sampling, args.lander)
+    ds = run_case_shard(args.case, args.first // args.samples, args.seed, sampling, args.lander)
     wall = time.perf_counter() - t0
     per = wall / args.samples
-    print(f"case {args.case}: {args.samples} samples in {wall:.1f} s ({per:.2f} s/sample, first includes JIT "
+    print(f"case {args.case} ({args.proposal}): {args.samples} samples in {wall:.1f} s ({per:.2f} s/sample, first includes JIT "
           f"warm-up); status {status_counts(ds)}; 300 samples ~ {300 * per / 60:.1f} min on one core")
     return 0
 

@@ -6,7 +6,13 @@ and ``long_name``. The sampled ranges are stored on the condition variables
 (``sampled_lower`` / ``sampled_upper``, SI) because the weights of eq. 6.17 are truncated to
 them. The global provenance attributes depend only on what the samples depend on (seed,
 sampling ranges and count, lander spec, touchdown settings, the case), never on the shard
-size, so the same case gives the same file whatever the sharding.
+size, so the same case gives the same file whatever the sharding. The proposal the samples were
+drawn from (``landsafe.campaigns.proposal``) is stored in the global attributes
+(``sampling_proposal``, ``sampling_alpha``, ``sampling_design_gnc``): the weights p / q read q
+from there.
+
+A shard or campaign file that netCDF cannot read (a job killed while writing, a full disk) is
+refused by :func:`read_campaign_file` with its path and the command that rebuilds it.
 """
 
 from __future__ import annotations
@@ -23,19 +29,44 @@ from landsafe.campaigns.cases import parse_case
 from landsafe.campaigns.sampling import CONDITIONS
 from landsafe.campaigns.shards import STATUS_FLAGS
 
-__all__ = ["aggregate_shards", "case_provenance_attrs", "status_counts", "file_sha256"]
+__all__ = ["UnreadableCampaignFile", "read_campaign_file", "aggregate_shards", "case_provenance_attrs",
+           "status_counts", "file_sha256"]
+
+
+class UnreadableCampaignFile(ValueError):
+    """A shard or campaign netCDF file that cannot be read; the message names it and its rebuild."""
+
+
+def read_campaign_file(path: str | Path) -> xr.Dataset:
+    """Load a shard (``results/campaigns/shards/{case}/{shard}.nc``) or campaign file into memory.
+
+    Raises
+    ------
+    UnreadableCampaignFile
+        The file is missing, truncated or corrupt (netCDF/HDF5 error): the message names the file
+        and says to delete it and rerun the job that writes it with snakemake.
+    """
+    path = Path(path)
+    try:
+        with xr.open_dataset(path, engine="netcdf4") as ds:
+            return ds.load()
+    except (OSError, RuntimeError, ValueError, KeyError) as err:  # netCDF4 raises OSError "HDF error", ...
+        raise UnreadableCampaignFile(
+            f"campaign file {path} cannot be read ({type(err).__name__}: {err}); it is truncated or corrupt "
+            f"(a job stopped while writing it?). Rebuild it: delete it and rerun the job that writes it, "
+            f"`rm {path} && snakemake --configfile <your config> --cores 2 {path}`, then rerun the workflow.") from err
 
 
 def aggregate_shards(shards: Sequence[xr.Dataset | str | Path], n_samples: int,
-                     ranges_si: Mapping[str, tuple[float, float]]) -> xr.Dataset:
-    """One Dataset of samples 0..n-1 from shard Datasets (or netCDF paths); checks completeness."""
-    parts = []
-    for s in shards:
-        if isinstance(s, (str, Path)):
-            with xr.open_dataset(s, engine="netcdf4") as ds:
-                parts.append(ds.load())
-        else:
-            parts.append(s)
+                     ranges_si: Mapping[str, tuple[float, float]], proposal=None) -> xr.Dataset:
+    """One Dataset of samples 0..n-1 from shard Datasets (or netCDF paths); checks completeness.
+
+    ``proposal`` (:class:`landsafe.campaigns.proposal.Proposal`, None = the shell on ``ranges_si``)
+    is stored in the global attributes.
+    """
+    from landsafe.campaigns.proposal import Proposal
+
+    parts = [read_campaign_file(s) if isinstance(s, (str, Path)) else s for s in shards]
     if not parts:
         raise ValueError("no shards to aggregate")
     ds = xr.concat(parts, dim="sample", data_vars="all", coords="minimal", compat="override",
@@ -52,6 +83,10 @@ def aggregate_shards(shards: Sequence[xr.Dataset | str | Path], n_samples: int,
     for k in CONDITIONS:
         lo, hi = ranges_si[k]
         ds[k].attrs.update(sampled_lower=float(lo), sampled_upper=float(hi))
+    proposal = proposal or Proposal("shell", dict(ranges_si))
+    if dict(proposal.ranges) != {k: tuple(ranges_si[k]) for k in CONDITIONS}:
+        raise ValueError("aggregate_shards: the proposal's box differs from the sampled ranges")
+    ds.attrs.update(proposal.attrs())
     ds["reason"] = ds["reason"].astype(str).astype(object)
     for v in ds.variables.values():
         v.encoding = {}

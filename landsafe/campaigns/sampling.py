@@ -1,9 +1,11 @@
-"""The sampling shell (thesis 6.2, Fig. 6-5; initial conditions 6.2.1, Table 6-1).
+"""Drawing the touchdown conditions (thesis 6.2, Fig. 6-5; initial conditions 6.2.1, Table 6-1).
 
-Every touchdown condition of sample i is drawn i.i.d. from U(a_lb, a_ub) over its
-pre-processing range (Table 6-1). Sample i of case c is a pure function of (seed, c, i): its
-generator is seeded with ``SeedSequence([seed, stable_hash(c), i])``, so a sample does not
-depend on which shard, job or core produced it.
+Sample i of case c is a pure function of (seed, c, i): its generator is seeded with
+``SeedSequence([seed, stable_hash(c), i])``, so a sample does not depend on which shard, job or
+core produced it. The generator gives 8 uniforms (6 conditions, 2 position numbers) and, for a
+mixture proposal, a 9th that picks the sample's component (``landsafe.campaigns.proposal``).
+With the thesis's shell every condition is U(a_lb, a_ub) over its range (Table 6-1), the same
+numbers bit for bit as before the proposal existed.
 
 For boulder and crater cases the touchdown position (of the lander centre, relative to the
 feature centre) is dispersed too (6.4, Fig. 6-17): uniformly over the disc of the feature's
@@ -60,24 +62,37 @@ def sample_generator(seed: int, case_id: str, index: int) -> np.random.Generator
 
 
 def sample_conditions(seed: int, case_id: str, indices: Sequence[int], ranges: Mapping[str, tuple[float, float]],
-                      position_radius: float = 0.0) -> dict[str, np.ndarray]:
+                      position_radius: float = 0.0, proposal=None) -> dict[str, np.ndarray]:
     """Touchdown conditions (SI) and positions of the samples ``indices`` of a case.
 
     ``ranges`` in SI (see :func:`ranges_si`); ``position_radius`` (m) > 0 disperses the
-    touchdown position uniformly over a disc of that radius (feature cases).
+    touchdown position uniformly over a disc of that radius (feature cases). ``proposal`` (a
+    :class:`landsafe.campaigns.proposal.Proposal` on ``ranges``) draws the conditions from q;
+    None is the thesis's shell.
     """
     if position_radius < 0 or not math.isfinite(position_radius):
         raise ValueError(f"position_radius must be a finite length >= 0 m, got {position_radius!r}")
+    if proposal is not None and dict(proposal.ranges) != dict(ranges):
+        raise ValueError("sample_conditions: the proposal's box differs from the sampling ranges")
     idx = np.asarray(indices, dtype=np.int64)
-    out = {name: np.empty(idx.size) for name in (*CONDITIONS, *OFFSETS)}
+    mixed = proposal is not None and proposal.alpha > 0
+    u = np.empty((idx.size, len(CONDITIONS) + 2))
+    component = np.ones(idx.size)  # >= alpha: the uniform component
     for j, i in enumerate(idx):
         # always draw all 8 numbers, so the 6 conditions of sample i are the same with or without a feature
-        u = sample_generator(seed, case_id, int(i)).random(len(CONDITIONS) + 2)
-        for k, name in enumerate(CONDITIONS):
-            lo, hi = ranges[name]
-            out[name][j] = lo + (hi - lo) * u[k]
-        radius = position_radius * math.sqrt(u[6])  # uniform in area
-        angle = 2.0 * math.pi * u[7] - math.pi
+        rng = sample_generator(seed, case_id, int(i))
+        u[j] = rng.random(len(CONDITIONS) + 2)
+        if mixed:
+            component[j] = rng.random()
+    if mixed:
+        out = proposal.draw(u[:, :len(CONDITIONS)], component)
+    else:
+        out = {name: np.array([ranges[name][0] + (ranges[name][1] - ranges[name][0]) * u[j, k]
+                               for j in range(idx.size)]) for k, name in enumerate(CONDITIONS)}
+    out["x_offset"], out["y_offset"] = np.empty(idx.size), np.empty(idx.size)
+    for j in range(idx.size):  # scalar libm calls: the positions stay bit-identical to the shell's record
+        radius = position_radius * math.sqrt(u[j, 6])  # uniform in area
+        angle = 2.0 * math.pi * u[j, 7] - math.pi
         out["x_offset"][j] = radius * math.cos(angle)
         out["y_offset"][j] = radius * math.sin(angle)
     return out

@@ -170,7 +170,9 @@ def run_case_shard(case_id: str, shard: int, seed: int, sampling: Mapping, lande
     radius = position_radius(case, spec)
     check_sample_count(cfg.n_samples, n_dimensions(radius > 0), cfg.oversampling_factor, case_id)
     idx = list(shard_indices(cfg.n_samples, cfg.shard_size, shard))
-    conditions = sample_conditions(seed, case_id, idx, ranges_si(cfg.ranges), radius)
+    from landsafe.campaigns.proposal import Proposal
+    box = ranges_si(cfg.ranges)
+    conditions = sample_conditions(seed, case_id, idx, box, radius, Proposal.from_sampling(cfg, box))
     if simulate is None:
         simulate, measures = touchdown_simulator(case, spec, touchdown)
     if measures is None:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from landsafe.campaigns.aggregate import aggregate_shards, case_provenance_attrs, status_counts
 from landsafe.campaigns.config import SamplingConfig
+from landsafe.campaigns.proposal import Proposal
 from landsafe.campaigns.sampling import ranges_si
 from landsafe.campaigns.shards import STATUS_FLAGS, run_case_shard
 from landsafe.io import write_netcdf
@@ -35,7 +36,8 @@ def run_aggregate_case(job) -> None:
     """Rule ``aggregate_case``: the shards of a case -> campaigns/{case}.nc, with the case's provenance."""
     log = setup_logging(job.log[0])
     sampling = typed(job.params.sampling, SamplingConfig)
-    ds = aggregate_shards(list(job.input.shards), sampling.n_samples, ranges_si(sampling.ranges))
+    box = ranges_si(sampling.ranges)
+    ds = aggregate_shards(list(job.input.shards), sampling.n_samples, box, Proposal.from_sampling(sampling, box))
     config = {"run": {"seed": job.params.seed}, "sampling": job.params.sampling, "touchdown": job.params.touchdown}
     scope, attrs = case_provenance_attrs(job.wildcards.case, config, job.input.lander)
     counts = status_counts(ds)

@@ -1,7 +1,8 @@
 """Per-case failure statistics (thesis 6.3.1): one sampling series -> P_fail per failure mode.
 
 For each failure mode the limit-of-function exceedance of its measure (eq. 6.1) is estimated
-with the GNC weights (eq. 6.17) and bounded (eq. 6.10); the marginal distribution of every
+with the importance weights p / q (eq. 6.8, 6.17; q the campaign's proposal) and bounded (eq.
+6.10 as read by SPEC-INDEX: ``landsafe.stats.exceedance``); the marginal distribution of every
 measure is identified (6.3.1). Failure modes (thesis 3.4, 6.2.2):
 
 ==========================  ========================  =====================================
@@ -22,6 +23,7 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Mapping
+from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
@@ -30,11 +32,13 @@ from landsafe.schema import typed
 from landsafe.stats.config import GncConfig, StatisticsConfig
 from landsafe.stats.distribution_identification import identify_distribution
 from landsafe.campaigns.aggregate import status_counts
+from landsafe.campaigns.proposal import Proposal
 from landsafe.campaigns.shards import STATUS_FLAGS
-from landsafe.stats.exceedance import exceedance_probability, kish_ess
-from landsafe.stats.weights import CONDITIONS, gnc_distributions, sample_weights, sampled_mass
+from landsafe.stats.exceedance import event_bound, kish_ess
+from landsafe.stats.weights import CONDITIONS, gnc_distributions, max_weight, sample_weights, sampled_mass
 
-__all__ = ["FAILURE_MODES", "MEASURE_SUPPORT", "case_weights", "case_statistics", "lander_limits"]
+__all__ = ["FAILURE_MODES", "MEASURE_SUPPORT", "CaseSampling", "case_sampling", "case_weights", "mode_indicators",
+           "case_statistics", "lander_limits"]
 
 log = logging.getLogger("landsafe.stats.case_statistics")
 
@@ -69,35 +73,92 @@ def _sampled_ranges(ds: xr.Dataset) -> dict[str, tuple[float, float]]:
     return out
 
 
-def case_weights(ds: xr.Dataset, gnc: GncConfig | Mapping | None = None) -> tuple[np.ndarray, dict]:
-    """Eq. 6.17 weights of a campaign's samples and the GNC mass inside the sampled ranges."""
+@dataclass(frozen=True)
+class CaseSampling:
+    """The weights of a campaign under a GNC law, with what its bounds need (SPEC-INDEX 6.2, 6.10)."""
+
+    weights: np.ndarray
+    """w_i = p(x_i) / q(x_i) per touchdown (eq. 6.8; p from ``gnc``, q from the campaign's proposal)."""
+    w_max: float
+    """sup over the box of p / q (``weights.max_weight``), the zero-failure bound's factor."""
+    outside_mass: float
+    """GNC mass outside the sampling box, added to every upper bound."""
+    mass: dict
+    """GNC mass inside the box per condition and ``total`` (``weights.sampled_mass``)."""
+    proposal: Proposal
+
+    def record(self) -> dict:
+        """The JSON fields of the case statistics that describe the sampling."""
+        return {"proposal": self.proposal.kind, "alpha": self.proposal.alpha, "w_max": self.w_max,
+                "gnc_mass_outside_box": self.outside_mass, "ess": kish_ess(self.weights),
+                "largest_sampled_weight": float(self.weights.max() / self.weights.mean()) if self.weights.size else 0.0}
+
+
+def case_sampling(ds: xr.Dataset, gnc: GncConfig | Mapping | None = None) -> CaseSampling:
+    """Weights p / q of a campaign's touchdowns under the GNC law ``gnc`` (default Table 6-1).
+
+    q is the proposal stored in the campaign (``landsafe.campaigns.proposal.Proposal.from_attrs``;
+    a campaign without one was drawn from the shell), never the current ``sampling:`` config.
+    """
     dists = gnc_distributions(gnc)
     ranges = _sampled_ranges(ds)
+    proposal = Proposal.from_attrs(ds.attrs, ranges)
     cond = {k: ds[k].values for k in CONDITIONS}
-    return sample_weights(cond, dists, ranges), sampled_mass(dists, ranges)
+    mass = sampled_mass(dists, ranges)
+    return CaseSampling(sample_weights(cond, dists, ranges, proposal), max_weight(dists, proposal),
+                        float(max(0.0, 1.0 - mass["total"])), mass, proposal)
+
+
+def case_weights(ds: xr.Dataset, gnc: GncConfig | Mapping | None = None) -> tuple[np.ndarray, dict]:
+    """Eq. 6.8 weights p / q of a campaign's samples and the GNC mass inside the sampled ranges."""
+    s = case_sampling(ds, gnc)
+    return s.weights, s.mass
+
+
+def mode_indicators(ds: xr.Dataset, limits: Mapping[str, float],
+                    failed_runs: str = "count_as_failure") -> dict[str, np.ndarray]:
+    """Per measured mode, 1_i per touchdown: 1.0 beyond the limit, 0.0 within, NaN left out.
+
+    A failed run (or a NaN measure) is 1.0 with ``failed_runs="count_as_failure"`` and NaN (not
+    part of the mode's sample) with ``"exclude"``. Modes whose measure the campaign lacks are absent.
+    """
+    if failed_runs not in ("count_as_failure", "exclude"):
+        raise ValueError(f"statistics.failed_runs must be count_as_failure or exclude, got {failed_runs!r}")
+    failed = ds["status"].values == STATUS_FLAGS["failed"]
+    out = {}
+    for mode, (measure, side) in FAILURE_MODES.items():
+        if measure not in ds:
+            continue
+        y = np.where(failed, np.nan, ds[measure].values.astype(float))
+        missing = np.isnan(y)
+        with np.errstate(invalid="ignore"):
+            beyond = (y <= float(limits[mode])) if side == "below" else (y >= float(limits[mode]))
+        out[mode] = np.where(missing, 1.0 if failed_runs == "count_as_failure" else np.nan, beyond.astype(float))
+    return out
 
 
 def case_statistics(ds: xr.Dataset, limits: Mapping[str, float], gnc: GncConfig | Mapping | None = None,
                     settings: StatisticsConfig | Mapping | None = None) -> dict:
     """The per-case statistics record (``results/statistics/{case}.json``)."""
     settings = typed(settings, StatisticsConfig)
-    weights, mass = case_weights(ds, gnc)
-    status = ds["status"].values
-    failed = status == STATUS_FLAGS["failed"]
-    untested = 1.0 - mass["total"]
-    if untested > settings.max_untested_mass:
-        log.warning("GNC mass outside the sampled ranges is %.3g (> %.3g): the estimates hold for the GNC law "
-                    "truncated to the sampled box only", untested, settings.max_untested_mass)
-    missing = "exceeded" if settings.failed_runs == "count_as_failure" else "omit"
+    sampling = case_sampling(ds, gnc)
+    weights = sampling.weights
+    failed = ds["status"].values == STATUS_FLAGS["failed"]
+    if sampling.outside_mass > settings.max_untested_mass:
+        log.warning("GNC mass outside the sampled ranges is %.3g (> %.3g): it is added to every upper bound",
+                    sampling.outside_mass, settings.max_untested_mass)
+    indicators = mode_indicators(ds, limits, settings.failed_runs)
     modes, distributions = {}, {}
     for mode, (measure, side) in FAILURE_MODES.items():
-        if measure not in ds:
+        if mode not in indicators:
             modes[mode] = {"measure": measure, "status": "not_measured"}
             continue
+        ind = indicators[mode]
+        keep = ~np.isnan(ind)
         values = np.where(failed, np.nan, ds[measure].values.astype(float))
-        exc = exceedance_probability(values, weights, limit=float(limits[mode]), side=side,
-                                     confidence=settings.confidence, missing=missing,
-                                     sample_size=settings.bound_sample_size)
+        exc = event_bound(ind[keep] > 0, weights[keep], settings.confidence, sampling.w_max, sampling.outside_mass,
+                          settings.bound_sample_size, n_missing=int(np.isnan(values).sum()),
+                          limit=float(limits[mode]), side=side)
         modes[mode] = {"measure": measure, "units": ds[measure].attrs.get("units", ""), "status": "ok",
                        **exc.to_dict()}
         distributions[measure] = identify_distribution(values, weights, support=MEASURE_SUPPORT[measure]).to_dict()
@@ -106,9 +167,10 @@ def case_statistics(ds: xr.Dataset, limits: Mapping[str, float], gnc: GncConfig 
         "n_samples": int(ds.sizes["sample"]),
         "status_counts": status_counts(ds),
         "failed_runs": settings.failed_runs,
-        "ess": kish_ess(weights),
-        "gnc_mass_in_sampled_range": mass,
+        **sampling.record(),
+        "gnc_mass_in_sampled_range": sampling.mass,
         "confidence": settings.confidence,
+        "bound_sample_size": settings.bound_sample_size,
         "modes": modes,
         "distributions": distributions,
     }

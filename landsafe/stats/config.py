@@ -57,8 +57,9 @@ Dispersion = Annotated[Union[NormalDispersion, RayleighDispersion, UniformDisper
 class GncConfig(StrictModel):
     """Touchdown-condition distributions of the GNC system (Table 6-1, post-processing).
 
-    The weights of eq. 6.17 are the product of these densities, truncated to the sampled range
-    of ``sampling.ranges`` (the GNC probability mass outside it is reported, never hidden).
+    The weights p / q of eq. 6.8 take p as the product of these densities (eq. 6.17), truncated
+    to the sampling box ``sampling.ranges``; the GNC mass outside the box is added to every upper
+    bound. The same model is the proposal's design law ``sampling.design_gnc``.
     """
 
     v_vertical: Dispersion = field(lambda: NormalDispersion(mean=2.0, three_sigma=1.0), unit="m s-1",
@@ -79,9 +80,12 @@ class StatisticsConfig(StrictModel):
     """Confidence levels and fitting options (thesis 6.3)."""
 
     confidence: float = field(0.95, unit="1", description="Confidence level of the bounds (eq. 6.10).", gt=0, lt=1)
-    bound_sample_size: Literal["conservative", "n", "ess"] = field(
-        "conservative", unit="1",
-        description="Sample size in eq. 6.10: N (thesis), Kish's effective sample size, or the smaller (default).")
+    bound_sample_size: Literal["event", "n", "ess"] = field(
+        "event", unit="1",
+        description="Bound rule (docs/statistics.md, Bounds): event = Clopper-Pearson on the event's own "
+                    "effective size n* (Korn-Graubard, at most N) with failures, w_max (1 - (1-c)^(1/N)) without "
+                    "(default); n = the thesis's eq. 6.10 on N (with Clopper-Pearson on N where it collapses), "
+                    "for thesis comparisons; ess = the same on Kish's ESS (earlier reading, for comparison).")
     failed_runs: Literal["count_as_failure", "exclude"] = field(
         "count_as_failure", unit="1",
         description="Failed (diverged) simulations: counted as exceeding every limit (conservative) or excluded.")

@@ -22,14 +22,12 @@ def run_case_statistics(job) -> None:
     """Rule ``case_statistics``: a campaign -> statistics/{case}.json, ECDF and QQ plots (6.3.1)."""
     log = setup_logging(job.log[0])
 
-    import xarray as xr
-
+    from landsafe.campaigns.aggregate import read_campaign_file
     from landsafe.lander import load_lander_spec
     from landsafe.stats.case_statistics import case_statistics, case_weights, lander_limits
     from landsafe.stats.plots import plot_case_ecdf, plot_case_qq
 
-    with xr.open_dataset(job.input.campaign, engine="netcdf4") as ds:
-        ds = ds.load()
+    ds = read_campaign_file(job.input.campaign)
     gnc = job.params.gnc
     record = case_statistics(ds, lander_limits(load_lander_spec(job.input.lander)), gnc, job.params.statistics)
     for mode, m in record["modes"].items():

@@ -12,6 +12,7 @@ import pytest
 from landsafe.campaigns.aggregate import case_provenance_attrs, file_sha256
 from landsafe.campaigns.cases import parse_case
 from landsafe.campaigns.config import SamplingConfig
+from landsafe.campaigns.proposal import Proposal
 from landsafe.campaigns.sampling import ranges_si, sample_conditions
 from landsafe.campaigns.shards import SampleResult, position_radius, run_case_shard, touchdown_simulator
 from landsafe.lander import load_lander_spec
@@ -42,7 +43,8 @@ def test_run_case_shard_samples_its_slice_of_the_case(case):
     assert ds["sample"].values.tolist() == idx
     radius = position_radius(parse_case(case), load_lander_spec(RLL))
     assert ds.attrs["position_radius_m"] == radius
-    expect = sample_conditions(5, case, idx, ranges_si(SamplingConfig().ranges), radius)
+    box = ranges_si(SamplingConfig().ranges)
+    expect = sample_conditions(5, case, idx, box, radius, Proposal.from_sampling(SamplingConfig(), box))
     for name, values in expect.items():
         np.testing.assert_array_equal(ds[name].values, values, err_msg=name)
     np.testing.assert_array_equal(ds["primary_stroke"].values, expect["v_vertical"] + 10.0 * expect["x_offset"])

@@ -22,7 +22,8 @@ def test_ranges_si_converts_angles_only(as_model):
         scale = 1.0 if name.startswith("v_") else DEG
         assert ranges[name] == pytest.approx((lo * scale, hi * scale), rel=1e-15), name
         assert all(type(v) is float for v in ranges[name])
-    assert ranges_si(SamplingConfig().ranges)["yaw"] == pytest.approx((-5 * DEG, 5 * DEG))
+    assert ranges_si(SamplingConfig(proposal="shell").ranges)["yaw"] == pytest.approx((-5 * DEG, 5 * DEG))
+    assert ranges_si(SamplingConfig().ranges)["yaw"] == pytest.approx((-7.5 * DEG, 7.5 * DEG))   # mixture box
 
 
 def test_eq_6_11_count_boundary():

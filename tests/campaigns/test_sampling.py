@@ -10,7 +10,7 @@ from landsafe.campaigns.config import SamplingConfig
 from landsafe.campaigns.sampling import (CONDITIONS, check_sample_count, n_dimensions, n_shards, ranges_si,
                                          sample_conditions, shard_indices, stable_hash)
 
-RANGES = ranges_si(SamplingConfig().ranges)
+RANGES = ranges_si(SamplingConfig(proposal="shell").ranges)  # the thesis's shell, Table 6-1
 
 
 def test_table_6_1_ranges_in_si():

@@ -12,7 +12,7 @@ from landsafe.campaigns.config import SamplingConfig
 from landsafe.campaigns.shards import SampleResult, run_shard
 from landsafe.io import write_netcdf
 
-RANGES = ranges_si(SamplingConfig().ranges)
+RANGES = ranges_si(SamplingConfig(proposal="shell").ranges)  # the thesis's shell, Table 6-1
 MEASURES = {"stability_distance": ("m", "minimum stability distance (eq. 6.12)"),
             "primary_stroke": ("m", "maximum primary strut stroke (eq. 6.14)")}
 

@@ -10,7 +10,7 @@ from landsafe.campaigns.shards import SampleResult, run_shard
 from landsafe.stats.case_statistics import case_statistics
 from landsafe.stats.failure_models import build_failure_model
 
-RANGES = ranges_si(SamplingConfig().ranges)
+RANGES = ranges_si(SamplingConfig(proposal="shell").ranges)  # shell campaigns on Table 6-1's box
 MEASURES = {"stability_distance": ("m", "d_stab"), "ground_clearance": ("m", "d_gc"),
             "primary_stroke": ("m", "s_ps"), "secondary_tension": ("m", "s_ss,t"),
             "secondary_compression": ("m", "s_ss,c")}
@@ -167,8 +167,9 @@ def test_gnc_mass_outside_the_sampled_box_is_warned_with_its_value(caplog):
     untested = 1.0 - rec["gnc_mass_in_sampled_range"]["total"]
     assert untested > 0.02
     assert [r.getMessage() for r in caplog.records if "outside the sampled ranges" in r.getMessage()] == [
-        f"GNC mass outside the sampled ranges is {untested:.3g} (> 0.02): the estimates hold for the GNC law "
-        "truncated to the sampled box only"]
+        f"GNC mass outside the sampled ranges is {untested:.3g} (> 0.02): it is added to every upper bound"]
+    for m in rec["modes"].values():
+        assert m["upper_bound"] == pytest.approx(min(1.0, m["upper_bound_in_box"] + untested), rel=1e-12)
 
 
 def test_a_campaign_without_its_sampled_ranges_is_refused():

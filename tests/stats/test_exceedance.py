@@ -1,4 +1,4 @@
-"""eq. 6.9/6.10 edge cases: all-safe, all-fail, zero weights, NaN (failed runs), ties, N vs ESS."""
+"""eq. 6.9/6.10 edge cases: all-safe, all-fail, zero weights, NaN (failed runs), ties, the three bases."""
 
 import numpy as np
 import pytest
@@ -12,59 +12,70 @@ def test_all_safe_and_all_fail():
     y = np.linspace(0.1, 1.0, 50)
     safe = exceedance_probability(y, None, limit=0.0, side="below")
     assert safe.estimate == 0.0 and safe.upper_bound_wald == 0.0  # eq. 6.10 collapses at P = 0 ...
-    # ... the bound used is the exact binomial one: 1 - (1 - c)^(1/N) at zero failures
-    assert safe.upper_bound == safe.upper_bound_clopper_pearson == pytest.approx(1 - 0.05 ** (1 / 50), rel=1e-12)
-    assert safe.bound_binding == "clopper_pearson" and safe.n_exceeding == 0
+    # ... the bound used is w_max (1 - (1 - c)^(1/N)), w_max = 1 for unweighted draws from p
+    assert safe.upper_bound == safe.upper_bound_in_box == pytest.approx(1 - 0.05 ** (1 / 50), rel=1e-12)
+    assert safe.bound_rule == "zero_failure_w_max" and safe.n_exceeding == 0 and safe.w_max == 1.0
     fail = exceedance_probability(y, None, limit=2.0, side="below")
-    assert fail.estimate == 1.0 and fail.upper_bound == 1.0 and np.isfinite(fail.upper_bound_clopper_pearson)
+    assert fail.estimate == 1.0 and fail.upper_bound == 1.0
 
 
-def test_eq_6_10_with_t_quantile_and_equal_weights():
+def test_equal_weights_give_clopper_pearson_on_n():
+    """Equal weights: n* = N exactly, so the event bound is the exact binomial bound of k of N."""
     y = np.r_[np.zeros(10), np.ones(90)]
     r = exceedance_probability(y, np.full(100, 3.0), limit=0.0, side="below")
     assert r.estimate == pytest.approx(0.1) and r.n == 100 and r.ess == pytest.approx(100)
+    assert r.n_star == pytest.approx(100, rel=1e-12) and r.bound_rule == "clopper_pearson_event"
+    assert r.upper_bound == pytest.approx(stats.beta.ppf(0.95, 11, 90), rel=1e-10)
     assert r.upper_bound_wald == pytest.approx(0.1 + stats.t.ppf(0.95, 99) * np.sqrt(0.1 * 0.9 / 100))
-    # rule: the larger of eq. 6.10 and the exact binomial bound (Beta(k + 1, n - k) quantile, k = 10)
-    assert r.upper_bound_clopper_pearson == pytest.approx(stats.beta.ppf(0.95, 11, 90))
-    assert r.upper_bound == max(r.upper_bound_wald, r.upper_bound_clopper_pearson)
     assert r.unweighted_estimate == pytest.approx(0.1) and r.n_exceeding == 10
+    # the thesis's rule on N: the larger of eq. 6.10 and Clopper-Pearson on N
+    n = exceedance_probability(y, np.full(100, 3.0), limit=0.0, side="below", sample_size="n")
+    assert n.upper_bound == max(n.upper_bound_wald, stats.beta.ppf(0.95, 11, 90))
 
 
-def test_ess_gives_the_more_conservative_bound():
+def test_ess_basis_is_eq_6_10_on_kish_ess():
     rng = np.random.default_rng(1)
     y = rng.uniform(size=400)
     w = rng.exponential(size=400) ** 2
-    r = exceedance_probability(y, w, limit=0.2, side="below")
-    assert r.ess == pytest.approx(kish_ess(w)) and r.ess < r.n
-    assert r.bound_basis == "ess" and r.upper_bound_wald == r.upper_bound_ess > r.upper_bound_n > r.estimate
-    assert exceedance_probability(y, w, 0.2, "below", sample_size="n").upper_bound_wald == r.upper_bound_n
-    assert r.upper_bound >= r.upper_bound_ess
+    r = exceedance_probability(y, w, limit=0.2, side="below", sample_size="ess")
+    assert r.ess == pytest.approx(kish_ess(w)) and r.ess < r.n and r.bound_sample_size == r.ess
+    assert r.upper_bound_wald == pytest.approx(wald_t_bound(r.estimate, r.ess, 0.95))
+    n = exceedance_probability(y, w, 0.2, "below", sample_size="n")
+    assert n.bound_sample_size == 400 and r.upper_bound > n.upper_bound > r.estimate
 
 
-def test_zero_exceedances_bound_on_the_conservative_sample_size():
-    """0 of N: exactly 1 - (1 - c)^(1/n_b) with n_b = min(N, ESS) (SPEC-INDEX), never 0."""
+def test_zero_exceedances_bound_scales_with_w_max_on_n():
+    """0 of N: exactly w_max (1 - (1 - c)^(1/N)), whatever the sampled weights; ESS and N bases on request."""
     rng = np.random.default_rng(3)
     w = rng.exponential(size=300)
-    r = exceedance_probability(np.full(300, 0.01), w, limit=0.05, side="above", confidence=0.95)
-    assert r.estimate == 0.0 and r.ess < 300
-    assert r.upper_bound == pytest.approx(1.0 - 0.05 ** (1.0 / r.ess), rel=1e-12)
-    assert r.upper_bound == pytest.approx(3.0 / r.ess, rel=0.01 * 300 / r.ess)   # the "rule of three"
-    n = exceedance_probability(np.full(300, 0.01), w, limit=0.05, side="above", sample_size="n", confidence=0.9)
+    y = np.full(300, 0.01)
+    with pytest.raises(ValueError, match="w_max"):
+        exceedance_probability(y, w, limit=0.05, side="above")
+    r = exceedance_probability(y, w, limit=0.05, side="above", w_max=2.5, outside_mass=1e-3)
+    assert r.estimate == 0.0 and r.bound_sample_size == 300
+    assert r.upper_bound_in_box == pytest.approx(2.5 * (1.0 - 0.05 ** (1.0 / 300)), rel=1e-12)
+    assert r.upper_bound == pytest.approx(r.upper_bound_in_box + 1e-3, rel=1e-12)
+    ess = exceedance_probability(y, w, limit=0.05, side="above", sample_size="ess")
+    assert ess.upper_bound == pytest.approx(1.0 - 0.05 ** (1.0 / ess.ess), rel=1e-12)
+    n = exceedance_probability(y, w, limit=0.05, side="above", sample_size="n", confidence=0.9)
     assert n.upper_bound == pytest.approx(1.0 - 0.1 ** (1.0 / 300), rel=1e-12)
+    assert exceedance_probability(y, w, 0.05, "above", w_max=1e3).upper_bound == 1.0   # capped
 
 
 def test_few_exceedances_take_the_exact_bound():
     """1 of 300: eq. 6.10 under-covers (0.89 %), the Clopper-Pearson bound (1.57 %) is used."""
     y = np.r_[1.0, np.zeros(299)]
-    r = exceedance_probability(y, None, limit=0.5, side="above")
-    assert r.n_exceeding == 1 and r.bound_binding == "clopper_pearson"
+    r = exceedance_probability(y, None, limit=0.5, side="above", sample_size="n")
+    assert r.n_exceeding == 1 and r.bound_rule == "clopper_pearson"
     assert r.upper_bound == pytest.approx(stats.beta.ppf(0.95, 2, 299)) and r.upper_bound > r.upper_bound_wald
+    assert exceedance_probability(y, None, limit=0.5, side="above").upper_bound == pytest.approx(r.upper_bound)
 
 
 def test_zero_weights_count_in_n_not_in_p():
     y = np.array([-1.0, -1.0, 1.0, 1.0])
-    r = exceedance_probability(y, [0.0, 0.0, 1.0, 1.0], limit=0.0, side="below")
+    r = exceedance_probability(y, [0.0, 0.0, 1.0, 1.0], limit=0.0, side="below", w_max=2.0)
     assert r.estimate == 0.0 and r.n == 4 and r.ess == pytest.approx(2.0)
+    assert r.upper_bound == pytest.approx(min(1.0, 2.0 * (1 - 0.05 ** 0.25)))   # the zero-weight hits are not failures
     with pytest.raises(ValueError, match="positive total weight"):
         exceedance_probability(y, np.zeros(4), 0.0)
     with pytest.raises(ValueError, match=">= 0"):
@@ -109,19 +120,14 @@ def test_bound_terms_at_their_smallest_sample_sizes():
     assert clopper_pearson_upper(0.0, 1, 0.95) == pytest.approx(0.95) and clopper_pearson_upper(0.0, 0, 0.95) == 1.0
 
 
-def test_record_names_its_basis_binding_and_t_quantile():
+def test_record_names_its_basis_rule_and_size():
     y = np.r_[np.zeros(90), np.ones(10)]  # 90 of 100 beyond: eq. 6.10 is above the exact bound
-    r = exceedance_probability(y, np.full(100, 1 / 128), limit=0.0)  # total weight < 1 (binary-exact ESS = N)
+    r = exceedance_probability(y, np.full(100, 1 / 128), limit=0.0, sample_size="n")
     assert r.estimate == pytest.approx(0.9) and r.ess == pytest.approx(100)
-    assert r.bound_basis == "n" and r.bound_binding == "wald" and r.upper_bound == r.upper_bound_wald
-    assert r.t_quantile == pytest.approx(stats.t.ppf(0.95, 99)) and r.confidence == 0.95
-    assert exceedance_probability(y, None, limit=0.0, sample_size="n").bound_basis == "n"
-    e = exceedance_probability(y, np.full(100, 1 / 128), limit=0.0, sample_size="ess", confidence=0.9)
-    assert e.bound_basis == "ess" and e.t_quantile == pytest.approx(stats.t.ppf(0.9, 99))
-    two = exceedance_probability([0.0, 1.0], None, limit=0.5)  # n_b = 2: one degree of freedom
-    assert two.t_quantile == pytest.approx(stats.t.ppf(0.95, 1))
-    one = exceedance_probability([0.0, 1.0], [1.0, 1e-9], limit=0.5)  # ESS ~ 1: no t quantile
-    assert one.bound_basis == "ess" and np.isnan(one.t_quantile)
+    assert r.bound_basis == "n" and r.bound_rule == "eq_6_10" and r.upper_bound == r.upper_bound_wald
+    assert r.confidence == 0.95 and r.bound_sample_size == 100
+    e = exceedance_probability(y, np.full(100, 1 / 128), limit=0.0)
+    assert e.bound_basis == "event" and e.bound_rule == "clopper_pearson_event"
 
 
 @pytest.mark.parametrize("kwargs, match", [({"confidence": 0.0}, "confidence"), ({"confidence": 1.0}, "confidence"),

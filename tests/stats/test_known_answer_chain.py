@@ -40,7 +40,7 @@ from landsafe.lander import load_lander_spec
 from landsafe.stats.case_statistics import FAILURE_MODES, case_statistics, lander_limits
 from landsafe.stats.failure_models import build_failure_model
 
-RANGES = ranges_si(SamplingConfig().ranges)
+RANGES = ranges_si(SamplingConfig(proposal="shell").ranges)  # the thesis's shell, Table 6-1 box
 SPEC = load_lander_spec(Path(__file__).resolve().parents[2] / "config" / "landers" / "rll.yaml")
 LIMITS = lander_limits(SPEC)
 SLOPES = (8, 12, 16, 20, 24)
@@ -154,19 +154,25 @@ def test_case_estimates_match_the_closed_form(records):
 
 
 def test_case_upper_bounds_are_the_95_percent_bounds(records):
-    """Eq. 6.10 at confidence 0.95 on the conservative sample size min(N, ESS) = ESS."""
+    """Clopper-Pearson at 0.95 on the event's own effective size n* (Korn-Graubard), plus the GNC
+    mass outside Table 6-1's box (0.81 %)."""
     for rec, s in zip(records, SLOPES):
+        out = rec["gnc_mass_outside_box"]
+        assert out == pytest.approx(1.0 - 0.9919, abs=5e-4)
         for mode in FAILURE_MODES:
             m = rec["modes"][mode]
-            n_b = min(m["n"], m["ess"])
-            assert m["bound_basis"] == "ess"
+            n_b = m["n_star"]
+            assert m["bound_basis"] == "event" and m["bound_rule"] == "clopper_pearson_event"
+            assert 0.0 < n_b <= m["n"] and m["bound_sample_size"] == n_b
+            k = m["estimate"] * n_b
+            assert m["upper_bound_in_box"] == pytest.approx(stats.beta.ppf(0.95, k + 1.0, n_b - k), rel=1e-9)
+            assert m["upper_bound"] == pytest.approx(m["upper_bound_in_box"] + out, rel=1e-12)
             t = stats.t.ppf(0.95, n_b - 1.0)
             p = p_true(mode, s)
             closed = p + t * _se(p, n_b)
-            assert m["upper_bound"] == pytest.approx(closed, abs=4 * _se(p, n_b)), (mode, s)
-            # the bound lies one-sided t-quantile standard errors above the estimate
-            # (Wald: exactly 1; the exact binomial bound exceeds it by < 30 % here)
-            half = m["upper_bound"] - m["estimate"]
+            assert m["upper_bound_in_box"] == pytest.approx(closed, abs=4 * _se(p, n_b)), (mode, s)
+            # the bound lies about one-sided t-quantile standard errors above the estimate
+            half = m["upper_bound_in_box"] - m["estimate"]
             wald = t * _se(m["estimate"], n_b)
             assert 0.95 * wald <= half <= 1.3 * wald, (mode, s)
 

@@ -1,4 +1,4 @@
-"""Zero observed failures never mean zero probability (SPEC-INDEX "6.10 with weighted samples")."""
+"""Zero observed failures never mean zero probability (SPEC-INDEX "6.2 sampling and 6.10 bounds")."""
 
 import numpy as np
 import pytest
@@ -21,12 +21,16 @@ def records():
 
 
 def test_case_bound_at_zero_exceedances_is_exact(records):
+    """0 of N: w_max (1 - 0.05^(1/N)) + the GNC mass outside the box; on the shell of Table 6-1
+    w_max = |B| max p = 37.74 (the Gaussian peaks over the uniform density), not the largest sampled weight."""
     for rec in records:
         m = rec["modes"]["primary_stroke"]
-        n_b = min(m["n"], m["ess"])
+        assert rec["proposal"] == "shell" and rec["w_max"] == pytest.approx(37.74, abs=0.01)
+        assert rec["w_max"] > rec["largest_sampled_weight"]
         assert m["estimate"] == 0.0 and m["n_exceeding"] == 0 and m["upper_bound_wald"] == 0.0
-        assert m["upper_bound"] == pytest.approx(1.0 - 0.05 ** (1.0 / n_b), rel=1e-12)
-        assert m["upper_bound"] > 0.0
+        assert m["bound_rule"] == "zero_failure_w_max" and m["bound_sample_size"] == m["n"]
+        assert m["upper_bound_in_box"] == pytest.approx(rec["w_max"] * (1.0 - 0.05 ** (1.0 / m["n"])), rel=1e-12)
+        assert m["upper_bound"] == pytest.approx(m["upper_bound_in_box"] + rec["gnc_mass_outside_box"], rel=1e-12)
 
 
 @pytest.mark.parametrize("bound", ["upper95", "nominal"])
