@@ -10,6 +10,7 @@ run:
 sampling:
   n_samples: 4
   shard_size: 4
+  proposal: mixture        # the default proposal and box (docs/statistics.md, "Proposal")
 
 analysis_groups:
   - {name: RLL-C40-R-L, lander: RLL, feature: C40, soil: R, gravity: L, slopes_deg: [20, 30],

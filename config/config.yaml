@@ -9,17 +9,28 @@ run:
 
 
 # --- campaigns and statistics (docs/campaigns.md, docs/statistics.md) ---
-# Sampling shell, Table 6-1 pre-processing ranges (m s-1, deg); 300 samples per case (6.2.1).
+# Sampling proposal (docs/statistics.md, "Proposal"): the defensive mixture
+# q = alpha * (design GNC law cut to the box) + (1 - alpha) * uniform box. alpha = 0.7 and 450
+# touchdowns per case: ESS/N = 0.74, w_max = 1.42 < 1/alpha, so a mode with no failure in a case
+# has a 95 % bound of 1.42 (1 - 0.05^(1/450)) + 6e-5 (GNC mass outside the box) = 0.95 % <= 1 %.
+# Larger alpha lowers w_max and raises the ESS but weakens the defence when gnc: below is changed
+# (weights w' <= p' / ((1 - alpha) u)); smaller alpha needs more touchdowns (alpha 0.6: 500).
+# The box is about +-4.5 sigma of each Gaussian law of Table 6-1 (Rayleigh v_h to 4.5 sigma), so
+# the GNC mass outside it is 6e-5, not the 0.81 % of Table 6-1's own box (proposal: shell).
 sampling:
-  n_samples: 300
+  n_samples: 450
   shard_size: 25
+  proposal: mixture
+  alpha: 0.7
   ranges:
-    v_vertical: [1.0, 3.0]
+    v_vertical: [0.5, 3.5]
     v_horizontal: [0.0, 1.5]
     azimuth: [-180.0, 180.0]
     roll: [-180.0, 180.0]
-    pitch: [-5.0, 5.0]
-    yaw: [-5.0, 5.0]
+    pitch: [-7.5, 7.5]
+    yaw: [-7.5, 7.5]
+  # design_gnc: the law the mixture draws from (default Table 6-1); part of the sampling, so
+  # changing it re-simulates. The post-processing gnc: below only re-weights.
 
 # GNC dispersion, Table 6-1 post-processing (m s-1, deg). Read by post-processing only:
 # changing it re-weights the existing campaigns without re-running any simulation (6.3.1).
@@ -41,7 +52,7 @@ analysis_groups:
 
 statistics:
   confidence: 0.95
-  bound_sample_size: conservative
+  bound_sample_size: event        # Clopper-Pearson on the event's n*; w_max (1-(1-c)^(1/N)) at zero failures
   failed_runs: count_as_failure
   instability_family: lognormal
   failure_model_bound: upper95

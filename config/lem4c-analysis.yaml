@@ -14,9 +14,22 @@ landers:
 validation:
   enabled: false
 
+# The thesis's practice for the Table 6-3 comparison (SPEC-INDEX "6.2 sampling and 6.10 bounds"):
+# the uniform shell over Table 6-1's pre-processing ranges, and bounds on N (eq. 6.10).
 sampling:
   n_samples: 300
   shard_size: 25
+  proposal: shell
+  ranges:
+    v_vertical: [1.0, 3.0]
+    v_horizontal: [0.0, 1.5]
+    azimuth: [-180.0, 180.0]
+    roll: [-180.0, 180.0]
+    pitch: [-5.0, 5.0]
+    yaw: [-5.0, 5.0]
+
+statistics:
+  bound_sample_size: n
 
 analysis_groups:
   - {name: LEM-4C-F-R-L, lander: LEM-4C, feature: F, soil: R, gravity: L, slopes_deg: [0, 5, 10, 15, 20, 25]}

@@ -102,3 +102,24 @@ def test_real_simulator_shard_size_does_not_change_the_data(tmp_path):
         runs[size] = aggregate_shards(parts, 8, RANGES)
     xr.testing.assert_identical(runs[7], runs[50])
     assert set(np.unique(runs[7]["status"].values)) <= {0, 1, 2}
+
+
+def test_a_truncated_shard_is_refused_by_name_with_its_rebuild(tmp_path):
+    """Item 7 of issue 22: a shard cut short (a killed job) stops aggregation with the file's path
+    and the snakemake command that rebuilds it, not a raw netCDF 'HDF error'."""
+    from landsafe.campaigns.aggregate import UnreadableCampaignFile, read_campaign_file
+
+    case = "RLL-S10-F-R-L"
+    idx = list(range(6))
+    shard = tmp_path / "results" / "campaigns" / "shards" / case / "0000.nc"
+    write_netcdf(run_shard(sample_conditions(3, case, idx, RANGES), idx, analytic, MEASURES), shard, {"case_id": case})
+    assert read_campaign_file(shard).sizes["sample"] == 6
+    data = shard.read_bytes()
+    shard.write_bytes(data[: len(data) // 2])
+    with pytest.raises(UnreadableCampaignFile) as err:
+        aggregate_shards([shard], 6, RANGES)
+    message = str(err.value)
+    assert str(shard) in message and "truncated or corrupt" in message
+    assert f"rm {shard} && snakemake --configfile <your config> --cores 2 {shard}" in message
+    with pytest.raises(UnreadableCampaignFile, match="missing.nc"):
+        read_campaign_file(tmp_path / "missing.nc")
