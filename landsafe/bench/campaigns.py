@@ -1,6 +1,10 @@
-"""Benchmark of the sampling shell with the real simulator: prints wall time per touchdown.
+"""Benchmark of a case's sampling with the real simulator: prints wall time per touchdown.
 
     python -m landsafe.bench campaigns RLL-S20-C40-R-L --samples 6 --lander config/landers/rll.yaml
+    python -m landsafe.bench campaigns RLL-S20-C40-R-L --samples 40 --proposal shell --lander ...
+
+``--proposal`` picks the sampling proposal (default mixture, the config default; shell = the
+thesis's uniform box with its Table 6-1 ranges), so the cost of their touchdowns can be compared.
 
 Prints figures only (no assertion): samples, status counts, seconds per sample, and the
 projected single-core wall time of a 300-sample case.

@@ -50,13 +50,14 @@ def drop_tests(tests, settings: dict[str, TouchdownConfig]) -> list[dict]:
 
 def ensemble(slope: float, n: int, seed: int, settings: dict[str, TouchdownConfig]) -> dict:
     """Both engines over the first ``n`` samples of case LEM-4C-S{slope}-F-R-L."""
-    from landsafe.campaigns.config import SamplingRanges
+    from landsafe.campaigns.config import TABLE_6_1_RANGES
     from landsafe.campaigns.sampling import ranges_si, sample_conditions
     from landsafe.touchdown.terrain import plane_terrain
 
     spec = load_lander_spec(LEM4C)
     case_id = f"LEM-4C-S{int(round(slope)):02d}-F-R-L"
-    cond = sample_conditions(seed, case_id, list(range(n)), ranges_si(SamplingRanges()))
+    # the thesis's shell on Table 6-1's box: the engine comparison's samples, as recorded in docs
+    cond = sample_conditions(seed, case_id, list(range(n)), ranges_si(TABLE_6_1_RANGES))
     terrain = plane_terrain(slope)
     out = {"case": case_id, "n": n}
     for engine in ENGINES:

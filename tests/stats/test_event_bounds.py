@@ -101,3 +101,30 @@ def test_event_bound_covers_a_tail_event_under_the_default_mixture():
         n_star.append(r.n_star / r.ess)
     assert covered / seeds >= 0.95 - 3 * np.sqrt(0.95 * 0.05 / seeds)
     assert np.median(n_star) > 1.0                        # the tail event's n* exceeds Kish's ESS
+
+
+def test_default_sampling_bounds_a_never_failing_case_at_most_1_percent():
+    """Item 6 of issue 22: with the default sampling (mixture, alpha 0.7, 450 touchdowns, the wide box)
+    a case without a single failure has every 95 % bound <= 1 % (outside mass included), ESS/N >= 0.6."""
+    from landsafe.campaigns.aggregate import aggregate_shards
+    from landsafe.campaigns.config import SamplingConfig
+    from landsafe.campaigns.sampling import sample_conditions
+    from landsafe.campaigns.shards import SampleResult, run_shard
+    from landsafe.stats.case_statistics import case_statistics
+
+    cfg = SamplingConfig()
+    box = ranges_si(cfg.ranges)
+    q = Proposal.from_sampling(cfg, box)
+    idx = list(range(cfg.n_samples))
+    safe = {"stability_distance": 0.5, "ground_clearance": 0.4, "primary_stroke": 0.1, "secondary_tension": 0.0,
+            "secondary_compression": 0.0}
+    ds = run_shard(sample_conditions(1, "TOY-S10-F-R-L", idx, box, 0.0, q), idx,
+                   lambda c: SampleResult("stable", "", safe), {k: ("m", k) for k in safe})
+    rec = case_statistics(aggregate_shards([ds], cfg.n_samples, box, q),
+                          {"instability": 0.0, "ground_contact": 0.0, "primary_stroke": 0.3,
+                           "secondary_tension": 0.05, "secondary_compression": 0.14})
+    assert rec["proposal"] == "mixture" and rec["ess"] / cfg.n_samples >= 0.6
+    expected = 1.4237 * (1 - 0.05 ** (1 / 450)) + 6.05e-5
+    for mode, m in rec["modes"].items():
+        assert m["bound_rule"] == "zero_failure_w_max", mode
+        assert m["upper_bound"] == pytest.approx(expected, rel=1e-3) and m["upper_bound"] <= 0.01, mode
