@@ -158,10 +158,17 @@ def max_weight(distributions: Mapping, proposal) -> float:
     prod_u, prod_d = 1.0, 1.0
     for name, p in distributions.items():
         lo, hi = proposal.ranges[name]
-        pk = lambda x, p=p: condition_weights(x, p, (lo, hi))  # noqa: E731
-        prod_u *= _ratio_minimum(lambda x: np.full(np.shape(x), 1.0 / (hi - lo)), pk, lo, hi)
+        def pk(x, p=p, r=(lo, hi)):
+            return condition_weights(x, p, r)
+
+        def uk(x, width=hi - lo):
+            return np.full(np.shape(x), 1.0 / width)
+
+        prod_u *= _ratio_minimum(uk, pk, lo, hi)
         if design:
-            dk = lambda x, d=design[name]: condition_weights(x, d, (lo, hi))  # noqa: E731
+            def dk(x, d=design[name], r=(lo, hi)):
+                return condition_weights(x, d, r)
+
             prod_d *= _ratio_minimum(dk, pk, lo, hi)
     den = proposal.alpha * prod_d + (1.0 - proposal.alpha) * prod_u
     return float(1.0 / den) if den > 0 else float("inf")
