@@ -1,13 +1,14 @@
 """Benchmark of a case's sampling with the real simulator: prints wall time per touchdown.
 
     python -m landsafe.bench campaigns RLL-S20-C40-R-L --samples 6 --lander config/landers/rll.yaml
-    python -m landsafe.bench campaigns RLL-S20-C40-R-L --samples 40 --proposal shell --lander ...
+    python -m landsafe.bench campaigns RLL-S20-C40-R-L --samples 40 --warmup --proposal shell --lander ...
 
 ``--proposal`` picks the sampling proposal (default mixture, the config default; shell = the
-thesis's uniform box with its Table 6-1 ranges), so the cost of their touchdowns can be compared.
+thesis's uniform box with its Table 6-1 ranges), so the cost of their touchdowns can be compared;
+the CPU seconds of the process are printed beside the wall time, for a shared host.
 
 Prints figures only (no assertion): samples, status counts, seconds per sample, and the
-projected single-core wall time of a 300-sample case.
+projected single-core wall time of a case of the default ``sampling.n_samples``.
 """
 
 from __future__ import annotations
@@ -24,21 +25,24 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=20260101)
     parser.add_argument("--proposal", choices=("mixture", "gnc", "shell"), default="mixture",
                         help="sampling proposal (default: the config default, mixture)")
-    parser.add_argument("--first", type=int, default=0, help="index of the first sample (skip warm-up samples)")
+    parser.add_argument("--warmup", action="store_true", help="run 2 samples first, so that JIT time is not timed")
     args = parser.parse_args(argv)
 
     from landsafe.campaigns.aggregate import status_counts
+    from landsafe.campaigns.config import SamplingConfig
     from landsafe.campaigns.shards import run_case_shard
 
-    sampling = {"n_samples": args.first + args.samples, "shard_size": args.samples, "proposal": args.proposal}
-    if args.first % args.samples:
-        parser.error("--first must be a multiple of --samples (whole shards)")
-    t0 = time.perf_counter()
-    ds = run_case_shard(args.case, args.first // args.samples, args.seed, sampling, args.lander)
-    wall = time.perf_counter() - t0
+    sampling = {"n_samples": args.samples, "shard_size": args.samples, "proposal": args.proposal}
+    per_case = SamplingConfig().n_samples
+    if args.warmup:
+        run_case_shard(args.case, 0, args.seed, {**sampling, "n_samples": 2, "shard_size": 2}, args.lander)
+    t0, c0 = time.perf_counter(), time.process_time()
+    ds = run_case_shard(args.case, 0, args.seed, sampling, args.lander)
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     per = wall / args.samples
-    print(f"case {args.case} ({args.proposal}): {args.samples} samples in {wall:.1f} s ({per:.2f} s/sample, first includes JIT "
-          f"warm-up); status {status_counts(ds)}; 300 samples ~ {300 * per / 60:.1f} min on one core")
+    print(f"case {args.case} ({args.proposal}): {args.samples} samples in {wall:.1f} s wall, {cpu:.1f} s CPU "
+          f"({per:.2f} s/sample wall, {cpu / args.samples:.3f} s/sample CPU{'' if args.warmup else ', JIT included'}"
+          f"); status {status_counts(ds)}; {per_case} samples ~ {per_case * per / 60:.1f} min on one core")
     return 0
 
 

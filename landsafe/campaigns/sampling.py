@@ -87,8 +87,8 @@ def sample_conditions(seed: int, case_id: str, indices: Sequence[int], ranges: M
     if mixed:
         out = proposal.draw(u[:, :len(CONDITIONS)], component)
     else:
-        out = {name: np.array([ranges[name][0] + (ranges[name][1] - ranges[name][0]) * u[j, k]
-                               for j in range(idx.size)]) for k, name in enumerate(CONDITIONS)}
+        out = {name: ranges[name][0] + (ranges[name][1] - ranges[name][0]) * u[:, k]
+               for k, name in enumerate(CONDITIONS)}
     out["x_offset"], out["y_offset"] = np.empty(idx.size), np.empty(idx.size)
     for j in range(idx.size):  # scalar libm calls: the positions stay bit-identical to the shell's record
         radius = position_radius * math.sqrt(u[j, 6])  # uniform in area
