@@ -19,7 +19,7 @@ run:
 # the GNC mass outside it is 6e-5, not the 0.81 % of Table 6-1's own box (proposal: shell).
 sampling:
   n_samples: 450
-  shard_size: 25
+  shard_size: 45                  # 10 jobs per case (70 in all, 84 before): each job costs ~2.5 s CPU to start
   proposal: mixture
   alpha: 0.7
   ranges:
