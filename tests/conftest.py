@@ -21,3 +21,23 @@ def shared_data() -> Path:
     if not SHARED_DATA.is_dir():
         pytest.skip("../shared/data is absent (a user's clone has no shared folder)")
     return SHARED_DATA
+
+
+@pytest.fixture(scope="session")
+def slurm_tutorial(tmp_path_factory) -> tuple[Path, str]:
+    """Tutorial 4 (docs/tutorials/slurm.md) run as written on the one-node SLURM, in a fresh copy
+    of the workflow: its tested blocks submit the CI case study through the shipped profile.
+    Shared by tests/docs/test_tutorials.py and tests/workflow/test_cluster.py (one cluster run).
+    Returns the workflow directory and the log. Skips when no SLURM node answers, unless
+    LANDSAFE_REQUIRE_CLUSTER=1 (set by .ci/run, which starts the cluster)."""
+    import os
+
+    from tutorials import node_cpus, run_tutorial
+
+    if node_cpus() is None:
+        message = "no SLURM node answers (start one: workflow/profiles/slurm/local-cluster.sh start)"
+        if os.environ.get("LANDSAFE_REQUIRE_CLUSTER") == "1":
+            pytest.fail(message + "; LANDSAFE_REQUIRE_CLUSTER=1")
+        pytest.skip(message)
+    workdir = copy_workflow(tmp_path_factory.mktemp("slurm") / "wf")
+    return workdir, run_tutorial("slurm.md", workdir, timeout=2400)

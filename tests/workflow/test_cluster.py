@@ -1,50 +1,28 @@
 """The SLURM path, proven on a real one-node cluster (workflow/profiles/slurm/local-cluster.sh).
 
-Runs config/ci.yaml with the shipped SLURM profile and checks that every job went out through
-sbatch and that every result equals in value the local ``--cores 2`` run. Skips when no cluster
+Runs config/ci.yaml with the shipped SLURM profile, by the commands of docs/tutorials/slurm.md
+(the ``slurm_tutorial`` fixture, shared with tests/docs/test_tutorials.py), and checks that
+every job went out through sbatch and that every result equals in value the local
+``--cores 2`` run. Skips when no cluster
 answers, unless LANDSAFE_REQUIRE_CLUSTER=1 (set by .ci/run, which starts the cluster)."""
 
 from __future__ import annotations
 
-import os
 import re
-import shutil
-import subprocess
 
 import pytest
 
-from workflow_helpers import copy_workflow, result_differences, run_snakemake
+from workflow_helpers import result_differences
 
 pytestmark = [pytest.mark.workflow, pytest.mark.cluster]
 
 
-def _node_cpus() -> int | None:
-    """CPUs of the first idle node, or None when no SLURM controller answers."""
-    if shutil.which("sinfo") is None:
-        return None
-    proc = subprocess.run(["sinfo", "-h", "-N", "-o", "%c %T"], capture_output=True, text=True, timeout=30)
-    for line in proc.stdout.splitlines():
-        cpus, state = line.split()[:2]
-        if state.rstrip("*") in {"idle", "mixed"}:
-            return int(cpus)
-    return None
-
-
 @pytest.fixture(scope="module")
-def slurm_run(tmp_path_factory):
-    cpus = _node_cpus()
-    if cpus is None:
-        message = "no SLURM node answers (start one: workflow/profiles/slurm/local-cluster.sh start)"
-        if os.environ.get("LANDSAFE_REQUIRE_CLUSTER") == "1":
-            pytest.fail(message + "; LANDSAFE_REQUIRE_CLUSTER=1")
-        pytest.skip(message)
-    workdir = copy_workflow(tmp_path_factory.mktemp("slurm") / "wf")
-    # --cores = the node's CPUs, so that group jobs fit the node (docs/cluster.md); a 5 s first
-    # status check instead of 40 s: one-node jobs start at once
-    proc = run_snakemake(workdir, "--profile", "workflow/profiles/slurm", "--cores", str(cpus),
-                         "--slurm-init-seconds-before-status-checks", "5", "--configfile", "config/ci.yaml",
-                         timeout=2400)
-    return workdir, proc.stdout + proc.stderr
+def slurm_run(slurm_tutorial):
+    """The CI case study through the SLURM profile: tutorial 4's commands as written
+    (docs/tutorials/slurm.md; ``--cores`` = the node's CPUs so that group jobs fit the node, a 5 s
+    first status check: one-node jobs start at once). The fixture is in tests/conftest.py."""
+    return slurm_tutorial
 
 
 def test_every_job_went_through_sbatch(slurm_run):
