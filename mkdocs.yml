@@ -43,10 +43,12 @@ nav:
           - Configuration models: api/config.md
           - Lander: api/lander.md
           - Touchdown: api/touchdown.md
+          - Campaigns: api/campaigns.md
           - Statistics: api/stats.md
           - Terrain and rasters: api/terrain.md
           - Dispersion: api/dispersion.md
           - Assessment: api/assessment.md
+          - Files, paths, provenance: api/conventions.md
 
 hooks:
   - docs/hooks/config_reference.py
@@ -61,6 +63,7 @@ markdown_extensions:
   - tables
   - toc:
       permalink: true
+  - pymdownx.highlight
   - pymdownx.superfences
   - pymdownx.details
 
@@ -77,7 +80,6 @@ plugins:
             show_root_heading: true
             show_root_full_path: false
             show_signature_annotations: true
-            separate_signature: true
             members_order: source
             heading_level: 2
             merge_init_into_class: true

@@ -9,6 +9,7 @@ but the page's short introduction.
 
 from __future__ import annotations
 
+import html
 import json
 import re
 import types
@@ -100,6 +101,12 @@ def _cell(text: str) -> str:
     return str(text).replace("|", "\\|").replace("\n", " ")
 
 
+def _code(text: str) -> str:
+    """Inline code inside a table cell: raw HTML, so that a `|` (str | None) does not split the
+    cell and shows without the backslash Markdown code spans keep."""
+    return "<code>" + html.escape(str(text)).replace("|", "&#124;") + "</code>"
+
+
 def _sections(root: type, base: type, prefix: str = "") -> list[tuple[str, type]]:
     """(path, model) for the root and every nested model, depth first, each model once per path."""
     out = [(prefix, root)]
@@ -122,10 +129,10 @@ def _table(path: str, model: type, base: type, level: str, alternative: bool = F
         default = _default(info, base)
         if len(default) > 120:
             default = default[:117] + "..."
-        lines.append("| " + " | ".join(_cell(x) for x in (
-            f"`{key}`", f"`{_type_name(info.annotation)}`", f"`{unit}`" if unit else "",
-            f"`{default}`" if default not in ("required", "(section)") else default,
-            _constraints(info), info.description or "")) + " |")
+        cells = (f"`{key}`", _code(_type_name(info.annotation)), _code(unit) if unit else "",
+                 _code(default) if default not in ("required", "(section)") else default,
+                 _cell(_constraints(info)), _cell(info.description or ""))
+        lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 

@@ -3,6 +3,7 @@ default, as the pydantic models and the JSON Schema declare them (docs/hooks/con
 
 from __future__ import annotations
 
+import html
 import importlib.util
 import re
 from pathlib import Path
@@ -30,7 +31,8 @@ def _rows(page: str) -> dict[str, list[str]]:
     for line in page.splitlines():
         match = re.match(r"^\| `([^`]+)` \| (.*) \|$", line)
         if match:
-            rows[match.group(1)] = [c.strip() for c in re.split(r"(?<!\\)\|", match.group(2))]
+            cells = re.split(r"(?<!\\)\|", match.group(2))
+            rows[match.group(1)] = [html.unescape(re.sub(r"<[^>]+>|`", "", c)).strip() for c in cells]
     return rows
 
 
@@ -42,7 +44,7 @@ def test_every_config_key_has_a_row_with_unit_and_description(page):
     for key, cells in rows.items():
         assert len(cells) == 5, f"{key}: {cells}"
         _, unit, default, _, description = cells
-        assert unit.strip("`"), f"{key}: no unit"
+        assert unit, f"{key}: no unit"
         assert description, f"{key}: no description"
         assert default, f"{key}: no default column"
 
@@ -50,9 +52,12 @@ def test_every_config_key_has_a_row_with_unit_and_description(page):
 def test_defaults_are_the_models(page):
     rows = _rows(page)
     n_samples = Config().sampling.n_samples
-    assert rows["sampling.n_samples"][2] == f"`{n_samples}`"
-    assert rows["sampling.n_samples"][1] == f"`{Config.model_fields['sampling'].annotation.model_fields['n_samples'].json_schema_extra['unit']}`"
-    assert rows["run.seed"][2] == f"`{Config().run.seed}`"
+    sampling = Config.model_fields["sampling"].annotation
+    assert rows["sampling.n_samples"][2] == str(n_samples)
+    assert rows["sampling.n_samples"][1] == sampling.model_fields["n_samples"].json_schema_extra["unit"]
+    assert rows["run.seed"][2] == str(Config().run.seed)
+    assert rows["sites.<name>.dtm"][0] == "str | None", "a | inside a cell split it"
+    assert rows["touchdown.dt"][1] == "s"
     assert ">= 0" in rows["run.seed"][3]
 
 
