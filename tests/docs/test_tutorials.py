@@ -27,8 +27,9 @@ from tutorials import TESTED, code_blocks, run_tutorial, runnable_blocks
 from workflow_helpers import SHARED_DATA, copy_workflow
 
 PAGES = ("default-case-study.md", "own-dtm.md", "gnc-change.md", "slurm.md")
-SAFETY_ROWS = ("instability", "inadvertent ground contact", "primary stroke limit", "secondary stroke, compression",
-               "secondary stroke, tension", "any failure")
+#: The rows of safety.md that tutorial 1 explains (lower case).
+SAFETY_ROWS = ("instability", "inadvertent ground contact", "primary strut stroke limit",
+               "secondary strut stroke limit (compression)", "secondary strut stroke limit (tension)", "any failure")
 
 
 # --- the pages themselves (fast) ---------------------------------------------------------------
@@ -86,7 +87,7 @@ def test_tutorial_1_default_case_study(tutorial_1, tutorial_dir):
     safety_md = (tutorial_dir / "results" / "assessment" / "ci-site" / "safety.md").read_text()
     assert safety_md in tutorial_1, "the page's `cat safety.md` did not print the table"
     for row in SAFETY_ROWS:
-        assert row in safety_md, f"safety.md has no row '{row}' (the page explains it)"
+        assert row in safety_md.lower(), f"safety.md has no row '{row}' (the page explains it)"
     doc = json.loads((tutorial_dir / "results" / "assessment" / "ci-site" / "safety.json").read_text())
     text = json.dumps(doc)
     for column in ("p_safe_p0", "p_safe_p1", "p_nodata_p0", "p_outside_p0", "p_safe_if_unassessed_safe_p0"):
@@ -135,7 +136,7 @@ def test_tutorial_2_own_dtm(shared_data, tutorial_3, tutorial_dir):
     safety_md = (site / "safety.md").read_text()
     assert safety_md in log
     for row in SAFETY_ROWS:
-        assert row in safety_md
+        assert row in safety_md.lower()
     with rasterio.open(shared_data / "moon_s85_nac_stereo_1p08m.tif") as src, \
             rasterio.open(tutorial_dir / "results" / "terrain" / "nac-s85" / "slope.tif") as slope:
         assert slope.crs.to_wkt() == src.crs.to_wkt()
