@@ -52,6 +52,7 @@ nav:
 
 hooks:
   - docs/hooks/config_reference.py
+  - docs/hooks/sphinx_roles.py
 
 exclude_docs: |
   hooks/
