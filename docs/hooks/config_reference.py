@@ -108,11 +108,26 @@ def _code(text: str) -> str:
 
 
 def _sections(root: type, base: type, prefix: str = "") -> list[tuple[str, type]]:
-    """(path, model) for the root and every nested model, depth first, each model once per path."""
+    """(path, model) for the root and every nested model, depth first.
+
+    Sibling fields of the same choice of models (the six GNC conditions, each one of three
+    dispersion families) share one entry per model, under ``<a | b | ...>``."""
     out = [(prefix, root)]
+    siblings: dict[tuple, list[str]] = {}
     for name, info in root.model_fields.items():
-        for suffix, model in _models_in(info.annotation, base):
-            out += _sections(model, base, f"{prefix}.{name}{suffix}" if prefix else f"{name}{suffix}")
+        found = tuple(_models_in(info.annotation, base))
+        if len(found) > 1:
+            siblings.setdefault(found, []).append(name)
+    done = set()
+    for name, info in root.model_fields.items():
+        found = tuple(_models_in(info.annotation, base))
+        key = siblings.get(found, [name]) if len(found) > 1 else [name]
+        if tuple(key) in done:
+            continue
+        done.add(tuple(key))
+        shown = key[0] if len(key) == 1 else "<" + " | ".join(key) + ">"
+        for suffix, model in found:
+            out += _sections(model, base, f"{prefix}.{shown}{suffix}" if prefix else f"{shown}{suffix}")
     return out
 
 
@@ -129,7 +144,7 @@ def _table(path: str, model: type, base: type, level: str, alternative: bool = F
         default = _default(info, base)
         if len(default) > 120:
             default = default[:117] + "..."
-        cells = (f"`{key}`", _code(_type_name(info.annotation)), _code(unit) if unit else "",
+        cells = (_code(key), _code(_type_name(info.annotation)), _code(unit) if unit else "",
                  _code(default) if default not in ("required", "(section)") else default,
                  _cell(_constraints(info)), _cell(info.description or ""))
         lines.append("| " + " | ".join(cells) + " |")

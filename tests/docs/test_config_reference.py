@@ -29,16 +29,17 @@ def _rows(page: str) -> dict[str, list[str]]:
     """key path -> cells (type, unit, default, constraints, description) of each table row."""
     rows = {}
     for line in page.splitlines():
-        match = re.match(r"^\| `([^`]+)` \| (.*) \|$", line)
+        match = re.match(r"^\| <code>(.*?)</code> \| (.*) \|$", line)
         if match:
             cells = re.split(r"(?<!\\)\|", match.group(2))
-            rows[match.group(1)] = [html.unescape(re.sub(r"<[^>]+>|`", "", c)).strip() for c in cells]
+            rows[html.unescape(match.group(1))] = [html.unescape(re.sub(r"<[^>]+>|`", "", c)).strip() for c in cells]
     return rows
 
 
 def test_every_config_key_has_a_row_with_unit_and_description(page):
     rows = _rows(page)
     assert "sampling.n_samples" in rows and "sites.<name>.landing_zone.size" in rows
+    assert "gnc.<v_vertical | v_horizontal | azimuth | roll | pitch | yaw>.three_sigma" in rows
     for section in Config.model_fields:
         assert section in rows, f"top-level key {section} missing"
     for key, cells in rows.items():
