@@ -4,21 +4,24 @@
                 contact mode resolved (dt = 0.5 / sqrt(k / m_lower), at most the default step):
                 peak primary stroke, secondary compression, min d_stab and the outcome
                 (docs/touchdown.md, convergence section; about 40 s).
-``--obstacle``  drop tests 1-3 with the obstacle face moved by a gap from the leading pad rims at
-                t = 0: when the leading pads reach the ground and the face, and the outcome
-                (docs/touchdown.md, validation section).
+``--obstacle``  drop tests 1-3 with the obstacle face moved by an offset along the ramp from where
+                the leading pads land (``drop_tests.leading_landing``): when the leading pads
+                reach the ground and the face, and the outcome (docs/touchdown.md, validation
+                section).
 ``--pivot [-n N]``  the pivot-energy diagnostic (``landsafe.touchdown.validation.pivot_energy``) per
                 run: drop tests 1-4, then N Table 6-1 lunar touchdowns of the LEM-4C per slope
                 (15 / 20 / 25 deg): angular momentum about the leading-pad line (and its body-spin
                 part), the tipping barrier, E_rot / E_b and the run's outcome.
-``--calibrate``  joint sweep of the open readings against drop tests 1-4 (issue #17): pad-rock
-                contact damping ratio, pad mass, obstacle face position and height, ramp
-                friction, bending-rod yield forces; a set is admissible when test 1 is stable,
-                test 2 unstable, test 3 stable, test 4 stable with a rebound and the reported
-                peaks are within 20 % (T1 tilt 21.2 deg, s_p1 95 mm; T3 s_p1 140 mm, secondary
-                compression 44-80 mm; T4 tension 10-14 mm, s_p1 84 mm). Test 2 is run first and
-                the others only where it tips (docs/touchdown.md, calibration section).
-                ``near`` / ``high-mu`` name the subsets rerun with ``--engine drake``.
+``--calibrate [kerb|mass]``  joint sweep of the open readings against drop tests 1-4 with the kerb
+                where the leading pads land (issue #21): ramp friction, pad-rock contact damping
+                ratio, pad mass, kerb height and face offset (``kerb``); bending-rod yield forces
+                and the measured mass properties within Table 4-1's tolerances (``mass``). A
+                set is admissible when test 1 is stable, test 2 unstable, test 3 stable, test 4
+                stable with a rebound, the reported peaks and times (T1 at rest at 0.68 s, T2
+                past its boundary at 0.66 s) are within 20 % (T1 tilt 21.2 deg, s_p1 95 mm; T3
+                s_p1 140 mm, secondary compression 44-80 mm; T4 tension 10-14 mm, s_p1 84 mm)
+                and the peaks move < 3 % when dt halves. Test 2 is run first and the others
+                only where it tips (``--full``: always) (docs/touchdown.md, "Joint calibration").
 ``--set-down``  the set-down ladder (issue #17): LEM-4C aligned with a 15 deg rigid slope, mu 0.5,
                 lunar g, 3 s, rest stop held off, from v 0 / gap 0 to 0.5 m/s; per start the
                 drift and a per-step account per pad of its downhill displacement while sticking,
@@ -29,6 +32,9 @@
                 and strut friction, obstacle face): min d_stab, and every 5 ms from the leading
                 pads' contact the angular momentum about their line, its body-spin part and
                 E_rot / E_b (docs/touchdown.md, "The leading impact of drop test 2").
+``--pad-line``   drop test 2 per candidate of issue #21 item 3, both engines: the COM's distance
+                from the leading-pad line, tilt and leading strokes; figure
+                docs/figures/drop_test_2_pad_line.png (``landsafe.bench.pad_line``).
 ``--friction SPEC [-n N]``  N Table 6-1 lunar touchdowns of SPEC on rigid planes (0 and 15 deg)
                 per pad friction coefficient: quantiles of the secondary tension stroke
                 (docs/lander.md, RLL).
@@ -47,24 +53,22 @@ from landsafe.lander import load_lander_spec
 from landsafe.touchdown import simulate_touchdown
 from landsafe.touchdown.config import TouchdownConfig, ValidationConfig
 from landsafe.touchdown.plant import build_model
-from landsafe.touchdown.terrain import Obstacle, Terrain, plane_terrain
+from landsafe.touchdown.terrain import plane_terrain
 from landsafe.touchdown.validation.drop_tests import DROP_TESTS, drop_test_setup
 from landsafe.touchdown.validation.pivot_energy import pivot_energy
 
 CONTACT_GRID = {0.0: (5e8, 2e9, 1e10), 0.1: (5e8, 2e9, 1e10), 0.2: (2e7, 1e8, 5e8, 2e9, 1e10),
                 1.0: (2e7, 1e8, 5e8, 2e9, 1e10)}
 """Damping ratio -> contact stiffnesses [N/m] of the sweep (2.4e10 is eq. 3.2's Hertz value)."""
-GAPS = (0.1, 0.0, -0.04, -0.07, -0.1, -0.15)
-"""Obstacle-face offsets [m] of the sweep (+0.1 is the default reading)."""
+OFFSETS = (0.0, 0.02, -0.02, 0.05, 0.1)
+"""Obstacle-face offsets [m] along the ramp from the leading pads' landing of the sweep (0 is the default)."""
 
 
-def _drop(spec, number, settings, gap=None, record=False, cfg=None):
+def _drop(spec, number, settings, offset=None, record=False, cfg=None):
     cfg = cfg or ValidationConfig()
-    terrain, cond, mu = drop_test_setup(spec, DROP_TESTS[number], cfg)
-    if gap is not None and gap != cfg.obstacle_gap and terrain.obstacle is not None:
-        # the config keeps gaps >= 0: shift the face instead
-        terrain = Terrain(slope=terrain.slope, obstacle=Obstacle(distance=terrain.obstacle.distance - cfg.obstacle_gap
-                                                                  + gap, height=terrain.obstacle.height))
+    if offset is not None:
+        cfg = cfg.model_copy(update={"obstacle_offset": offset})
+    terrain, cond, mu = drop_test_setup(spec, DROP_TESTS[number], cfg, settings)
     return simulate_touchdown(spec, terrain, cond, "R", "E", settings=settings, mu=mu, record=record)
 
 
@@ -86,15 +90,15 @@ def obstacle_sweep() -> list[dict]:
     spec = load_lander_spec(LEM4C)
     settings = TouchdownConfig(t_max=1.5, record_every=1)
     rows = []
-    for gap in GAPS:
+    for offset in OFFSETS:
         for number in (1, 2, 3):
-            res = _drop(spec, number, settings, gap=gap, record=True)
+            res = _drop(spec, number, settings, offset=offset, record=True)
             ds = res.timeseries
             lead = [1, 2] if number != 3 else [1]
             ground = ds.pad_normal_force.sel(leg=lead).max("leg").values > 0.0
             face = ds.obstacle_force.sel(leg=lead).max("leg").values > 0.0
             t = ds.time.values
-            rows.append({"gap": gap, "test": number, "status": res.status,
+            rows.append({"offset": offset, "test": number, "status": res.status,
                          "t_ground": float(t[ground.argmax()]) if ground.any() else math.nan,
                          "t_face": float(t[face.argmax()]) if face.any() else math.nan, **res.measures})
     return rows
@@ -115,49 +119,91 @@ def friction_sweep(spec_path: str, n: int, coefficients=(0.5, 0.7, 1.0)) -> list
 
 
 CALIBRATION_GRID = {
-    "contact_damping_ratio": (0.05, 0.2, 0.5, 1.0),   # pad-rock normal damping (restitution ~0.85 ... 0)
-    "pad_mass": (2.7, 5.4),                           # kg (Annex A2: 2.70)
-    "gap": (0.1, 0.0, -0.05),                         # m, face from the leading rims at t = 0
-    "obstacle_height": (0.1, 0.2),                    # m
-    "mu_ramp": (0.2, 0.25, 0.3, 0.4, 0.5, 0.7),
-    "rod_yield": (0.9, 1.0, 1.1),                     # x the Table 3-3 yield forces
+    "mu_ramp": (0.2, 0.25, 0.3, 0.4, 0.5),            # 1, pad on the concrete ramp (not stated)
+    "contact_damping_ratio": (0.05, 0.2, 1.0),        # pad-rock normal damping (restitution ~0.85 ... 0)
+    "pad_mass": (2.7, 4.0),                           # kg (Annex A2: 2.70)
+    "obstacle_height": (0.05, 0.1, 0.2),              # m, kerb face height (calibrated reading)
+    "offset": (-0.02, 0.0, 0.02),                     # m, face from the leading rims at landing, along the ramp
+    "rod_yield": (1.0,),                              # x the Table 3-3 yield forces
+    "x_com": (None,),                                 # m, COM above the baseplate; None: the spec's (118 mm)
+    "i_xx": (None,),                                  # kg m2, None: the spec's (153.2)
+    "clearance": (None,),                             # m, x_gc; None: the spec's (778 mm, Table 5-1)
 }
-"""The joint sweep of ``--calibrate`` (4 x 2 x 3 x 2 x 6 x 3 = 864 sets)."""
-CALIBRATION_REFINED = {
-    "contact_damping_ratio": (0.2, 1.0), "pad_mass": (2.7,), "gap": (-0.05, -0.08), "obstacle_height": (0.2,),
-    "mu_ramp": (0.25, 0.26, 0.27), "rod_yield": (1.1, 1.2, 1.3),
+"""``--calibrate`` (``kerb``): the kerb and the contact readings, mass properties at the spec's
+(5 x 3 x 2 x 3 x 3 = 270 sets)."""
+CALIBRATION_MASS = {
+    "mu_ramp": (0.2, 0.25, 0.3), "contact_damping_ratio": (0.2,), "pad_mass": (2.7,), "obstacle_height": (0.05, 0.1),
+    "offset": (0.0,),
+    "rod_yield": (0.9, 1.0, 1.1),                     # Table 3-3 gives no tolerance: +-10 % (fit of one sample)
+    "x_com": (0.107, 0.115, 0.119),                   # Table 4-1: 115 +4 / -8 mm
+    "i_xx": (141.4, 158.7),                           # Table 4-1: 141.4 +17.3 / -0 kg m2
+    "clearance": (0.778, 0.806),                      # Table 5-1 778 mm; Table 4-1 measured 806 mm
 }
-"""``--calibrate refined``: around the sets of the coarse sweep that tip test 2 with the right
-outcomes elsewhere, with rod yields beyond the +-10 % read as Table 3-3's fit tolerance."""
-CALIBRATION_NEAR = tuple({"contact_damping_ratio": 1.0, "pad_mass": 2.7, "gap": -0.05, "obstacle_height": 0.2,
-                          "mu_ramp": mu, "rod_yield": y} for mu, y in ((0.25, 1.3), (0.26, 1.2), (0.26, 1.3)))
-"""``--calibrate near``: the three sets of the refined sweep within 20 % on every peak (compiled
-engine, docs/touchdown.md), to rerun on the Drake engine."""
-CALIBRATION_HIGH_MU = {
-    "mu_ramp": (0.3, 0.5), "pad_mass": (2.7, 5.4), "contact_damping_ratio": (0.2, 1.0), "gap": (0.1, 0.0, -0.05),
-    "obstacle_height": (0.2,), "rod_yield": (1.0,),
-}
-"""``--calibrate high-mu``: ramp friction above tan 15 deg over the readings that move test 2's
-margin most on the compiled engine (damping, face, pad mass), for the Drake engine's test 2;
-ordered so that the sets nearest to tipping on the compiled engine (mu 0.3, 2.7 kg) run first."""
-CALIBRATIONS = {"coarse": CALIBRATION_GRID, "refined": CALIBRATION_REFINED, "near": CALIBRATION_NEAR,
-                "high-mu": CALIBRATION_HIGH_MU}
+"""``--calibrate mass``: rod yield and the measured mass properties within their tolerances around
+the kerb sweep's nearest sets (3 x 2 x 3 x 3 x 2 x 2 = 216 sets)."""
+CALIBRATIONS = {"kerb": CALIBRATION_GRID, "mass": CALIBRATION_MASS}
 TARGETS = {(1, "max_tilt"): (21.2, 21.2), (1, "s_p1"): (95.0, 95.0), (3, "s_p1"): (140.0, 140.0),
            (3, "s_s11_compression"): (44.0, 80.0), (3, "s_s12_compression"): (44.0, 80.0),
            (4, "s_s11_tension"): (10.0, 14.0), (4, "s_s12_tension"): (10.0, 14.0), (4, "s_p1"): (84.0, 84.0)}
 """(test, quantity) -> reported range (thesis 5.2.2-5.2.5, units of ``DROP_TESTS``); admissible within 20 %."""
+TIMES = {(1, "time_to_rest"): 0.68, (2, "time_unstable"): 0.66}
+"""(test, quantity) -> thesis time [s] (5.2.2: at rest at 0.68 s; 5.2.3: past its boundary at 0.66 s);
+admissible within 20 %."""
 
 
-def _variant(spec, pad_mass: float, rod_yield: float):
+def _variant(spec, pad_mass: float, rod_yield: float, x_com: float | None = None, i_xx: float | None = None,
+             clearance: float | None = None):
+    """``spec`` with pad mass [kg], bending-rod forces x ``rod_yield`` (Table 3-3), x_COM [m] (by
+    moving the centre tube and the gripper flange on it along x), I_xx [kg m2] (by the trim
+    masses' radius) and ground clearance [m] (by the pad joints' height; the pad hangs its
+    thickness below its joint); None keeps the spec's value."""
+    from landsafe.lander.mass_properties import mass_properties
+
     data = spec.model_dump()
     data["leg"]["footpad"]["mass"] = pad_mass
     for key in ("tension_a", "tension_c", "compression_a"):
         data["secondary_absorber"][key] *= rod_yield
+    if clearance is not None:
+        data["leg"]["footpad_joint"]["height"] = -(clearance - data["leg"]["footpad"]["thickness"])
+    parts = {p["name"]: p for p in data["platform"]}
+    if i_xx is not None:  # I_xx is linear in r_t^2: two evaluations solve it
+        trim = parts["trim_mass"]
+
+        def ixx(r2):
+            r = math.sqrt(r2)
+            trim["positions"] = [[pos[0], r * round(pos[1] / max(abs(pos[1]), abs(pos[2]))),
+                                  r * round(pos[2] / max(abs(pos[1]), abs(pos[2])))] for pos in trim["positions"]]
+            return mass_properties(type(spec).model_validate(data)).inertia[0, 0]
+
+        r0 = math.hypot(trim["positions"][0][1], trim["positions"][0][2]) ** 2
+        i0, i1 = ixx(r0), ixx(r0 + 0.01)
+        ixx(r0 + 0.01 * (i_xx - i0) / (i1 - i0))
+    props = mass_properties(type(spec).model_validate(data))
+    if x_com is not None:
+        movers = [parts["center_mass"], parts["gripper_flange"]]
+        shift = (x_com - props.com[0]) * props.mass / sum(m["mass"] * len(m["positions"]) for m in movers)
+        for m in movers:
+            m["positions"] = [[pos[0] + shift, pos[1], pos[2]] for pos in m["positions"]]
     return type(spec).model_validate(data)
 
 
 def _ours_s_p1(result) -> float:
     return 1e3 * float(result.timeseries.primary_stroke.sel(leg=1).max())
+
+
+def face_delay(result, leading) -> float:
+    """Largest |t_face - t_ground| [s] over the ``leading`` legs (1-based), between a pad's first
+    ground contact and its first contact with the obstacle face (inf if one never touches it)."""
+    ds = result.timeseries
+    t = ds.time.values
+    worst = -math.inf
+    for leg in leading:
+        ground = ds.pad_normal_force.sel(leg=leg).values > 0.0
+        face = ds.obstacle_force.sel(leg=leg).values > 0.0
+        if not (ground.any() and face.any()):
+            return math.inf
+        worst = max(worst, abs(float(t[face.argmax()] - t[ground.argmax()])))
+    return worst
 
 
 def _calibration_sets(grid: dict | tuple) -> list[dict]:
@@ -174,50 +220,55 @@ def calibration_sweep(grid: dict | tuple | None = None, engine: str = "compiled"
     return list(calibration_rows(grid, engine))
 
 
-def calibration_rows(grid: dict | tuple | None = None, engine: str = "compiled"):
+def calibration_rows(grid: dict | tuple | None = None, engine: str = "compiled", full: bool = False):
     """Yields the rows of the joint sweep (module docstring) on ``engine`` (``touchdown.engine``): the set, each
-    test's outcome and peaks, the largest relative miss of the reported peaks and whether the set is
-    admissible. The dt/2 check halves the engine's own step (``dt`` or ``drake_time_step``)."""
-    from landsafe.touchdown.validation.drop_tests import drop_test_rows
+    test's outcome, peaks and times, the leading pads' delay from ramp to face, the largest
+    relative miss of the reported peaks and times and whether the set is admissible. Tests 1,
+    3, 4 run where test 2 tips (all sets with ``full``); the dt/2 check (the engine's own step,
+    ``dt`` or ``drake_time_step``) runs on admissible sets."""
+    from landsafe.touchdown.validation.drop_tests import _ours, drop_test_rows
 
     base = load_lander_spec(LEM4C)
     step_key = "drake_time_step" if engine == "drake" else "dt"
     for p in _calibration_sets(grid or CALIBRATION_GRID):
-        spec = _variant(base, p["pad_mass"], p["rod_yield"])
+        spec = _variant(base, p["pad_mass"], p["rod_yield"], p["x_com"], p["i_xx"], p["clearance"])
         settings = TouchdownConfig(t_max=1.5, record_every=1, contact_damping_ratio=p["contact_damping_ratio"],
                                    engine=engine)
-        cfg = ValidationConfig(mu_ramp=p["mu_ramp"], obstacle_height=p["obstacle_height"])
-        res2 = _drop(spec, 2, settings, gap=p["gap"], record=True, cfg=cfg)
+        cfg = ValidationConfig(mu_ramp=p["mu_ramp"], obstacle_height=p["obstacle_height"],
+                               obstacle_offset=p["offset"])
+        res2 = _drop(spec, 2, settings, record=True, cfg=cfg)
         row = {**p, "T2": res2.status, "T2_min_d_stab": res2.measures["stability_distance"],
-               "T2_end": res2.simulated_time}
-        if res2.status == "unstable":
-            ours = {}
+               "T2_end": res2.simulated_time, "face_delay": face_delay(res2, (1, 2))}
+        ours = {(2, "time_unstable"): _ours(res2, "time_unstable")}
+        if res2.status == "unstable" or full:
             for number in (1, 3, 4):
-                res = _drop(spec, number, settings, gap=p["gap"], record=True, cfg=cfg)
+                res = _drop(spec, number, settings, record=True, cfg=cfg)
                 row[f"T{number}"] = res.status
+                if number != 4:
+                    row["face_delay"] = max(row["face_delay"], face_delay(res, (1, 2) if number == 1 else (1,)))
                 for r in drop_test_rows(number, res)[1:]:
                     ours[(number, r["quantity"])] = r["ours"]
             miss = 0.0
-            for key, (lo, hi) in TARGETS.items():
+            for key, (lo, hi) in {**TARGETS, **{k: (v, v) for k, v in TIMES.items()}}.items():
                 value = ours.get(key, math.nan)
                 row[f"T{key[0]}_{key[1]}"] = value
                 miss = max(miss, (lo - value) / lo if value < lo else (value - hi) / hi if value > hi else 0.0) \
                     if math.isfinite(value) else math.inf
             row["worst_miss"] = miss
-            row["admissible"] = (row["T1"] == "stable" and row["T3"] == "stable" and row["T4"] == "stable"
-                                 and ours.get((4, "rebound")) == 1.0 and miss <= 0.2)
-            row["T1_time_to_rest"] = ours.get((1, "time_to_rest"), math.nan)
+            row["admissible"] = (row["T1"] == "stable" and row["T2"] == "unstable" and row["T3"] == "stable"
+                                 and row["T4"] == "stable" and ours.get((4, "rebound")) == 1.0 and miss <= 0.2)
             if row["admissible"]:  # the campaign-step criterion: < 3 % on the peaks when dt halves
                 half = settings.model_copy(update={step_key: getattr(settings, step_key) / 2.0})
                 change = 0.0
                 for number in (1, 2, 3, 4):
-                    fine = _drop(spec, number, half, gap=p["gap"], record=True, cfg=cfg)
+                    fine = _drop(spec, number, half, record=True, cfg=cfg)
                     for r in drop_test_rows(number, fine)[1:]:
                         key = (number, r["quantity"])
                         if key in TARGETS or key == (2, "s_p1"):
                             ref = ours[key] if number != 2 else _ours_s_p1(res2)
                             change = max(change, abs(r["ours"] - ref) / abs(ref))
                 row["dt_change"] = change
+                row["admissible"] = change < 0.03
         else:
             row["admissible"] = False
         yield row
@@ -276,21 +327,21 @@ def set_down_account(slope_deg: float = 15.0, t_max: float = 3.0, settings: Touc
 
 
 LEADING_IMPACT_CASES = (
-    ("defaults", (), {}, {}, None, 2.7),
-    ("legs laterally 10x stiffer (bending rods k_ss x 10)", (("br_a", 0, 10.0),), {}, {}, None, 2.7),
-    ("legs laterally 10x softer (k_ss / 10)", (("br_a", 0, 0.1),), {}, {}, None, 2.7),
-    ("honeycomb elastic range 5x softer (k_ps / 5)", (("hc_a", 0, 0.2),), {}, {}, None, 2.7),
-    ("pad mass x 2 (5.4 kg lumped in the lower tube)", (), {}, {}, None, 5.4),
-    ("contact nearly elastic (damping ratio 0.05)", (), {"contact_damping_ratio": 0.05}, {}, None, 2.7),
-    ("contact critically damped (ratio 1.0)", (), {"contact_damping_ratio": 1.0}, {}, None, 2.7),
-    ("ramp friction 0.3", (), {}, {"mu_ramp": 0.3}, None, 2.7),
-    ("ramp friction 1.0", (), {}, {"mu_ramp": 1.0}, None, 2.7),
-    ("no strut friction (eq. 3.8 off)", (), {"strut_friction": False}, {}, None, 2.7),
-    ("face where the leading pads land (gap -0.05 m)", (), {}, {}, -0.05, 2.7),
-    ("face 0.1 m tall", (), {}, {"obstacle_height": 0.1}, None, 2.7),
+    ("defaults", (), {}, {}, 2.7),
+    ("legs laterally 10x stiffer (bending rods k_ss x 10)", (("br_a", 0, 10.0),), {}, {}, 2.7),
+    ("legs laterally 10x softer (k_ss / 10)", (("br_a", 0, 0.1),), {}, {}, 2.7),
+    ("honeycomb elastic range 5x softer (k_ps / 5)", (("hc_a", 0, 0.2),), {}, {}, 2.7),
+    ("pad mass x 2 (5.4 kg lumped in the lower tube)", (), {}, {}, 5.4),
+    ("contact nearly elastic (damping ratio 0.05)", (), {"contact_damping_ratio": 0.05}, {}, 2.7),
+    ("contact critically damped (ratio 1.0)", (), {"contact_damping_ratio": 1.0}, {}, 2.7),
+    ("ramp friction 0.3", (), {}, {"mu_ramp": 0.3}, 2.7),
+    ("ramp friction 1.0", (), {}, {"mu_ramp": 1.0}, 2.7),
+    ("no strut friction (eq. 3.8 off)", (), {"strut_friction": False}, {}, 2.7),
+    ("face 2 cm downhill of the landing point", (), {}, {"obstacle_offset": 0.02}, 2.7),
+    ("face 0.1 m tall", (), {}, {"obstacle_height": 0.1}, 2.7),
 )
 """(label, scaled kernel parameters (array, index, factor), TouchdownConfig keys, ValidationConfig keys,
-face gap [m], pad mass [kg]) of ``--leading-impact``."""
+pad mass [kg]) of ``--leading-impact``."""
 
 
 def leading_impact(number: int = 2) -> list[dict]:
@@ -302,13 +353,10 @@ def leading_impact(number: int = 2) -> list[dict]:
 
     base = load_lander_spec(LEM4C)
     rows = []
-    for label, scaled, settings_keys, cfg_keys, gap, pad_mass in LEADING_IMPACT_CASES:
+    for label, scaled, settings_keys, cfg_keys, pad_mass in LEADING_IMPACT_CASES:
         spec = _variant(base, pad_mass, 1.0)
         cfg = ValidationConfig(**cfg_keys)
         terrain, cond, mu = drop_test_setup(spec, DROP_TESTS[number], cfg)
-        if gap is not None:
-            terrain = Terrain(slope=terrain.slope, obstacle=Obstacle(
-                distance=terrain.obstacle.distance - cfg.obstacle_gap + gap, height=terrain.obstacle.height))
         model = build_model(spec)
         plant, ctx = model.plant, model.context
         settings = TouchdownConfig(t_max=cfg.t_max, **settings_keys)
@@ -367,24 +415,41 @@ def pivot_table(n: int) -> list[dict]:
     return rows
 
 
+def calibration_line(r: dict) -> str:
+    """One printed line of the calibration sweep: the set, test 2, and the rest where run."""
+    head = "  ".join(f"{k} {r[k]:g}" if r[k] is not None else f"{k} spec" for k in CALIBRATION_GRID)
+    line = (f"{head}:  T2 {r['T2']:8s} (min d_stab {r['T2_min_d_stab']:+.3f} m, end {r['T2_end']:.2f} s)  "
+            f"face delay {1e3 * r['face_delay']:.0f} ms")
+    if "T1" in r:
+        peaks = "  ".join(f"{k} {v:.2f}" for k, v in r.items() if k.startswith(("T1_", "T2_t", "T3_", "T4_")))
+        line += f"  T1 {r['T1']}  T3 {r['T3']}  T4 {r['T4']}  {peaks}  worst miss {100 * r['worst_miss']:.0f} %"
+        if "dt_change" in r:
+            line += f"  peaks change by {100 * r['dt_change']:.1f} % at dt/2"
+        if r["admissible"]:
+            line += "  ADMISSIBLE"
+    return line
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m landsafe.bench validation", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     group = parser.add_mutually_exclusive_group(required=True)
     group.add_argument("--contact", action="store_true", help="pad-contact damping x stiffness sweep")
     group.add_argument("--obstacle", action="store_true", help="obstacle-face position sweep")
-    group.add_argument("--calibrate", nargs="?", const="coarse", choices=tuple(CALIBRATIONS),
-                       help="joint sweep of the readings vs drop tests 1-4 (coarse: CALIBRATION_GRID, 864 sets, "
-                            "about 5 min; refined: CALIBRATION_REFINED; near: CALIBRATION_NEAR; high-mu: "
-                            "CALIBRATION_HIGH_MU)")
+    group.add_argument("--calibrate", nargs="?", const="kerb", choices=tuple(CALIBRATIONS),
+                       help="joint sweep of the readings vs drop tests 1-4 (kerb: CALIBRATION_GRID, 270 sets; "
+                            "mass: CALIBRATION_MASS, 216 sets)")
     group.add_argument("--set-down", action="store_true", help="set-down ladder with its per-step account")
     group.add_argument("--leading-impact", action="store_true", help="drop test 2's leading impact per candidate")
     group.add_argument("--pivot", action="store_true", help="pivot-energy diagnostic per run")
+    group.add_argument("--pad-line", action="store_true",
+                       help="drop test 2: COM to leading-pad line per candidate, both engines (landsafe.bench.pad_line)")
     group.add_argument("--friction", metavar="SPEC", help="secondary tension vs pad friction for a lander spec")
     parser.add_argument("-n", type=int, default=60, help="with --friction: touchdowns per case (default 60); with --pivot: lunar "
                                                          "touchdowns per slope (default 60)")
     parser.add_argument("--engine", choices=("compiled", "drake"), default="compiled",
                         help="with --calibrate: touchdown engine of the drop tests (drake: 10-20 s CPU per test)")
+    parser.add_argument("--full", action="store_true", help="with --calibrate: run tests 1, 3, 4 on every set")
     args = parser.parse_args(argv)
     if args.contact:
         for r in contact_sweep():
@@ -393,22 +458,14 @@ def main(argv: list[str] | None = None) -> int:
                   f"min d_stab {r['stability_distance']:.3f} m", flush=True)
     elif args.obstacle:
         for r in obstacle_sweep():
-            print(f"gap {r['gap']:+.2f} m  test {r['test']}: {r['status']:8s} leading pads on ground {r['t_ground']:.2f} s, "
+            print(f"offset {r['offset']:+.2f} m  test {r['test']}: {r['status']:8s} leading pads on ground {r['t_ground']:.2f} s, "
                   f"on face {r['t_face']:.2f} s;  min d_stab {r['stability_distance']:.2f} m  max tilt "
                   f"{math.degrees(r['max_tilt']):.1f} deg  s_p {1e3 * r['primary_stroke']:.0f} mm", flush=True)
     elif args.calibrate is not None:
         rows, cpu = [], time.process_time()
-        for r in calibration_rows(CALIBRATIONS[args.calibrate], args.engine):
+        for r in calibration_rows(CALIBRATIONS[args.calibrate], args.engine, args.full):
             rows.append(r)
-            head = "  ".join(f"{k} {r[k]:g}" for k in CALIBRATION_GRID)
-            line = f"{head}:  T2 {r['T2']:8s} (min d_stab {r['T2_min_d_stab']:+.3f} m, end {r['T2_end']:.2f} s)"
-            if r["T2"] == "unstable":
-                peaks = "  ".join(f"{k} {v:.1f}" for k, v in r.items() if k.startswith(("T1_", "T3_", "T4_")))
-                line += (f"  T1 {r['T1']}  T3 {r['T3']}  T4 {r['T4']}  {peaks}  worst miss "
-                         f"{100 * r['worst_miss']:.0f} %")
-                if r["admissible"]:
-                    line += f"  ADMISSIBLE; peaks change by {100 * r['dt_change']:.1f} % at dt/2"
-            print(f"{line}  [{time.process_time() - cpu:.0f} s CPU]", flush=True)
+            print(calibration_line(r) + f"  [{time.process_time() - cpu:.0f} s CPU]", flush=True)
             cpu = time.process_time()
         n_tip = sum(r["T2"] == "unstable" for r in rows)
         print(f"{len(rows)} sets: test 2 unstable in {n_tip}, admissible {sum(r['admissible'] for r in rows)}")
@@ -425,6 +482,22 @@ def main(argv: list[str] | None = None) -> int:
         for r in leading_impact():
             print(f"| {r['case']} | {r['status']} | {r['min_d_stab']:.3f} | {r['t_lead']:.3f} | {r['l_e']:.0f} | "
                   f"{r['ratio_lead']:.2f} | {r['spin_after']:.0f} | {r['ratio_max']:.2f} |", flush=True)
+    elif args.pad_line:
+        from pathlib import Path
+
+        from landsafe.bench.pad_line import pad_line_figure, pad_line_rows
+
+        rows = pad_line_rows(load_lander_spec(LEM4C))
+        print("| candidate | engine | outcome | min d_stab [m] | d at leading contact [m] | min d 0.15-0.66 s [m] | "
+              "max tilt [deg] | s_p1 [mm] |\n|---|---|---|---|---|---|---|---|")
+        for r in rows:
+            print(f"| {r['case']} | {r['engine']} | {r['status']} | {r['min_d_stab']:.3f} | {r.get('d_lead', math.nan):.3f} "
+                  f"| {r.get('d_min', math.nan):.3f} | {r.get('max_tilt', math.nan):.1f} | "
+                  f"{r.get('s_p1_max', math.nan):.0f} |", flush=True)
+        figure = Path("docs/figures/drop_test_2_pad_line.png")
+        figure.parent.mkdir(parents=True, exist_ok=True)
+        pad_line_figure(rows, figure)
+        print(f"figure: {figure}")
     elif args.pivot:
         rows = pivot_table(args.n)
         for r in rows:

@@ -30,7 +30,6 @@ FRAME_RATE = 100.0  # Hz: 10 ms frames resolve the 0.1-0.2 s stroke phase of Fig
 _TERRAIN_CELL = 0.05  # m: mesh spacing of a terrain with features (a quarter of the LEM-4C pad radius)
 _GRID_CELL = 0.25  # m: spacing of the drawn grid lines (and of the mesh of a plane), a scale to read
 _TERRAIN_MARGIN = 1.5  # m: terrain drawn this far beyond the footprint circle
-_OBSTACLE_DEPTH = 0.6  # m: along-slope depth of the drawn block (the thesis's block, Fig. 4-5, is deeper)
 
 _RGBA_PLATFORM = np.array([0.85, 0.70, 0.25, 1.0])
 _RGBA_UPPER = np.array([0.55, 0.55, 0.58, 1.0])
@@ -136,12 +135,12 @@ def _draw_terrain(meshcat, terrain: Terrain, centre: np.ndarray, half: float) ->
     obstacle = terrain.obstacle
     if obstacle is not None:
         # a block on the ramp: its uphill face is perpendicular to the ramp at horizontal distance
-        # obstacle.distance downhill of the origin, obstacle.height tall (terrain.Obstacle)
+        # obstacle.distance downhill of the origin, obstacle.height tall, obstacle.depth deep (terrain.Obstacle)
         s = terrain.slope
         r_wr = RotationMatrix.MakeZRotation(terrain.downhill_azimuth) @ RotationMatrix.MakeYRotation(s)
-        along = obstacle.distance / math.cos(s) + _OBSTACLE_DEPTH / 2.0
+        along = obstacle.distance / math.cos(s) + obstacle.depth / 2.0
         centre_r = np.array([along, 0.0, obstacle.height / 2.0])
-        meshcat.SetObject("terrain/obstacle", Box(_OBSTACLE_DEPTH, 2.0 * half, obstacle.height),
+        meshcat.SetObject("terrain/obstacle", Box(obstacle.depth, 2.0 * half, obstacle.height),
                           Rgba(0.45, 0.45, 0.50, 1.0))
         meshcat.SetTransform("terrain/obstacle", RigidTransform(r_wr, r_wr @ centre_r))
 

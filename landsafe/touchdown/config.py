@@ -87,12 +87,20 @@ class ValidationConfig(StrictModel):
                                               "the thesis; boundary-lubricated steel/aluminium is 0.1-0.2, and "
                                               "0.2 reproduces the reported secondary tension (docs/touchdown.md).",
                                   ge=0)
-    obstacle_height: float = field(0.2, unit="m",
-                                   description="Height of the concrete obstacle face above the ramp "
-                                               "(reading: a block taller than the pad).", gt=0)
-    obstacle_gap: float = field(0.1, unit="m",
-                                description="Horizontal distance between the leading pads' rims and the "
-                                            "obstacle face at t = 0 (they land against it).", ge=0)
+    obstacle_height: float = field(0.05, unit="m",
+                                   description="Height of the concrete obstacle face above the ramp (calibrated "
+                                               "reading, docs/touchdown.md 'The kerb where the leading pads land': "
+                                               "with 0.05 m the leading pads of tests 2 and 3 touch it at their "
+                                               "landing on both engines; a 0.1-0.2 m face catches their 1.5-3 cm "
+                                               "sway on its top edge unless it stands that far downhill).", gt=0)
+    obstacle_depth: float = field(0.30, unit="m",
+                                  description="Extent of the concrete block along the ramp downhill of its face "
+                                              "(reading: a kerb; 4.3 / Fig. 4-5 give no dimensions).", gt=0)
+    obstacle_offset: float = field(0.0, unit="m",
+                                   description="Along-ramp offset of the obstacle face from the leading pads' rims "
+                                               "where they first touch the ramp (found by a first pass without "
+                                               "the obstacle; + downhill). 0: they touch down into it (SPEC-INDEX "
+                                               "'The drop-test obstacle'; calibrated reading).")
     t_max: float = field(1.5, unit="s", description="Simulated time of each drop test.", gt=0)
     measured_dir: str = field("", unit="1",
                               description="Optional folder with measured time series test{n}.csv to score "

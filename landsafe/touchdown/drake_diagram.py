@@ -16,7 +16,7 @@ flat disc rocks between rim points); its hydroelastic modulus is set so that the
 stiffness equals ``TouchdownConfig.contact_stiffness``, and its dissipation (relaxation time) to
 the compiled loop's ``contact_damping_ratio`` of critical for the lower strut + pad mass.
 Terrain: the tilted plane as a rigid half space; the drop tests' obstacle (``terrain.Obstacle``)
-as a rigid box kerb of finite depth ``KERB_DEPTH`` downhill and width ``kerb_width`` across,
+as a rigid box kerb of finite depth ``Obstacle.depth`` downhill and width ``kerb_width`` across,
 its uphill face where ``Obstacle.distance`` puts it, ``Obstacle.height`` tall normal to the
 ramp. Coulomb friction mu on both (Drake's SAP friction, regularised by the solver).
 Height-field terrains (craters, boulders, DTMs) and granular soil are not modelled: a clear
@@ -48,9 +48,6 @@ from landsafe.touchdown.plant import (C_PB, L_HIP, L_JLOW, L_JUNC, L_LEN, L_RPF,
                                       _composite, _spatial_inertia, build_model)
 from landsafe.touchdown.terrain import Terrain
 
-KERB_DEPTH = 0.30
-"""m: extent of the drop tests' obstacle block downhill of its face (reading: a kerb, finite;
-the compiled loop's block extends indefinitely downhill)."""
 _KERB_EMBED = 0.10      # m: the kerb box reaches this far below the ramp surface (no edge to catch)
 _PAD_JOINT_DAMPING = 0.1  # N m s: small loss in the pad ball joint (keeps the pad's free spin bounded)
 _RESOLUTION = 1.0        # pad mesh edge length / pad radius (hydroelastic tessellation; a finer mesh
@@ -83,8 +80,7 @@ def check_supported(terrain: Terrain, soil) -> None:
                          "terrain (crater/boulder features or a DTM) needs touchdown.engine = 'compiled'")
 
 
-def build_diagram(spec: LanderSpec, terrain: Terrain, g: float, mu: float, settings: TouchdownConfig,
-                  kerb_depth: float = KERB_DEPTH) -> LanderDiagram:
+def build_diagram(spec: LanderSpec, terrain: Terrain, g: float, mu: float, settings: TouchdownConfig) -> LanderDiagram:
     """The diagram of ``spec`` on ``terrain`` (module docstring); ``g`` [m s-2], ``mu`` pad friction."""
     dt = settings.drake_time_step
     model = build_model(spec)  # the compiled plant's packed geometry: hips, strut frames, secondary struts
@@ -151,8 +147,8 @@ def build_diagram(spec: LanderSpec, terrain: Terrain, g: float, mu: float, setti
                                           "ground", ground_props)
     geometry_kind[gid] = ("ground", None)
     if terrain.obstacle is not None:
-        gid = plant.RegisterCollisionGeometry(plant.world_body(), _kerb_pose(terrain, kerb_depth),
-                                              Box(kerb_depth, kerb_width(spec), terrain.obstacle.height + _KERB_EMBED),
+        gid = plant.RegisterCollisionGeometry(plant.world_body(), _kerb_pose(terrain),
+                                              Box(terrain.obstacle.depth, kerb_width(spec), terrain.obstacle.height + _KERB_EMBED),
                                               "kerb", _rigid_properties(2.0 * k_contact, c_contact / k_contact, mu))
         geometry_kind[gid] = ("kerb", None)
     plant.Finalize()
@@ -184,7 +180,7 @@ def kerb_width(spec: LanderSpec) -> float:
     return spec.footprint_diameter + 2.0 * spec.leg.footpad.radius
 
 
-def _kerb_pose(terrain: Terrain, depth: float) -> RigidTransform:
+def _kerb_pose(terrain: Terrain) -> RigidTransform:
     """Pose of the kerb box: x downhill along the ramp, z along the ramp normal, uphill face at
     ``Obstacle.distance`` (the compiled loop's face plane), top ``Obstacle.height`` above the ramp."""
     ob = terrain.obstacle
@@ -192,7 +188,7 @@ def _kerb_pose(terrain: Terrain, depth: float) -> RigidTransform:
     nrm = terrain.plane_normal
     c, s = math.cos(terrain.downhill_azimuth), math.sin(terrain.downhill_azimuth)
     face = np.array([ob.distance * c, ob.distance * s, -ob.distance * math.tan(terrain.slope)])
-    centre = face + 0.5 * depth * down + 0.5 * (ob.height - _KERB_EMBED) * nrm
+    centre = face + 0.5 * ob.depth * down + 0.5 * (ob.height - _KERB_EMBED) * nrm
     rot = np.column_stack([down, np.cross(nrm, down), nrm])
     return RigidTransform(RotationMatrix(rot), centre)
 

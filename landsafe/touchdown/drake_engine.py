@@ -18,7 +18,7 @@ What is shared with the compiled loop, so that a fix there applies here:
 
 What differs (docs/touchdown.md, "The Drake engine"): the pad is a body on a ball joint with a
 hydroelastic contact patch, the contact and friction are Drake's SAP (implicit, regularised
-friction), the kerb is a finite box, the time step is ``drake_time_step``, and the absorber
+friction), the kerb is a box (of ``Obstacle.depth``, as in the compiled loop) with a finite width, the time step is ``drake_time_step``, and the absorber
 forces are explicit in the step. Diagrams are built once per (spec, terrain, g, mu, settings)
 and reused with a fresh context.
 """
@@ -35,7 +35,7 @@ from pydrake.systems.framework import EventStatus
 from landsafe.lander.spec import LanderSpec
 from landsafe.touchdown.absorber_forces import D_EXT_A, D_EXT_B, D_F_A, D_F_B, D_F_PS, D_STROKE
 from landsafe.touchdown.config import TouchdownConfig
-from landsafe.touchdown.drake_diagram import KERB_DEPTH, LanderDiagram, build_diagram, check_supported
+from landsafe.touchdown.drake_diagram import LanderDiagram, build_diagram, check_supported
 from landsafe.touchdown.ground_clearance import clearance_radius, footprint_offsets, ground_clearance_kernel
 from landsafe.touchdown.plant import _spec_key, build_model
 from landsafe.touchdown.simulate import (_MAX_SPEED, STEP_AT_REST, STEP_DIVERGED, STEP_OK, STEP_UNSTABLE,
@@ -51,22 +51,22 @@ from landsafe.touchdown.terrain import Terrain
 _CACHE: dict[tuple, LanderDiagram] = {}
 
 
-def _diagram(spec: LanderSpec, terrain: Terrain, g: float, mu: float, settings: TouchdownConfig,
-             kerb_depth: float) -> LanderDiagram:
+def _diagram(spec: LanderSpec, terrain: Terrain, g: float, mu: float, settings: TouchdownConfig) -> LanderDiagram:
     ob = terrain.obstacle
-    key = (_spec_key(spec), terrain.slope, terrain.downhill_azimuth, None if ob is None else (ob.distance, ob.height),
+    key = (_spec_key(spec), terrain.slope, terrain.downhill_azimuth,
+           None if ob is None else (ob.distance, ob.height, ob.depth),
            g, mu, settings.drake_time_step, settings.contact_stiffness, settings.contact_damping_ratio,
-           settings.strut_damping_ratio, settings.strut_friction, settings.v_reg, kerb_depth)
+           settings.strut_damping_ratio, settings.strut_friction, settings.v_reg)
     if key not in _CACHE:
         if len(_CACHE) > 16:
             _CACHE.clear()
-        _CACHE[key] = build_diagram(spec, terrain, g, mu, settings, kerb_depth)
+        _CACHE[key] = build_diagram(spec, terrain, g, mu, settings)
     return _CACHE[key]
 
 
 def simulate_touchdown_drake(spec: LanderSpec, terrain: Terrain, initial: TouchdownConditions, soil="R",
                              gravity="L", settings: TouchdownConfig | None = None, record: bool = False,
-                             mu: float | None = None, kerb_depth: float = KERB_DEPTH) -> TouchdownResult:
+                             mu: float | None = None) -> TouchdownResult:
     """One touchdown on the Drake engine (module docstring); never raises on a numerical failure.
 
     Unknown codes, granular soil and height-field terrain raise ValueError before simulating."""
@@ -78,7 +78,7 @@ def simulate_touchdown_drake(spec: LanderSpec, terrain: Terrain, initial: Touchd
     mu_pad = mu if mu is not None else pad.friction_rigid
     try:
         x0 = _Run(build_model(spec), terrain, initial, None, g, settings, mu_pad).x
-        built = _diagram(spec, terrain, g, mu_pad, settings, kerb_depth)
+        built = _diagram(spec, terrain, g, mu_pad, settings)
         return _Drive(built, spec, terrain, x0, g, settings, record).run()
     except Exception as exc:  # a campaign must get a flagged sample, never an exception
         return TouchdownResult("failed", f"{type(exc).__name__}: {exc}", _nan_measures())
@@ -97,8 +97,9 @@ class _Drive:
         model = build_model(spec)
         self.belly = model.belly_points
         self.total_mass = model.total_mass
-        self.tp, _, _, _, self.traw = terrain.kernel_data(spec.leg.footpad.radius,
-                                                          clearance_radius(spec.footprint_diameter / 2.0))
+        pad = spec.leg.footpad
+        self.tp, _, _, _, self.traw = terrain.kernel_data(pad.radius, clearance_radius(spec.footprint_diameter / 2.0),
+                                                          pad.thickness)
         self.offsets = footprint_offsets()
         self.n_ramp = terrain.plane_normal
         built.absorbers.reset()

@@ -905,7 +905,7 @@ class _Run:
         g_par[G_C_PS] = critical_damping(spec.primary_absorber.stiffness, model.lower_mass, settings.strut_damping_ratio)
         self.g_par = g_par
         self.tp, self.th, self.tgx, self.tgy, self.traw = terrain.kernel_data(
-            pad.radius, clearance_radius(spec.footprint_diameter / 2.0))
+            pad.radius, clearance_radius(spec.footprint_diameter / 2.0), pad.thickness)
         self.offsets = footprint_offsets()
         self.st_hc = np.zeros(n)
         self.st_br = np.zeros((n, 2, 2))
@@ -1042,7 +1042,7 @@ def _record_row(t, x, nq, out, n):
     omega_t = product(C_PT.T, product(r_wp.T, x[nq:nq + 3]))
     legs_out = out[OUT_LEG:].reshape(n, OUT_PER_LEG)
     return (t, phi, theta, psi, omega_t[0], omega_t[1], omega_t[2], out[O_TILT], *x[4:7], *x[nq + 3:nq + 6],
-            out[O_DSTAB], out[O_DGC], out[O_ACC], legs_out.copy())
+            out[O_DSTAB], out[O_DGC], out[O_ACC], legs_out.copy(), out[O_COM:O_COM + 3].copy())
 
 
 def _dataset(rows, n, name):
@@ -1078,8 +1078,13 @@ def _dataset(rows, n, name):
                                 {"units": "N", "long_name": "footpad normal force on the terrain"})
     data["obstacle_force"] = (("time", "leg"), legs[:, :, 7],
                               {"units": "N", "long_name": "footpad force on the obstacle face"})
+    data["pad_position"] = (("time", "leg", "axis"), legs[:, :, LO_PAD:LO_PAD + 3],
+                            {"units": "m", "long_name": "footpad joint position (world)"})
+    data["com"] = (("time", "axis"), np.stack([r[18] for r in rows]),
+                   {"units": "m", "long_name": "system centre of mass (world)"})
     ds = xr.Dataset({k: xr.Variable(*v) for k, v in data.items()},
                     coords={"time": ("time", time, {"units": "s", "long_name": "time since start"}),
+                            "axis": ("axis", np.array(["x", "y", "z"]), {"units": "1", "long_name": "world axis"}),
                             "leg": ("leg", leg, {"units": "1", "long_name": "leg number"}),
                             "strut": ("strut", strut, {"units": "1", "long_name": "secondary strut (a: +delta, b: -delta)"})})
     ds.attrs["lander"] = name

@@ -61,7 +61,9 @@ TP_WALL_HEIGHT = 15  # m: face height perpendicular to the ramp
 TP_BLOCK_RISE = 16  # m: vertical rise of the block's top over the ramp (height / cos S)
 TP_PAD_RADIUS = 17  # m: pad radius (the top carries a pad whose rim overlaps it)
 TP_RAMP_NORMAL = 18  # 1: unit normal of the tilted plane, pointing up, 3 slots
-TP_SIZE = 21
+TP_BLOCK_DEPTH = 21  # m: extent of the block along the ramp downhill of its face
+TP_PAD_SOLE = 22  # m: pad joint height above its sole (the top test locates the pad by its joint)
+TP_SIZE = 23
 
 # --- per-step outputs out: step scalars ----------------------------------------------------
 O_DSTAB = 0       # m: stability distance at the start of the step (eq. 3.10)

@@ -9,10 +9,13 @@ World frame W: z up, origin on the terrain at the lander's nominal touchdown poi
   Fig. 7-9) added to the plane (the one implementation of the terrain stage, sampled once on a
   grid, see below), or a gridded DTM patch (heights relative to the plane);
 * an optional :class:`Obstacle`: the concrete block of the LEM drop tests (Table 4-2, Fig. 4-5),
-  a face perpendicular to the ramp and to the downhill direction that blocks the leading pads.
-  In the kernel a pad whose sole is below half the face height is stopped by the face; higher,
-  a pad whose rim overlaps the block's top rests on it (a pad coming down onto the edge is
-  carried by the edge, not thrown sideways by a face it is already past).
+  a finite block (``depth`` along the ramp) whose face, perpendicular to the ramp and to the
+  downhill direction, blocks the leading pads (SPEC-INDEX "The drop-test obstacle"). In the
+  kernel a pad whose sole is below half the face height is stopped by the face; higher, a pad
+  whose own rim (not its vertical projection: on a slope S a pad a height delta above the ramp
+  sits delta sin S uphill of the ramp point below it) overlaps the block's top rests on it (a
+  pad coming down onto the edge is carried by the edge, not thrown sideways by a face it is
+  already past); past the block's back edge it is on the ramp again.
 
 Footpad contact (docs/touchdown.md). The pad sits on a ball joint and conforms to the surface,
 so on the plane the sole is the plane itself. A feature is narrower than the pad can follow
@@ -35,7 +38,7 @@ from scipy import ndimage
 
 from landsafe.numerics import norm
 from landsafe.terrain.features import HalfSphereBoulder, PikeCrater
-from landsafe.touchdown.slots import (TP_BLOCK_RISE, TP_GX, TP_GY, TP_HAS_GRID, TP_HAS_WALL, TP_NX, TP_NY,
+from landsafe.touchdown.slots import (TP_BLOCK_DEPTH, TP_BLOCK_RISE, TP_PAD_SOLE, TP_GX, TP_GY, TP_HAS_GRID, TP_HAS_WALL, TP_NX, TP_NY,
                                       TP_PAD_RADIUS, TP_PIXEL, TP_RAMP_NORMAL, TP_SIZE, TP_WALL_HEIGHT, TP_WALL_NORMAL,
                                       TP_WALL_POINT, TP_X0, TP_Y0)
 
@@ -54,17 +57,21 @@ _GRID_MAX_PIXEL = 0.02  # m; and cells no coarser than this (a tenth of the smal
 class Obstacle:
     """A block on the ramp whose uphill face stops the pads (LEM drop tests 1-3, Table 4-2).
 
-    ``distance`` [m]: horizontal distance of the face from the origin along the downhill
-    direction; ``height`` [m]: face height measured perpendicular to the ramp.
+    ``distance`` [m]: horizontal distance of the face's foot from the origin along the downhill
+    direction; ``height`` [m]: face height measured perpendicular to the ramp; ``depth`` [m]:
+    extent of the block along the ramp downhill of the face (a kerb; reading 0.30 m, 4.3 and
+    Fig. 4-5 show a block without dimensions).
     """
 
     distance: float
     height: float
+    depth: float = 0.30
 
     def __post_init__(self) -> None:
-        if not (math.isfinite(self.distance) and math.isfinite(self.height) and self.height > 0.0):
-            raise ValueError(f"Obstacle: distance must be finite and height > 0 m, got "
-                             f"distance={self.distance!r}, height={self.height!r}")
+        if not (math.isfinite(self.distance) and math.isfinite(self.height) and self.height > 0.0
+                and math.isfinite(self.depth) and self.depth > 0.0):
+            raise ValueError(f"Obstacle: distance must be finite, height and depth > 0 m, got "
+                             f"distance={self.distance!r}, height={self.height!r}, depth={self.depth!r}")
 
 
 @dataclass(frozen=True, eq=False)
@@ -127,8 +134,11 @@ class Terrain:
         if self.dtm is not None:
             z = z + _bilinear_numpy(self.dtm, x, y)
         if self.obstacle is not None:
+            # the top's horizontal extent (ramp-frame start at the face, length depth along the ramp)
             along = x * math.cos(self.downhill_azimuth) + y * math.sin(self.downhill_azimuth)
-            z = z + np.where(along > self.obstacle.distance, self.obstacle.height / math.cos(self.slope), 0.0)
+            d0 = self.obstacle.distance
+            on_top = (along > d0) & (along < d0 + self.obstacle.depth * math.cos(self.slope))
+            z = z + np.where(on_top, self.obstacle.height / math.cos(self.slope), 0.0)
         return z
 
     def gradient(self, x, y) -> tuple[np.ndarray, np.ndarray]:
@@ -155,9 +165,10 @@ class Terrain:
         return n / np.linalg.norm(n, axis=-1, keepdims=True)
 
     # -- what the simulator's kernel reads -------------------------------------------------
-    def kernel_data(self, pad_radius: float, clearance_radius: float = 0.0) -> tuple[np.ndarray, ...]:
+    def kernel_data(self, pad_radius: float, clearance_radius: float = 0.0,
+                    pad_sole: float = 0.0) -> tuple[np.ndarray, ...]:
         """(params, heights, dh/dx, dh/dy, clearance heights) for the numba kernels, cached per
-        (pad radius, clearance sampling radius) [m].
+        (pad radius, clearance sampling radius, pad joint height above the sole) [m].
 
         params: the ``TP_*`` slots of ``landsafe.touchdown.slots`` (plane gradient, grid geometry,
         obstacle face and block, ramp normal); the first three grids hold the pad-dilated feature
@@ -166,12 +177,12 @@ class Terrain:
         that radius, they give the highest protuberance inside the footprint without missing a
         narrow peak (ground clearance, eq. 3.11). See the module docstring.
         """
-        key = (round(float(pad_radius), 9), round(float(clearance_radius), 9))
+        key = (round(float(pad_radius), 9), round(float(clearance_radius), 9), round(float(pad_sole), 9))
         if key not in self._kernel:
             self._kernel[key] = self._build_kernel_data(*key)
         return self._kernel[key]
 
-    def _build_kernel_data(self, pad_radius: float, clearance_radius: float):
+    def _build_kernel_data(self, pad_radius: float, clearance_radius: float, pad_sole: float):
         gx, gy = self.plane_gradient
         heights = raw = np.zeros((2, 2))
         x0 = y0 = 0.0
@@ -212,6 +223,8 @@ class Terrain:
             params[TP_WALL_HEIGHT] = self.obstacle.height
             params[TP_BLOCK_RISE] = self.obstacle.height / math.cos(self.slope)
             params[TP_PAD_RADIUS] = pad_radius
+            params[TP_BLOCK_DEPTH] = self.obstacle.depth
+            params[TP_PAD_SOLE] = pad_sole
         return (params, np.ascontiguousarray(heights), np.ascontiguousarray(g_x), np.ascontiguousarray(g_y),
                 np.ascontiguousarray(raw))
 
@@ -280,11 +293,14 @@ def pad_terrain(tp, th, tgx, tgy, x, y, z):
             hx += bilinear(tgx, i, j, tx, ty)
             hy += bilinear(tgy, i, j, tx, ty)
     if tp[TP_HAS_WALL] != 0.0:
-        # on top of the block (its top is parallel to the ramp): a pad whose rim overlaps the top
-        # and whose sole is above half the face height; lower, the face stops it (``simulate``)
+        # on top of the block (its top is parallel to the ramp): a pad whose own rim (the pad
+        # joint at (x, y, z + sole) as for the face, not its vertical projection (x, y, h))
+        # overlaps the top between the face and the back edge, and whose sole is above half the
+        # face height; lower, the face stops it (``simulate._pad_on_face``)
         past = -((x - tp[TP_WALL_POINT]) * tp[TP_WALL_NORMAL] + (y - tp[TP_WALL_POINT + 1]) * tp[TP_WALL_NORMAL + 1]
-                 + (h - tp[TP_WALL_POINT + 2]) * tp[TP_WALL_NORMAL + 2])
-        if past > -tp[TP_PAD_RADIUS] and z - h > 0.5 * tp[TP_BLOCK_RISE]:
+                 + (z + tp[TP_PAD_SOLE] - tp[TP_WALL_POINT + 2]) * tp[TP_WALL_NORMAL + 2])
+        r_pad = tp[TP_PAD_RADIUS]
+        if past > -r_pad and past < tp[TP_BLOCK_DEPTH] + r_pad and z - h > 0.5 * tp[TP_BLOCK_RISE]:
             h += tp[TP_BLOCK_RISE]
     return h, hx, hy
 

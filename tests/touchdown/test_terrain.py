@@ -55,14 +55,25 @@ def test_dtm_patch_bilinear():
     assert h == pytest.approx(0.25) and hx == pytest.approx(1.0)
 
 
-def test_obstacle_block_top():
+def _ramp_point(slope, along, above):
+    """World (x, z) of a point ``along`` [m] down a ramp of ``slope`` from the origin and
+    ``above`` [m] above it, along the ramp normal."""
+    return (along * math.cos(slope) + above * math.sin(slope), -along * math.sin(slope) + above * math.cos(slope))
+
+
+def test_obstacle_block_top_is_finite():
+    """The block's top (0.2 m tall, 0.3 m deep) carries a pad over it and ends at its back edge:
+    a pad 0.05 m past the face, and 0.05 m short of the back edge, is on the top; one whose rim is
+    past the back edge sees the ramp again (the kerb is a box, not a step)."""
     slope = math.radians(20.0)
-    t = Terrain(slope=slope, obstacle=Obstacle(distance=2.0, height=0.2))
-    tp, th, tgx, tgy, _ = t.kernel_data(0.15)
+    t = Terrain(slope=slope, obstacle=Obstacle(distance=2.0, height=0.2, depth=0.3))
+    tp, th, tgx, tgy, _ = t.kernel_data(0.15, 0.0, 0.04)
+    s_face = 2.0 / math.cos(slope)
     rise = 0.2 / math.cos(slope)
-    before, _, _ = pad_terrain(tp, th, tgx, tgy, 1.7, 0.0, math.inf)
-    after, _, _ = pad_terrain(tp, th, tgx, tgy, 2.1, 0.0, math.inf)
-    assert after - before == pytest.approx(rise - 0.4 * math.tan(slope), rel=1e-9)
+    for along, on_top in ((s_face + 0.05, True), (s_face + 0.25, True), (s_face + 0.3 + 0.16, False)):
+        x, z = _ramp_point(slope, along, 0.2 + 0.01)  # the sole 1 cm above the top
+        h, _, _ = pad_terrain(tp, th, tgx, tgy, x, 0.0, z - 0.04)
+        assert h == pytest.approx(-x * math.tan(slope) + (rise if on_top else 0.0), rel=1e-9), along
 
 
 def test_obstacle_edge_carries_a_pad_landing_on_it():
@@ -71,15 +82,40 @@ def test_obstacle_edge_carries_a_pad_landing_on_it():
     lifted onto the block; a pad wholly before the face sees the ramp."""
     slope = math.radians(20.0)
     t = Terrain(slope=slope, obstacle=Obstacle(distance=2.0, height=0.2))
-    tp, th, tgx, tgy, _ = t.kernel_data(0.15)
-    ramp = -1.9 * math.tan(slope)
+    tp, th, tgx, tgy, _ = t.kernel_data(0.15, 0.0, 0.04)
+    s_face = 2.0 / math.cos(slope)
     rise = 0.2 / math.cos(slope)
-    high, _, _ = pad_terrain(tp, th, tgx, tgy, 1.9, 0.0, ramp + rise + 0.01)
-    low, _, _ = pad_terrain(tp, th, tgx, tgy, 1.9, 0.0, ramp + 0.01)
-    clear, _, _ = pad_terrain(tp, th, tgx, tgy, 1.8, 0.0, ramp + rise + 0.01)
-    assert high == pytest.approx(ramp + rise, rel=1e-9)
-    assert low == pytest.approx(ramp, rel=1e-9)
-    assert clear == pytest.approx(-1.8 * math.tan(slope), rel=1e-9)
+    for along, above, on_top in ((s_face - 0.106, 0.21, True), (s_face - 0.106, 0.01, False),
+                                 (s_face - 0.2, 0.21, False)):
+        x, z = _ramp_point(slope, along, above + 0.04)
+        h, _, _ = pad_terrain(tp, th, tgx, tgy, x, 0.0, z - 0.04)
+        assert h == pytest.approx(-x * math.tan(slope) + (rise if on_top else 0.0), rel=1e-9), (along, above)
+
+
+def test_obstacle_top_takes_the_pad_itself_not_its_vertical_projection():
+    """Issue 21: on a 20 deg ramp a pad joint 0.19 m above it (sole 0.15 m) sits 0.19 tan 20 deg
+    = 69 mm uphill of the ramp point straight below it. With its rim 30 mm short of the face,
+    that point's rim is 39 mm past the face: the pad must see the ramp (it comes down beside
+    the face), not the top."""
+    slope = math.radians(20.0)
+    t = Terrain(slope=slope, obstacle=Obstacle(distance=2.0, height=0.2))
+    tp, th, tgx, tgy, _ = t.kernel_data(0.15, 0.0, 0.04)
+    s_face = 2.0 / math.cos(slope)
+    x, z = _ramp_point(slope, s_face - 0.15 - 0.03, 0.15 + 0.04)
+    below = x / math.cos(slope) + 0.15 - s_face  # rim of the pad's vertical projection past the face
+    assert 0.035 < below < 0.045
+    h, _, _ = pad_terrain(tp, th, tgx, tgy, x, 0.0, z - 0.04)
+    assert h == pytest.approx(-x * math.tan(slope), rel=1e-9)
+
+
+def test_obstacle_height_field_is_finite():
+    """``Terrain.height`` (clearance, drawing) has the block's top over its depth only."""
+    slope = math.radians(20.0)
+    t = Terrain(slope=slope, obstacle=Obstacle(distance=2.0, height=0.2, depth=0.3))
+    xs = np.array([1.9, 2.1, 2.0 + 0.3 * math.cos(slope) + 0.05])
+    np.testing.assert_allclose(t.height(xs, 0.0) + xs * math.tan(slope), [0.0, 0.2 / math.cos(slope), 0.0])
+    with pytest.raises(ValueError, match="depth"):
+        Obstacle(distance=2.0, height=0.2, depth=0.0)
 
 
 def test_terrain_for_codes_and_errors():

@@ -6,9 +6,15 @@ leading), slope 15 / 20 deg; test 3: 1-2-1 (Phi = 0: leg 1 leading), slope 20 de
 with the concrete obstacle blocking the leading pads; test 4: flat oiled steel plate, 1-2-1.
 
 Readings (docs/touchdown.md): world +x is the downhill direction and the direction of the
-horizontal velocity; the obstacle face stands perpendicular to the ramp, ``obstacle_gap`` ahead
-of the leading pads' rims at t = 0 and ``obstacle_height`` tall; ramp friction ``mu_ramp``,
-oiled steel ``mu_oiled_steel`` (the thesis gives neither).
+horizontal velocity; ramp friction ``mu_ramp``, oiled steel ``mu_oiled_steel`` (the thesis
+gives neither). The obstacle (SPEC-INDEX "The drop-test obstacle"): the leading pads "touch
+down into the obstacle" at the leading impact (5.2.2-5.2.4), so its face, perpendicular to the
+ramp and ``obstacle_height`` tall, a block ``obstacle_depth`` deep, stands where the leading pads
+land: :func:`leading_landing` finds that point by a first pass of the compiled engine on the bare
+ramp (the trailing impact turns the lander before the leading pads land, so the release
+positions do not give it), and the face is put at the leading pads' rims there (the farthest
+downhill they sway while lower than the face, so that they come down beside it, not onto its
+top) plus ``obstacle_offset``. Both engines get that one placement.
 """
 
 from __future__ import annotations
@@ -21,9 +27,16 @@ import numpy as np
 from landsafe.lander.spec import LanderSpec
 from landsafe.numerics import product
 from landsafe.touchdown.config import TouchdownConfig, ValidationConfig
-from landsafe.touchdown.plant import build_model
-from landsafe.touchdown.simulate import TouchdownConditions, TouchdownResult, attitude_matrix, simulate_touchdown
+from landsafe.touchdown.plant import _spec_key, build_model
+from landsafe.touchdown.simulate import (STEP_OK, TouchdownConditions, TouchdownResult, _Run, _resolve_gravity,
+                                         attitude_matrix, simulate_touchdown)
+from landsafe.touchdown.slots import LO_F_N, LO_PAD, OUT_LEG, OUT_PER_LEG
 from landsafe.touchdown.terrain import Obstacle, Terrain
+
+_LANDING_T_MAX = 0.5  # s: the leading pads land within 0.1-0.15 s in tests 1-3 (5.2.2-5.2.4)
+_TOP_MARGIN = 0.01    # m: a sole this far above the kerb's top still meets it within a step (contact
+#                       prediction gap + dt * rate, and the kernel's vertical sole offset d_sole (1 - cos S))
+_LANDINGS: dict[tuple, tuple] = {}
 
 
 @dataclass(frozen=True)
@@ -63,17 +76,85 @@ DROP_TESTS: dict[int, DropTest] = {
 }
 
 
-def drop_test_setup(spec: LanderSpec, test: DropTest, cfg: ValidationConfig):
-    """(terrain, conditions, mu) of ``test`` for ``spec``; see the module docstring."""
+def leading_pads(spec: LanderSpec, roll: float, downhill: np.ndarray) -> np.ndarray:
+    """Indices of the leading pads: those within a pad radius of the farthest-downhill pad at
+    release (2-2: legs 1 and 2; 1-2-1: leg 1), for attitude ``roll`` [rad] and the unit
+    ``downhill`` vector of the ramp."""
+    model = build_model(spec)
+    along = product(model.foot_nominal, attitude_matrix(roll, 0.0, 0.0).T) @ downhill
+    return np.flatnonzero(along > along.max() - spec.leg.footpad.radius)
+
+
+def leading_landing(spec: LanderSpec, test: DropTest, cfg: ValidationConfig,
+                    settings: TouchdownConfig | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The leading pads' descent onto the bare ramp of drop test ``test``, by the compiled engine
+    (``settings`` with ``engine`` ignored).
+
+    Returns
+    -------
+    lead : (k,) int
+        Indices of the leading pads (``leading_pads``).
+    t_land : (k,) float
+        First ramp contact of each [s].
+    reach : (k,) float
+        Farthest downhill along-ramp coordinate p . d [m] that each pad joint reaches while its
+        sole is lower than the kerb's top (``cfg.obstacle_height`` + 1 cm) above the ramp, up to
+        its landing: the legs
+        ring after the trailing impact, so a pad sways 1.5-3 cm along the ramp in its last 0.2 m
+        of descent, and a face uphill of that point would take the pad onto the kerb's top.
+
+    Raises RuntimeError if a leading pad has not touched the ramp by 0.5 s.
+    """
+    settings = (settings or TouchdownConfig()).model_copy(update={"engine": "compiled"})
+    roll = math.radians(test.roll_deg)
+    key = (_spec_key(spec), test.number, cfg.mu_ramp, cfg.gravity, cfg.obstacle_height,
+           tuple(sorted(settings.model_dump().items())))
+    if key not in _LANDINGS:
+        terrain = Terrain(slope=math.radians(test.slope_deg))
+        cond = TouchdownConditions(v_vertical=3.0, v_horizontal=1.0, azimuth=0.0, roll=roll)
+        lead = leading_pads(spec, roll, terrain.downhill)
+        run = _Run(build_model(spec), terrain, cond, None, _resolve_gravity(cfg.gravity)[1], settings, cfg.mu_ramp)
+        times = np.full(lead.size, np.nan)
+        land = np.zeros(lead.size)
+        reach = np.full(lead.size, -np.inf)
+        sole = spec.leg.footpad.thickness
+        code = STEP_OK
+        for step in range(1, int(round(_LANDING_T_MAX / settings.dt)) + 1):
+            code, _ = run.advance(1)
+            legs = run.out[OUT_LEG:].reshape(-1, OUT_PER_LEG)
+            pads = legs[lead, LO_PAD:LO_PAD + 3]
+            height = pads @ terrain.plane_normal - sole
+            band = np.isnan(times) & (height > 0.5 * cfg.obstacle_height) & (height < cfg.obstacle_height + _TOP_MARGIN)
+            reach[band] = np.maximum(reach[band], pads[band] @ terrain.downhill)
+            new = np.isnan(times) & (legs[lead, LO_F_N] > 0.0)
+            times[new] = step * settings.dt
+            land[new] = pads[new] @ terrain.downhill
+            if not np.isnan(times).any() or code != STEP_OK:
+                break
+        if np.isnan(times).any():
+            raise RuntimeError(f"drop test {test.number}: leading pads {lead + 1} not on the ramp by "
+                               f"{_LANDING_T_MAX} s (step code {code})")
+        _LANDINGS[key] = (lead, times, land, reach)
+    return _LANDINGS[key]
+
+
+def drop_test_setup(spec: LanderSpec, test: DropTest, cfg: ValidationConfig,
+                    settings: TouchdownConfig | None = None):
+    """(terrain, conditions, mu) of ``test`` for ``spec``; see the module docstring.
+
+    The face's foot lies ``obstacle_offset`` downhill (along the ramp) of the farthest leading
+    pad rim at its landing or on its way down past the kerb's top (``leading_landing``):
+    along-ramp coordinate s_f = max(land, reach) + r_pad + offset, horizontal distance s_f cos S
+    (S the slope)."""
     roll = math.radians(test.roll_deg)
     cond = TouchdownConditions(v_vertical=3.0, v_horizontal=1.0, azimuth=0.0, roll=roll)
+    slope = math.radians(test.slope_deg)
     obstacle = None
     if test.obstacle:
-        model = build_model(spec)
-        pads = product(model.foot_nominal, attitude_matrix(roll, 0.0, 0.0).T)
-        lead = float(pads[:, 0].max())
-        obstacle = Obstacle(distance=lead + spec.leg.footpad.radius + cfg.obstacle_gap, height=cfg.obstacle_height)
-    terrain = Terrain(slope=math.radians(test.slope_deg), obstacle=obstacle)
+        _, _, land, reach = leading_landing(spec, test, cfg, settings)
+        s_face = float(max(land.max(), reach.max())) + spec.leg.footpad.radius + cfg.obstacle_offset
+        obstacle = Obstacle(distance=s_face * math.cos(slope), height=cfg.obstacle_height, depth=cfg.obstacle_depth)
+    terrain = Terrain(slope=slope, obstacle=obstacle)
     mu = cfg.mu_ramp if test.obstacle else cfg.mu_oiled_steel
     return terrain, cond, mu
 
@@ -86,7 +167,7 @@ def run_drop_test(spec: LanderSpec, number: int, cfg: ValidationConfig | None = 
         raise ValueError(f"drop test must be one of {sorted(DROP_TESTS)}, got {number!r}")
     base = settings or TouchdownConfig()
     settings = base.model_copy(update={"t_max": cfg.t_max, "record_every": 1})
-    terrain, cond, mu = drop_test_setup(spec, DROP_TESTS[number], cfg)
+    terrain, cond, mu = drop_test_setup(spec, DROP_TESTS[number], cfg, settings)
     return simulate_touchdown(spec, terrain, cond, soil="R", gravity=cfg.gravity, settings=settings,
                               record=True, mu=mu)
 
