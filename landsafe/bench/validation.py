@@ -141,7 +141,21 @@ CALIBRATION_MASS = {
 }
 """``--calibrate mass``: rod yield and the measured mass properties within their tolerances around
 the kerb sweep's nearest sets (3 x 2 x 3 x 3 x 2 x 2 = 216 sets)."""
-CALIBRATIONS = {"kerb": CALIBRATION_GRID, "mass": CALIBRATION_MASS}
+CALIBRATION_REFINED = {
+    "mu_ramp": (0.3, 0.35, 0.4), "contact_damping_ratio": (0.2, 1.0), "pad_mass": (2.7,), "obstacle_height": (0.05, 0.1),
+    "offset": (0.0,), "rod_yield": (1.0, 1.1), "x_com": (0.115, 0.119), "i_xx": (141.4,), "clearance": (0.806,),
+}
+"""``--calibrate refined``: the mass sweep's tipping direction (the measured 806 mm clearance, I_xx
+141.4 kg m2) at ramp friction 0.3-0.4, where test 1 can come to rest (3 x 2 x 2 x 2 x 2 = 48 sets)."""
+_NEAR = {"contact_damping_ratio": 0.2, "pad_mass": 2.7, "offset": 0.0, "i_xx": 141.4, "clearance": 0.806}
+CALIBRATION_NEAR = (
+    {**_NEAR, "mu_ramp": 0.25, "obstacle_height": 0.05, "rod_yield": 1.1, "x_com": 0.119},
+    {**_NEAR, "mu_ramp": 0.3, "obstacle_height": 0.1, "rod_yield": 0.9, "x_com": 0.115},
+)
+"""``--calibrate near``: the mass sweep's set nearest on the peaks (35 %) and its nearest set with
+test 1 at rest (1.15 s), to rerun with ``--engine drake``."""
+CALIBRATIONS = {"kerb": CALIBRATION_GRID, "mass": CALIBRATION_MASS, "refined": CALIBRATION_REFINED,
+                "near": CALIBRATION_NEAR}
 TARGETS = {(1, "max_tilt"): (21.2, 21.2), (1, "s_p1"): (95.0, 95.0), (3, "s_p1"): (140.0, 140.0),
            (3, "s_s11_compression"): (44.0, 80.0), (3, "s_s12_compression"): (44.0, 80.0),
            (4, "s_s11_tension"): (10.0, 14.0), (4, "s_s12_tension"): (10.0, 14.0), (4, "s_p1"): (84.0, 84.0)}
@@ -438,7 +452,8 @@ def main(argv: list[str] | None = None) -> int:
     group.add_argument("--obstacle", action="store_true", help="obstacle-face position sweep")
     group.add_argument("--calibrate", nargs="?", const="kerb", choices=tuple(CALIBRATIONS),
                        help="joint sweep of the readings vs drop tests 1-4 (kerb: CALIBRATION_GRID, 270 sets; "
-                            "mass: CALIBRATION_MASS, 216 sets)")
+                            "mass: CALIBRATION_MASS, 216 sets; refined: CALIBRATION_REFINED, 48 sets; near: "
+                            "CALIBRATION_NEAR, 2 sets for --engine drake)")
     group.add_argument("--set-down", action="store_true", help="set-down ladder with its per-step account")
     group.add_argument("--leading-impact", action="store_true", help="drop test 2's leading impact per candidate")
     group.add_argument("--pivot", action="store_true", help="pivot-energy diagnostic per run")
