@@ -26,7 +26,7 @@ CASES = (
     ("secondary struts yield at half force (folding 2x easier)", {"rod_yield": 0.5}, {}, {}),
     ("bending rods 10x stiffer elastically (k_ss x 10)", {"rod_stiffness": 10.0}, {}, {}),
     ("pad radius 0.10 m (pad line 5 cm nearer the face)", {"pad_radius": 0.10}, {}, {}),
-    ("face 0.05 m tall (the pad meets it lower)", {}, {"obstacle_height": 0.05}, {}),
+    ("face 0.2 m tall (the pad meets it higher up)", {}, {"obstacle_height": 0.2}, {}),
     ("face 2 cm downhill of the landing point", {}, {"obstacle_offset": 0.02}, {}),
 )
 """(label, spec changes, ValidationConfig keys, TouchdownConfig keys) of the candidates, one at a time."""
