@@ -134,6 +134,8 @@ def leading_landing(spec: LanderSpec, test: DropTest, cfg: ValidationConfig,
         if np.isnan(times).any():
             raise RuntimeError(f"drop test {test.number}: leading pads {lead + 1} not on the ramp by "
                                f"{_LANDING_T_MAX} s (step code {code})")
+        if len(_LANDINGS) > 256:  # a calibration sweep visits many (spec, settings); keep memory bounded
+            _LANDINGS.clear()
         _LANDINGS[key] = (lead, times, land, reach)
     return _LANDINGS[key]
 
