@@ -312,14 +312,13 @@ def spin_drake(variant: Variant, barrier: TippingBarrier, omega: float, t_max: f
     """One spun start on the Drake engine (its ``_Drive``, the same start state), stopped at the
     decision like :func:`spin_compiled`."""
     from landsafe.touchdown.drake_engine import _diagram, _Drive
-    from landsafe.touchdown.drake_diagram import KERB_DEPTH
     from pydrake.systems.framework import EventStatus
 
     terrain = Terrain(slope=barrier.slope)
     run = _start(variant, barrier, terrain)
     pads0 = spun_state(run, barrier, omega)
     settings = variant.settings.model_copy(update={"t_max": t_max, "engine": "drake"})
-    built = _diagram(variant.spec, terrain, barrier.gravity, variant.mu, settings, KERB_DEPTH)
+    built = _diagram(variant.spec, terrain, barrier.gravity, variant.mu, settings)
     axis, normal, legs = barrier.axis, terrain.plane_normal, list(DOWNHILL_PADS)
 
     class Drive(_Drive):
