@@ -347,7 +347,8 @@ pad mass [kg]) of ``--leading-impact``."""
 def leading_impact(number: int = 2) -> list[dict]:
     """Per case of ``LEADING_IMPACT_CASES``: outcome, min d_stab, leading-contact time, L_e and
     E_rot / E_b at it, the body spin 40 ms later and the largest E_rot / E_b after it."""
-    from landsafe.touchdown.simulate import STEP_AT_REST, STEP_OK, STEP_UNSTABLE, _Run
+    from landsafe.touchdown.kernel import STEP_AT_REST, STEP_OK, STEP_UNSTABLE
+    from landsafe.touchdown.simulate import _Run
     from landsafe.touchdown.slots import LO_F_N, LO_PAD, OUT_LEG, OUT_PER_LEG, T_DSTAB
     from landsafe.touchdown.validation.pivot_energy import line_energy
 

@@ -15,7 +15,7 @@ The names are resolved on first use (PEP 562), so that reading the configuration
 from importlib import import_module
 
 _EXPORTS = {
-    "simulate_touchdown": "landsafe.touchdown.simulate",
+    "simulate_touchdown": "landsafe.touchdown.engines",
     "TouchdownConditions": "landsafe.touchdown.simulate",
     "TouchdownResult": "landsafe.touchdown.simulate",
     "MEASURES": "landsafe.touchdown.simulate",

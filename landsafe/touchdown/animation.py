@@ -56,7 +56,8 @@ def record_trajectory(spec: LanderSpec, terrain: Terrain, initial, soil="R", gra
     The steps are the same compiled steps in the same order, so the final state equals
     ``simulate_touchdown(...).final_state`` (tests/touchdown/test_animation.py)."""
     from landsafe.touchdown.plant import build_model
-    from landsafe.touchdown.simulate import STEP_DIVERGED, STEP_OK, _resolve_gravity, _resolve_soil, _Run
+    from landsafe.touchdown.kernel import STEP_DIVERGED, STEP_OK
+    from landsafe.touchdown.simulate import _resolve_gravity, _resolve_soil, _Run
 
     settings = settings or TouchdownConfig()
     g_code, g = _resolve_gravity(gravity)

@@ -37,10 +37,10 @@ from landsafe.touchdown.absorber_forces import D_EXT_A, D_EXT_B, D_F_A, D_F_B, D
 from landsafe.touchdown.config import TouchdownConfig
 from landsafe.touchdown.drake_diagram import LanderDiagram, build_diagram, check_supported
 from landsafe.touchdown.ground_clearance import clearance_radius, footprint_offsets, ground_clearance_kernel
+from landsafe.touchdown.kernel import _MAX_SPEED, STEP_AT_REST, STEP_DIVERGED, STEP_OK, STEP_UNSTABLE, _track
 from landsafe.touchdown.plant import _spec_key, build_model
-from landsafe.touchdown.simulate import (_MAX_SPEED, STEP_AT_REST, STEP_DIVERGED, STEP_OK, STEP_UNSTABLE,
-                                         TouchdownConditions, TouchdownResult, _dataset, _nan_measures, _record_row,
-                                         _resolve_gravity, _resolve_soil, _Run, _track, new_track, run_outcome)
+from landsafe.touchdown.simulate import (TouchdownConditions, TouchdownResult, _dataset, _nan_measures, _record_row,
+                                         _resolve_gravity, _resolve_soil, _Run, new_track, run_outcome)
 from landsafe.touchdown.slots import (G_DT, G_REST_HOLD, G_REST_RATE, G_REST_SPEED, G_SIZE, LO_CONTACT, LO_EXT, LO_F_N,
                                       LO_F_PS, LO_F_SEC, LO_F_WALL, LO_PAD, LO_STROKE, O_ACC, O_ACC_VEC, O_COM, O_DGC,
                                       O_DSTAB, O_EXT_MAX, O_N_ACTIVE, O_PAD_SPEED, O_RATE, O_SHORT_MAX, O_SPEED,

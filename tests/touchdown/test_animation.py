@@ -9,8 +9,8 @@ import pytest
 from browser_helpers import require_chromium, scene_bytes, screenshot
 from landsafe.touchdown.animation import record_trajectory, write_animation
 from landsafe.touchdown.config import TouchdownConfig, ValidationConfig
+from landsafe.touchdown.engines import simulate_touchdown
 from landsafe.touchdown.plant import build_model
-from landsafe.touchdown.simulate import simulate_touchdown
 from landsafe.touchdown.validation.drop_tests import DROP_TESTS, drop_test_setup
 
 

@@ -27,9 +27,10 @@ import numpy as np
 from landsafe.lander.spec import LanderSpec
 from landsafe.numerics import product
 from landsafe.touchdown.config import TouchdownConfig, ValidationConfig
+from landsafe.touchdown.engines import simulate_touchdown
+from landsafe.touchdown.kernel import STEP_OK
 from landsafe.touchdown.plant import _spec_key, build_model
-from landsafe.touchdown.simulate import (STEP_OK, TouchdownConditions, TouchdownResult, _Run, _resolve_gravity,
-                                         attitude_matrix, simulate_touchdown)
+from landsafe.touchdown.simulate import TouchdownConditions, TouchdownResult, _Run, _resolve_gravity, attitude_matrix
 from landsafe.touchdown.slots import LO_F_N, LO_PAD, OUT_LEG, OUT_PER_LEG
 from landsafe.touchdown.terrain import Obstacle, Terrain
 

@@ -26,10 +26,10 @@ from pydrake.multibody.tree import BodyIndex
 
 from landsafe.lander.spec import LanderSpec
 from landsafe.touchdown.config import TouchdownConfig
+from landsafe.touchdown.kernel import STEP_OK
 from landsafe.touchdown.plant import build_model
 from landsafe.touchdown.slots import LO_F_N, LO_PAD, OUT_LEG, OUT_PER_LEG
-from landsafe.touchdown.simulate import STEP_OK, TouchdownConditions, _resolve_gravity, \
-    _resolve_soil, _Run
+from landsafe.touchdown.simulate import TouchdownConditions, _resolve_gravity, _resolve_soil, _Run
 from landsafe.touchdown.terrain import Terrain
 
 LEADING_TOLERANCE = 0.01
