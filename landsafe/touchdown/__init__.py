@@ -4,8 +4,9 @@ Contract API::
 
     from landsafe.touchdown import simulate_touchdown, TouchdownConditions, TouchdownResult, MEASURES, GRAVITY, SOILS
 
-The Drake plant is built in ``plant``, the terrain height field in ``terrain``, the step loop in
-``simulate``; the force laws are pure functions in ``honeycomb``, ``bending_rod``,
+The Drake plant is built in ``plant``, the terrain height field in ``terrain``; ``engines`` picks the
+engine of ``simulate_touchdown``: the compiled step (``kernel``) with its driver (``simulate``), or
+Drake's simulator (``drake_engine``); the force laws are pure functions in ``honeycomb``, ``bending_rod``,
 ``footpad_contact``, ``bendix_soil``, ``strut_friction``, ``engine_thrust``.
 
 The names are resolved on first use (PEP 562), so that reading the configuration

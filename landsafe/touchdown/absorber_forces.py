@@ -1,7 +1,7 @@
 """The lander's absorbers as a Drake ``LeafSystem`` for the Drake engine (``drake_engine``).
 
 ``AbsorberForces`` reads the plant state and applies, every plant step, the same pure force laws
-the compiled loop (``simulate._step``) calls:
+the compiled loop (``kernel._step``) calls:
 
 * the staged honeycomb of the primary strut (``honeycomb``, Table 3-2) with the structural
   damping of the loaded stack (``TouchdownConfig.strut_damping_ratio``), as a generalised force

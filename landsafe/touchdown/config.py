@@ -17,7 +17,7 @@ class TouchdownConfig(StrictModel):
 
     engine: Literal["compiled", "drake"] = field(
         "compiled", unit="1",
-        description="Simulation engine: 'compiled' (the numba step loop of simulate.py, fast) or 'drake' "
+        description="Simulation engine: 'compiled' (the numba step loop of kernel.py, fast) or 'drake' "
                     "(Drake's Simulator on a discrete SAP MultibodyPlant with footpad bodies and Drake "
                     "contact geometry, the independent cross-check; rigid planes and the drop-test kerb "
                     "only; docs/touchdown.md 'The Drake engine').")

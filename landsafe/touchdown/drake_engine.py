@@ -1,7 +1,7 @@
 """The Drake engine: one touchdown simulated by Drake's ``Simulator`` (``touchdown.engine: drake``).
 
 ``simulate_touchdown_drake(spec, terrain, initial, soil, gravity, settings, record, mu)`` has the
-contract of ``simulate.simulate_touchdown`` (which dispatches here): same conditions, measures,
+contract of ``engines.simulate_touchdown`` (which dispatches here): same conditions, measures,
 status and reason rules, and with ``record=True`` the same Dataset variables.
 
 What is shared with the compiled loop, so that a fix there applies here:
@@ -11,7 +11,7 @@ What is shared with the compiled loop, so that a fix there applies here:
   start deployed, moving with the platform; the pads are set level with the terrain under them;
 * the measures: ``stability_distance_kernel`` (eq. 3.10) on the system COM and the pad joints,
   ``ground_clearance_kernel`` (eq. 3.11) on the spec's belly points, the same running extremes,
-  instability stop and rest rule (the compiled loop's ``out`` slots folded by ``simulate._track``),
+  instability stop and rest rule (the compiled loop's ``out`` slots folded by ``kernel._track``),
   status, reason and measures (``simulate.run_outcome``), acceleration filter and record rows
   (``_record_row``, ``_dataset``);
 * the force laws, through ``AbsorberForces``.

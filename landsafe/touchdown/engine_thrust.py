@@ -1,6 +1,6 @@
 """Main-engine thrust with MECO delay and exponential decay (thesis 3.3.2.5, eq. 3.9, Fig. 3-9).
 
-Signature (stable; ``simulate`` calls it in the time-step loop)::
+Signature (stable; ``kernel`` calls it in the time-step loop)::
 
     f = engine_thrust(t, t_contact, params)   # thrust magnitude along body +x [N]
 

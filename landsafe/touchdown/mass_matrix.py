@@ -16,7 +16,7 @@ Why not Drake's ``CalcMassMatrix`` / ``CalcBiasTerm`` in the loop: through the P
 they cost about 12 us per step (context update, allocation), two fifths of a step, while this
 kernel takes 3.7 us together with the leg frames (``kinematics.leg_frames_into``), both written
 in place into per-run arrays (docs/touchdown.md), and lets the whole time loop run compiled
-(``simulate._advance``).
+(``kernel._advance``).
 ``tests/touchdown/test_mass_matrix.py`` checks both against Drake's at random states of every
 shipped lander (3 and 4 legs, cantilever and inverted tripod).
 """

@@ -1,17 +1,17 @@
 """Named slots of the float arrays the compiled touchdown kernel reads and writes.
 
-The kernel (``simulate``) takes its parameters in flat float arrays, not NamedTuples, because
+The kernel (``kernel``) takes its parameters in flat float arrays, not NamedTuples, because
 numba unboxes an array argument in a fraction of the time it takes to unbox a tuple field by
-field (``simulate._step``). These module-level ints are compile-time constants to numba, so a
+field (``kernel._step``). These module-level ints are compile-time constants to numba, so a
 named slot costs nothing over a literal index. Layouts, each slot with unit and meaning (SI):
 
 * ``G_*``: the run parameters ``_Run.g_par`` (set once per run, except ``G_THRUST``);
 * ``TP_*``: the terrain parameters of ``Terrain.kernel_data`` (plane, grid, obstacle block);
 * ``O_*``: the per-step outputs ``_Run.out`` (step scalars), then per leg a block of
   ``OUT_PER_LEG`` slots from ``OUT_LEG`` with the offsets ``LO_*``;
-* ``T_*``: the running extremes and rest detection ``_Run.track`` (``simulate._track``);
+* ``T_*``: the running extremes and rest detection ``_Run.track`` (``kernel._track``);
 * ``WM_*``, ``WV_*``, ``W3_*``, ``CT_*``, ``FR_*``: the rows of the step's scratch arrays
-  (``simulate.Workspace``): matrices, generalised vectors, 3-vectors, the unilateral contact
+  (``kernel.Workspace``): matrices, generalised vectors, 3-vectors, the unilateral contact
   table (``unilateral_contact.solve_unilateral_into``) and the per-pad friction data.
 """
 
@@ -38,7 +38,7 @@ G_ALPHA_ACC = 18  # 1: dt over the acceleration filter's time constant (first-or
 G_V_REG_WALL = 19  # m s-1: regularisation speed of the Coulomb friction on the obstacle face
 G_C_PS = 20       # N s m-1: structural damping of the loaded honeycomb stack (strut_damping_ratio)
 G_THETA = 21      # 1: theta of the linearly implicit step (1 Euler, 0.5 trapezoidal)
-G_THRUST = 22     # N: main-engine thrust of this step (eq. 3.9), set per step by simulate._advance
+G_THRUST = 22     # N: main-engine thrust of this step (eq. 3.9), set per step by kernel._advance
 G_REST_SPEED = 23  # m s-1: platform and pad speed below which the lander may be at rest
 G_REST_RATE = 24  # rad s-1: platform rate below which the lander may be at rest
 G_REST_HOLD = 25  # steps: how long both must hold
@@ -92,7 +92,7 @@ LO_F_WALL = 7     # N: pad force on the obstacle face
 LO_PAD = 8        # m: pad joint position, world, 3 slots
 LO_CONTACT = 11   # 1 if the pad carries a ground force, else 0
 
-# --- running extremes track (simulate._track) ----------------------------------------------
+# --- running extremes track (kernel._track) ------------------------------------------------
 T_STEP = 0        # steps taken
 T_CONTACT = 1     # s: time of the first pad contact (NaN before)
 T_DSTAB = 2       # m: minimum stability distance since first contact (eq. 6.12)
@@ -106,8 +106,8 @@ T_REST_COUNT = 9  # steps the rest condition has held
 T_REST = 10       # s: time from first contact to rest (NaN until at rest)
 TRACK_SIZE = 11
 
-# --- step workspace (simulate.Workspace): scratch the step's parts write, allocated once per run ---
-# numba puts every temporary array on the heap (about 50-100 ns each), so the parts of simulate._step
+# --- step workspace (kernel.Workspace): scratch the step's parts write, allocated once per run ---
+# numba puts every temporary array on the heap (about 50-100 ns each), so the parts of kernel._step
 # write into these preallocated rows instead. Units generalised (m or rad, kg or kg m2 by coordinate).
 # The matrices mats (WM_SIZE, nv, nv):
 WM_K = 0          # N m-1: tangent stiffness K of the force laws

@@ -1,6 +1,6 @@
 """The step's linear system with unilateral contacts: a monotone active-set iteration.
 
-Each step of ``simulate`` solves the SPD system A w = b for the theta-point velocity w (see its
+Each step of ``kernel`` solves the SPD system A w = b for the theta-point velocity w (see its
 module docstring). The pad-ground and pad-obstacle contacts add, while active, their implicit
 spring-damper to A and b; which are active is decided by an active-set iteration that adds a
 contact predicted to penetrate and releases one that would pull, monotonically (a closing gap
@@ -28,7 +28,7 @@ def solve_unilateral_into(a_base, a_act, rhs_base, w, v, dt, theta, c_rows, cont
     """Active-set solve of the step's linear system with unilateral contacts: rigid contacts
     f+ = -k (gap + dt J v+) - c J v+ kept while compressive, added when predicted to penetrate;
     soil contacts linearised about their law's force f0, dropped when they would pull. The unknown
-    is the theta-point velocity w (= v+ for theta = 1), see ``simulate._step``; it is written into
+    is the theta-point velocity w (= v+ for theta = 1), see ``kernel._step``; it is written into
     ``w``, the contact forces into ``contacts[CT_F]`` (table layout ``slots.CT_*``, one column per
     contact with its Jacobian row in ``c_rows``), and ``a_act`` is scratch. Allocates nothing;
     returns the number of linear solves."""

@@ -1,6 +1,6 @@
 """The pure force laws compile unchanged with numba and give the interpreter's numbers.
 
-The simulation loop numba-compiles them (landsafe.touchdown.simulate); this guards the laws'
+The simulation loop numba-compiles them (landsafe.touchdown.kernel); this guards the laws'
 numba compatibility at the source.
 """
 

@@ -1,6 +1,6 @@
 """The compiled step reproduces committed reference runs bit for bit.
 
-A refactor of the kernel (``simulate._step`` and its parts, the workspace, the contact solve) must
+A refactor of the kernel (``kernel._step`` and its parts, the workspace, the contact solve) must
 keep every result identical; the end-to-end golden test (tests/workflow/test_golden.py) checks the
 campaign outputs to 10 significant digits, this one checks the final state x = [q; v] of a few
 touchdowns exactly (``np.array_equal``) and their measures to 1e-12 relative. Nothing in the
