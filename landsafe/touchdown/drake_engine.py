@@ -1,7 +1,7 @@
 """The Drake engine: one touchdown simulated by Drake's ``Simulator`` (``touchdown.engine: drake``).
 
 ``simulate_touchdown_drake(spec, terrain, initial, soil, gravity, settings, record, mu)`` has the
-contract of ``simulate.simulate_touchdown`` (which dispatches here): same conditions, measures,
+contract of ``engines.simulate_touchdown`` (which dispatches here): same conditions, measures,
 status and reason rules, and with ``record=True`` the same Dataset variables.
 
 What is shared with the compiled loop, so that a fix there applies here:
@@ -11,7 +11,7 @@ What is shared with the compiled loop, so that a fix there applies here:
   start deployed, moving with the platform; the pads are set level with the terrain under them;
 * the measures: ``stability_distance_kernel`` (eq. 3.10) on the system COM and the pad joints,
   ``ground_clearance_kernel`` (eq. 3.11) on the spec's belly points, the same running extremes,
-  instability stop and rest rule (the compiled loop's ``out`` slots folded by ``simulate._track``),
+  instability stop and rest rule (the compiled loop's ``out`` slots folded by ``kernel._track``),
   status, reason and measures (``simulate.run_outcome``), acceleration filter and record rows
   (``_record_row``, ``_dataset``);
 * the force laws, through ``AbsorberForces``.
@@ -37,10 +37,10 @@ from landsafe.touchdown.absorber_forces import D_EXT_A, D_EXT_B, D_F_A, D_F_B, D
 from landsafe.touchdown.config import TouchdownConfig
 from landsafe.touchdown.drake_diagram import LanderDiagram, build_diagram, check_supported
 from landsafe.touchdown.ground_clearance import clearance_radius, footprint_offsets, ground_clearance_kernel
+from landsafe.touchdown.kernel import _MAX_SPEED, STEP_AT_REST, STEP_DIVERGED, STEP_OK, STEP_UNSTABLE, _track
 from landsafe.touchdown.plant import _spec_key, build_model
-from landsafe.touchdown.simulate import (_MAX_SPEED, STEP_AT_REST, STEP_DIVERGED, STEP_OK, STEP_UNSTABLE,
-                                         TouchdownConditions, TouchdownResult, _dataset, _nan_measures, _record_row,
-                                         _resolve_gravity, _resolve_soil, _Run, _track, new_track, run_outcome)
+from landsafe.touchdown.simulate import (TouchdownConditions, TouchdownResult, _dataset, _nan_measures, _record_row,
+                                         _resolve_gravity, _resolve_soil, _Run, new_track, run_outcome)
 from landsafe.touchdown.slots import (G_DT, G_REST_HOLD, G_REST_RATE, G_REST_SPEED, G_SIZE, LO_CONTACT, LO_EXT, LO_F_N,
                                       LO_F_PS, LO_F_SEC, LO_F_WALL, LO_PAD, LO_STROKE, O_ACC, O_ACC_VEC, O_COM, O_DGC,
                                       O_DSTAB, O_EXT_MAX, O_N_ACTIVE, O_PAD_SPEED, O_RATE, O_SHORT_MAX, O_SPEED,

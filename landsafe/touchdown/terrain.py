@@ -296,7 +296,7 @@ def pad_terrain(tp, th, tgx, tgy, x, y, z):
         # on top of the block (its top is parallel to the ramp): a pad whose own rim (the pad
         # joint at (x, y, z + sole) as for the face, not its vertical projection (x, y, h))
         # overlaps the top between the face and the back edge, and whose sole is above half the
-        # face height; lower, the face stops it (``simulate._pad_on_face``)
+        # face height; lower, the face stops it (``kernel._pad_on_face``)
         past = -((x - tp[TP_WALL_POINT]) * tp[TP_WALL_NORMAL] + (y - tp[TP_WALL_POINT + 1]) * tp[TP_WALL_NORMAL + 1]
                  + (z + tp[TP_PAD_SOLE] - tp[TP_WALL_POINT + 2]) * tp[TP_WALL_NORMAL + 2])
         r_pad = tp[TP_PAD_RADIUS]
