@@ -2,9 +2,8 @@
 
 * netCDF (campaigns, time series): CF ``units`` and ``long_name`` on every variable and
   coordinate, provenance in the global attributes.
-* GeoTIFF (rasters, ``landsafe.raster``): Cloud-Optimized (LZW, 256 x 256 tiles, overviews), CRS
-  WKT and transform of the source passed through, nodata declared, provenance in the dataset
-  tags, unit and description on the band.
+* GeoTIFF: written by the raster layer, ``landsafe.raster`` (which builds on
+  :func:`atomic_output`; this module does not import it).
 * Tables: CSV (provenance as leading ``#`` comment lines) plus a JSON twin carrying the units.
 
 Every writer is atomic: it writes a temporary file in the target folder and renames it on
@@ -78,18 +77,6 @@ def write_netcdf(ds, path: str | Path, provenance: Mapping[str, Any]) -> None:
         out.to_netcdf(tmp, engine="netcdf4", format="NETCDF4")
 
 
-def write_raster(path: str | Path, array: np.ndarray, *, crs_wkt: str, transform, provenance: Mapping[str, Any],
-                 units: str, description: str, nodata: float | int | None = float("nan"),
-                 dtype: str = "float32") -> None:
-    """Single-band Cloud-Optimized GeoTIFF of an array on the grid ``transform`` in the CRS ``crs_wkt``
-    (WKT, no EPSG needed), through the raster layer (``landsafe.raster.write_raster``)."""
-    from landsafe.raster import as_raster
-    from landsafe.raster import write_raster as write_cog
-
-    write_cog(path, as_raster(array, crs_wkt=crs_wkt, transform=transform, name=Path(path).stem), provenance=provenance,
-              units=units, description=description, nodata=nodata, dtype=dtype)
-
-
 def write_table(csv_path: str | Path, rows, *, units: Mapping[str, str], provenance: Mapping[str, Any],
                 descriptions: Mapping[str, str] | None = None) -> None:
     """CSV plus a JSON twin (same stem) with the unit and description of every column.
@@ -125,4 +112,4 @@ def read_table(csv_path: str | Path) -> list[dict[str, str]]:
         return list(csv.DictReader(line for line in fh if not line.startswith("#")))
 
 
-__all__: Sequence[str] = ["atomic_output", "write_json", "write_netcdf", "write_raster", "write_table", "read_table"]
+__all__: Sequence[str] = ["atomic_output", "write_json", "write_netcdf", "write_table", "read_table"]

@@ -7,7 +7,7 @@ never re-projected or re-encoded), with ``units`` and ``long_name`` attributes. 
 * building and reading rasters: :func:`as_raster`, :func:`open_raster` (a user DTM with its
   DN -> height conversion goes through ``landsafe.terrain.dem``, which builds on this);
 * writing them as Cloud-Optimized GeoTIFFs (LZW, 256 px tiles, overviews), whole
-  (:func:`write_raster`) or block by block for rasters larger than memory (:func:`raster_writer`);
+  (:func:`write_raster`; :func:`write_array` for a bare array) or block by block for rasters larger than memory (:func:`raster_writer`);
 * the site's landing-zone window (:func:`zone_window`, thesis 8.1) and figure extents
   (:func:`plot_extent`);
 * pixel-to-cell means onto the landing-zone cell grid (:func:`cell_means`: the hazard maps of
@@ -28,7 +28,9 @@ from typing import Any
 import numpy as np
 from affine import Affine
 
-__all__ = ["as_raster", "open_raster", "check_same_grid", "write_raster", "raster_writer", "zone_centre",
+from landsafe.io import atomic_output
+
+__all__ = ["as_raster", "open_raster", "check_same_grid", "write_raster", "write_array", "raster_writer", "zone_centre",
            "zone_window", "plot_extent", "cell_means", "TILE"]
 
 #: Tile edge (px) of every GeoTIFF; the overviews halve the grid until it fits one tile.
@@ -124,8 +126,6 @@ def raster_writer(path: str | Path, *, crs_wkt: str, transform: Affine, shape: t
     import rasterio.shutil
     from rasterio.crs import CRS
 
-    from landsafe.io import atomic_output
-
     if not crs_wkt:
         raise ValueError(f"raster {path}: no CRS given (crs_wkt is empty)")
     profile = dict(driver="GTiff", height=int(shape[0]), width=int(shape[1]), count=1, dtype=dtype,
@@ -159,6 +159,15 @@ def write_raster(path: str | Path, raster, *, provenance: Mapping[str, Any], uni
                        description=description if description is not None else raster.attrs.get("long_name", ""),
                        nodata=nodata, dtype=dtype) as dst:
         dst.write(data.astype(dtype, copy=False), 1)
+
+
+def write_array(path: str | Path, array: np.ndarray, *, crs_wkt: str, transform, provenance: Mapping[str, Any],
+                units: str, description: str, nodata: float | int | None = float("nan"),
+                dtype: str = "float32") -> None:
+    """:func:`write_raster` of a bare array on the grid ``transform`` in the CRS ``crs_wkt`` (WKT, no
+    EPSG needed)."""
+    write_raster(path, as_raster(array, crs_wkt=crs_wkt, transform=transform, name=Path(path).stem),
+                 provenance=provenance, units=units, description=description, nodata=nodata, dtype=dtype)
 
 
 def zone_centre(transform: Affine, shape: tuple[int, int], center) -> tuple[float, float]:

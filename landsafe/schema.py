@@ -38,10 +38,12 @@ class Section(dict):
     It is the section's plain dict, so Snakemake sees the same param (it reruns a job when a
     param's repr changes) and the job's pickle stays a dict, and it carries the typed model
     (``.model``) validated once in the Snakefile, so no job validates its config again.
+    ``exclude``: keys the job never reads, left out of the dict so that editing them reruns
+    nothing (``assessment.sites`` only chooses the targets).
     """
 
-    def __init__(self, model: StrictModel):
-        super().__init__(model.model_dump(mode="json"))
+    def __init__(self, model: StrictModel, exclude: frozenset[str] = frozenset()):
+        super().__init__(model.model_dump(mode="json", exclude=set(exclude) or None))
         self.model = model
 
 

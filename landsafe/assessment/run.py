@@ -27,6 +27,8 @@ from landsafe.assessment.failure_maps import (
 )
 from landsafe.assessment.safety import SafetyResult, aggregate_to_cells, landing_safety, safety_table
 from landsafe.raster import check_same_grid, open_raster, write_raster, zone_window
+from landsafe.schema import typed
+from landsafe.terrain.config import LandingZoneConfig
 
 __all__ = ["SAFETY_COLUMNS", "TERRAIN_LAYERS", "read_terrain", "build_failure_maps", "build_safety", "safety_markdown"]
 
@@ -71,7 +73,7 @@ def read_terrain(paths: Mapping[str, str | Path]):
 def build_failure_maps(terrain_paths: Mapping[str, str | Path], model_paths: Mapping[str, str | Path],
                        out_maps: Mapping[str, str | Path], out_classes: str | Path, *, lander: str,
                        confidence: float, thresholds, provenance: Mapping,
-                       landing_zone: Mapping | None = None) -> dict:
+                       landing_zone: LandingZoneConfig | Mapping | None = None) -> dict:
     """Write ``failure_{mode}.tif`` for every mode, ``composite.tif`` (key ``any``) and the classes.
 
     Returns the maps, the grid, the landing-zone window (``landing_zone`` = the site's
@@ -85,8 +87,9 @@ def build_failure_maps(terrain_paths: Mapping[str, str | Path], model_paths: Map
     modelled: list[str] = []
     summary: dict = {"unfitted": {}, "bound_only": [], "fits": {}, "groups": {}, "classes": {},
                      "classes_landing_zone": {}}
-    window = (zone_window(ref.rio.transform(), terrain.shape, landing_zone.get("center"), float(landing_zone["size"]))
-              if landing_zone else (slice(None), slice(None)))
+    zone = typed(landing_zone, LandingZoneConfig) if landing_zone is not None else None
+    window = (zone_window(ref.rio.transform(), terrain.shape, zone.center, zone.size)
+              if zone is not None else (slice(None), slice(None)))
     for mode in MODES:
         model = load_failure_model(model_paths[mode], mode)
         if model.get("lander") not in (None, lander):

@@ -1,7 +1,9 @@
 """The assessment stage (thesis 8.2, 8.4): rules ``failure_maps`` and ``safety``.
 
 Stage contract (docs/architecture.md): one ``run_<rule>(job)`` per rule, the one call of its
-``scripts/`` shim; the file-level steps are :mod:`landsafe.assessment.run`'s.
+``scripts/`` shim; the file-level steps are :mod:`landsafe.assessment.run`'s. Both take the typed
+section ``assessment`` (:class:`AssessmentConfig`), ``failure_maps`` also the site's landing zone
+(:class:`~landsafe.terrain.config.LandingZoneConfig`).
 """
 
 from __future__ import annotations
@@ -9,6 +11,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from landsafe.assessment.config import AssessmentConfig
 from landsafe.assessment.failure_maps import MODES
 from landsafe.assessment.plots import plot_contributions, plot_failure_maps
 from landsafe.assessment.run import SAFETY_COLUMNS, TERRAIN_LAYERS, build_failure_maps, build_safety, safety_markdown
@@ -16,6 +19,8 @@ from landsafe.io import atomic_output, write_json, write_table
 from landsafe.logs import setup_logging
 from landsafe.provenance import provenance
 from landsafe.raster import open_raster
+from landsafe.schema import typed
+from landsafe.terrain.config import LandingZoneConfig
 
 __all__ = ["run_failure_maps", "run_safety"]
 
@@ -23,24 +28,26 @@ __all__ = ["run_failure_maps", "run_safety"]
 def run_failure_maps(job) -> None:
     """Rule ``failure_maps``: terrain rasters + failure models -> maps, classes and Fig. 8-9."""
     log = setup_logging(job.log[0])
-    site, params = job.wildcards.site, job.params
+    site = job.wildcards.site
+    cfg = typed(job.params.assessment, AssessmentConfig)
+    zone = typed(job.params.landing_zone, LandingZoneConfig)
     log.info("failure maps of %s: terrain rasters + failure models -> maps", site)
-    prov = provenance(job.config, stage="assessment", site=site, lander=params.lander,
-                      failure_models=dict(params.failure_models))
+    prov = provenance(job.config, stage="assessment", site=site, lander=cfg.lander,
+                      failure_models=cfg.failure_models.model_dump())
     out_maps = {mode: job.output[mode] for mode in MODES}
     out_maps["any"] = job.output.composite
-    thresholds = list(params.class_thresholds)
+    thresholds = list(cfg.class_thresholds)
     result = build_failure_maps(
         {name: job.input[name] for name in TERRAIN_LAYERS}, {mode: job.input[f"model_{mode}"] for mode in MODES},
-        out_maps, job.output.classes, lander=params.lander, confidence=float(params.confidence),
-        thresholds=thresholds, provenance=prov, landing_zone=dict(params.landing_zone))
+        out_maps, job.output.classes, lander=cfg.lander, confidence=cfg.confidence,
+        thresholds=thresholds, provenance=prov, landing_zone=zone)
     summary = result["summary"]
-    write_json(job.output.summary, {"site": site, "lander": params.lander, "confidence": params.confidence,
+    write_json(job.output.summary, {"site": site, "lander": cfg.lander, "confidence": cfg.confidence,
                                     "class_thresholds": thresholds, **summary}, prov)
     plot_failure_maps(result["maps"], result["grid"].rio.transform(), thresholds, job.output.png,
                       hillshade=open_raster(job.input.hillshade).values, window=result["window"],
-                      title=f"{params.lander} at {site}, landing zone: zones of failure probability (Fig. 8-9)",
-                      dpi=int(params.plot_dpi), fits=summary["fits"],
+                      title=f"{cfg.lander} at {site}, landing zone: zones of failure probability (Fig. 8-9)",
+                      dpi=cfg.plot_dpi, fits=summary["fits"],
                       unassessed=list(summary["unfitted"]) + ([] if summary["composite_modes"] else ["any"]),
                       bound_only=summary["bound_only"])
     log.info("failure maps of %s written", site)
@@ -49,7 +56,8 @@ def run_failure_maps(job) -> None:
 def run_safety(job) -> None:
     """Rule ``safety``: failure maps + P0/P1 -> the Table 8-8 safety table (eq. 1.3) and its plot."""
     log = setup_logging(job.log[0])
-    site, lander = job.wildcards.site, job.params.lander
+    site, cfg = job.wildcards.site, typed(job.params.assessment, AssessmentConfig)
+    lander = cfg.lander
     log.info("safety of %s: failure maps + P0/P1 -> Table 8-8", site)
     summary = json.loads(Path(job.input.summary).read_text())
     prov = provenance(job.config, stage="assessment", site=site, lander=lander,
@@ -67,5 +75,5 @@ def run_safety(job) -> None:
     disp = agg["dispersion"]
     plot_contributions(agg["cells"]["any"].p_fail, agg["cells"]["any"].assessed,
                        {k: r.values for k, r in disp.items()}, disp["p0"].rio.transform(), job.output.png,
-                       title=f"{lander} at {site}: terms of eq. 1.3", dpi=int(job.params.plot_dpi))
+                       title=f"{lander} at {site}: terms of eq. 1.3", dpi=cfg.plot_dpi)
     log.info("safety of %s written", site)

@@ -22,6 +22,7 @@ from landsafe.logs import setup_logging
 from landsafe.provenance import provenance as provenance_of
 from landsafe.raster import as_raster, open_raster, plot_extent, write_raster
 from landsafe.schema import typed
+from landsafe.terrain.config import LandingZoneConfig
 
 ENCOUNTER_UNITS = {"quantity": "1", "direction": "1", "threshold": "see threshold_unit", "threshold_unit": "1",
                    "p_without_hda": "1", "p_with_hda": "1"}
@@ -36,7 +37,7 @@ ENCOUNTER_DESCRIPTIONS = {
 
 
 def build_dispersion(inputs: Mapping[str, str], outputs: Mapping[str, str], cfg: DispersionConfig,
-                     landing_zone: Mapping[str, Any], site: str, provenance: Mapping[str, Any],
+                     landing_zone: LandingZoneConfig | Mapping[str, Any], site: str, provenance: Mapping[str, Any],
                      log: logging.Logger) -> dict:
     """P0 (eq. 8.8), the HDA gates and P1 (eq. 8.9), encounter curves (Fig. 8-14) and plots.
 
@@ -45,7 +46,8 @@ def build_dispersion(inputs: Mapping[str, str], outputs: Mapping[str, str], cfg:
     """
     rasters = {name: open_raster(inputs[name]) for name in MAP_NAMES}
     ref = rasters["slope"]
-    grid = zone_grid(landing_zone["center"], landing_zone["size"], cfg.cell_size, ref.rio.transform(), ref.shape)
+    zone = typed(landing_zone, LandingZoneConfig)
+    grid = zone_grid(zone.center, zone.size, cfg.cell_size, ref.rio.transform(), ref.shape)
     log.info("site %s: landing zone %d x %d cells of %g m, west %.1f, north %.1f", site, grid.shape[0],
              grid.shape[1], grid.cell_size, grid.x_min, grid.y_max)
     maps = cell_hazard_maps({name: (r.values, r.rio.transform()) for name, r in rasters.items()}, grid)

@@ -12,7 +12,8 @@ API (stable)::
 from landsafe.lander.geometry import LegPoints, leg_points, secondary_strut_length
 from landsafe.lander.leg_statics import LegStatics, leg_statics
 from landsafe.lander.mass_properties import MassProperties, body_list, mass_properties
-from landsafe.lander.spec import LanderSpec, load_lander_spec
+from landsafe.lander.spec import LanderSpec, read_lander_spec
+from landsafe.lander.spec_file import load_lander_spec
 
 __all__ = ["LanderSpec", "LegPoints", "LegStatics", "MassProperties", "body_list", "leg_points", "leg_statics",
-           "load_lander_spec", "mass_properties", "secondary_strut_length"]
+           "load_lander_spec", "mass_properties", "read_lander_spec", "secondary_strut_length"]

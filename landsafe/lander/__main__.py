@@ -10,7 +10,8 @@ import json
 import sys
 
 from landsafe.lander.mass_properties import mass_properties
-from landsafe.lander.spec import LanderSpec, load_lander_spec
+from landsafe.lander.spec import LanderSpec
+from landsafe.lander.spec_file import load_lander_spec
 
 
 def _rows(spec):

@@ -33,7 +33,7 @@ from typing import NamedTuple
 import numpy as np
 
 from landsafe.lander.geometry import leg_points
-from landsafe.lander.spec import LanderSpec, load_lander_spec
+from landsafe.lander.spec import LanderSpec, read_lander_spec
 
 
 MAX_YIELD_RATIO = 0.9
@@ -116,7 +116,7 @@ def main(argv: list[str]) -> int:
         print(__doc__.strip().splitlines()[-1], file=sys.stderr)
         return 2
     for path in argv:
-        spec = load_lander_spec(path)
+        spec = read_lander_spec(path)     # the rule is printed below, not warned about
         s = leg_statics(spec)
         print(f"{spec.name:8s} strut tilt {math.degrees(s.strut_tilt):5.1f} deg; per unit vertical pad force: "
               f"primary {s.axial_per_vertical:.3f}, secondary {s.secondary_per_vertical[0]:.3f} / "

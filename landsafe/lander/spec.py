@@ -239,25 +239,20 @@ class LanderSpec(StrictModel):
         return left_sum(b.mass * len(b.positions) for b in self.platform) + self.n_legs * per_leg
 
 
-def load_lander_spec(path: str | Path) -> LanderSpec:
-    """Read and validate a lander spec YAML file.
+def read_lander_spec(path: str | Path) -> LanderSpec:
+    """Read and validate a lander spec YAML file (the fields and their cross-field checks only;
+    ``landsafe.lander.load_lander_spec`` adds the load-limiter design rule).
 
     Raises ValueError naming the file and the offending key path on a missing file, bad YAML
-    or a schema violation. Warns (``LoadLimiterWarning``, naming the ratio) when the spec breaks
-    the load-limiter design rule of ``landsafe.lander.leg_statics``.
+    or a schema violation.
     """
     path = Path(path)
     data = read_yaml_mapping(path, "lander spec")
     try:
-        spec = LanderSpec.model_validate(data)
+        return LanderSpec.model_validate(data)
     except ValidationError as exc:
         problems = "; ".join(
             f"{'.'.join(str(p) for p in err['loc']) or '<root>'}: {err['msg']}"
             + (f" (got {err['input']!r})" if "input" in err and not isinstance(err["input"], dict) else "")
             for err in exc.errors())
         raise ValueError(f"lander spec {path}: {problems}") from exc
-    # leg_statics builds on this module, hence the late import
-    from landsafe.lander.leg_statics import check_load_limiter_rule
-
-    check_load_limiter_rule(spec, str(path))
-    return spec

@@ -30,8 +30,9 @@ import sys
 import numba
 import numpy as np
 
+from landsafe.terrain.consensus import consensus_windows, footprint_mask, triplet_tables
+from landsafe.terrain.least_squares import least_squares
 from landsafe.terrain.plane_sigma import ALPHA, C_GRID
-from landsafe.terrain.robust_plane import _least_squares, _triplet_tables, consensus_windows
 
 __all__ = ["unit_noise_table", "forced_threshold_fits", "removable", "N_WINDOWS", "SEED", "FAR"]
 
@@ -87,12 +88,12 @@ def forced_threshold_fits(W, thr, mats, tri, others, x, y, foot, inv_p2, out, de
             eta += use[k]
         gx = math.nan
         if eta > 3:
-            gx, gy, b0 = _least_squares(w, x, y, use, inv)
+            gx, gy, b0 = least_squares(w, x, y, use, inv)
         if not math.isfinite(gx):
             for k in range(nn):
                 use[k] = True
             eta = nn
-            gx, gy, b0 = _least_squares(w, x, y, use, inv)
+            gx, gy, b0 = least_squares(w, x, y, use, inv)
         rss = 0.0
         pbest, rbest = -1.0, 0.0
         for k in range(nn):
@@ -108,7 +109,7 @@ def forced_threshold_fits(W, thr, mats, tri, others, x, y, foot, inv_p2, out, de
 
 @functools.lru_cache(maxsize=64)
 def _table(n: int, foot_bytes: bytes) -> np.ndarray:
-    tri, mats, others, x, y = _triplet_tables(n)
+    tri, mats, others, x, y = triplet_tables(n)
     foot = np.frombuffer(foot_bytes, dtype=np.bool_).copy()
     nn = n * n
     n_out = removable(n)
@@ -143,8 +144,6 @@ def unit_noise_table(n: int, foot: np.ndarray) -> np.ndarray:
 
 
 if __name__ == "__main__":
-    from landsafe.terrain.robust_plane import footprint_mask
-
     n_arg, radius = int(sys.argv[1]), float(sys.argv[2])
     table = unit_noise_table(n_arg, footprint_mask(n_arg, 1.0, 2.0 * radius))
     print("c   " + " ".join(f"{c:6.2f}" for c in C_GRID))

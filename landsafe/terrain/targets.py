@@ -39,6 +39,14 @@ def site_params(config, wildcards):
     return Section(config.sites[wildcards.site])
 
 
+def landing_zone_params(config, wildcards):
+    """The typed section ``sites.{site}.landing_zone`` (a rule's params: editing the zone reruns
+    the jobs that read it, and only the zone, not the rest of the site)."""
+    from landsafe.schema import Section
+
+    return Section(config.sites[wildcards.site].landing_zone)
+
+
 def site_constraint(config: dict, kind: str) -> str:
     """Regex of the site names whose source is ``kind`` ("synthetic" or "dtm"); matches nothing if none."""
     names = [name for name, site in config.get("sites", {}).items() if site.get(kind) is not None]

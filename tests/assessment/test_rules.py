@@ -20,7 +20,8 @@ from rasterio.crs import CRS
 
 from landsafe.assessment.checks import check_assessment_outputs
 from landsafe.config import config_dict, load_config
-from landsafe.io import read_table, write_raster
+from landsafe.io import read_table
+from landsafe.raster import write_array
 
 pytestmark = pytest.mark.workflow
 REPO = Path(__file__).resolve().parents[2]
@@ -63,8 +64,8 @@ def write_dispersion(wd: Path, shift: int) -> None:
     p1 = np.zeros((10, 10))
     p1[5, 1] = 1.0
     for name, arr in (("p0", p0), ("p1", p1)):
-        write_raster(wd / f"results/dispersion/demo/{name}.tif", arr, crs_wkt=MOON_SPS, transform=CELL,
-                     provenance={}, units="1", description=name, dtype="float64")
+        write_array(wd / f"results/dispersion/demo/{name}.tif", arr, crs_wkt=MOON_SPS, transform=CELL,
+                    provenance={}, units="1", description=name, dtype="float64")
 
 
 @pytest.fixture(scope="module")
@@ -82,8 +83,8 @@ def wd(tmp_path_factory):
               "hillshade": (xx + yy).astype(float)}
     layers["slope"][:4, :4] = np.nan
     for name, arr in layers.items():
-        write_raster(wd / f"results/terrain/demo/{name}.tif", arr, crs_wkt=MOON_SPS, transform=PIX,
-                     provenance={}, units="1", description=name)
+        write_array(wd / f"results/terrain/demo/{name}.tif", arr, crs_wkt=MOON_SPS, transform=PIX,
+                    provenance={}, units="1", description=name)
     (wd / "results/failure_models").mkdir(parents=True)
     for group, modes in GROUP_MODELS.items():
         (wd / f"results/failure_models/{group}.json").write_text(
@@ -117,6 +118,34 @@ def test_dispersion_change_reruns_only_safety(wd):
     write_dispersion(wd, 2)
     dry = snakemake(wd, "-n", "--quiet", "rules")
     assert "safety" in dry.stdout and "failure_maps" not in dry.stdout
+
+
+@pytest.mark.parametrize("edit, reruns", [
+    ({"assessment": {"sites": ["demo"]}}, set()),                                   # chooses targets only
+    ({"assessment": {"class_thresholds": [0.002, 0.010]}}, {"failure_maps", "safety"}),
+    ({"assessment": {"plot_dpi": 60}}, {"failure_maps", "safety"}),
+    ({"sites": {"demo": {"landing_zone": {"size": 60.0}}}}, {"failure_maps", "safety"}),
+    ({"sites": {"demo": {"sun_azimuth": 90.0}}}, set()),                            # not read by the stage
+])
+def test_rerun_triggers_are_the_sections_read(wd, edit, reruns):
+    """The rules take the typed sections they read (``assessment`` without ``sites``, the
+    site's landing zone): editing one of them reruns the stage, editing anything else does not."""
+    original = (wd / "config.yaml").read_text()
+    cfg = yaml.safe_load(original)
+    for section, values in edit.items():
+        for key, value in values.items():
+            target = cfg[section][key] if section == "sites" else cfg[section]
+            if section == "sites":
+                target.update(value)
+            else:
+                target[key] = value
+    try:
+        (wd / "config.yaml").write_text(yaml.safe_dump(cfg))
+        dry = snakemake(wd, "-n", "--quiet", "rules")
+    finally:
+        (wd / "config.yaml").write_text(original)
+    ran = {rule for rule in ("failure_maps", "safety") if rule in dry.stdout}
+    assert ran == reruns, dry.stdout
 
 
 def test_report_renders(wd):

@@ -12,7 +12,7 @@ from landsafe.assessment.contact import contact_probability
 from landsafe.assessment.failure_maps import MODES
 from landsafe.assessment.plots import plot_contributions, plot_failure_maps
 from landsafe.assessment.run import TERRAIN_LAYERS, build_failure_maps, build_safety, safety_markdown
-from landsafe.io import write_raster
+from landsafe.raster import write_array
 
 MOON_SPS = CRS.from_proj4("+proj=stere +lat_0=-90 +lon_0=0 +k=1 +x_0=0 +y_0=0 +R=1737400 +units=m +no_defs").to_wkt()
 PIX = Affine(2.0, 0.0, 1000.0, 0.0, -2.0, -2000.0)
@@ -39,7 +39,7 @@ def site(tmp_path):
     paths = {}
     for name, arr in layers.items():
         paths[name] = tmp_path / f"{name}.tif"
-        write_raster(paths[name], arr, crs_wkt=MOON_SPS, transform=PIX, provenance={}, units="1", description=name)
+        write_array(paths[name], arr, crs_wkt=MOON_SPS, transform=PIX, provenance={}, units="1", description=name)
     models = {}
     for mode in MODES:
         models[mode] = tmp_path / f"{mode}.json"
@@ -53,8 +53,8 @@ def site(tmp_path):
     disp = {}
     for name, arr in (("p0", p0), ("p1", p1)):
         disp[name] = tmp_path / f"{name}.tif"
-        write_raster(disp[name], arr, crs_wkt=MOON_SPS, transform=CELL, provenance={}, units="1",
-                     description=name, dtype="float64")
+        write_array(disp[name], arr, crs_wkt=MOON_SPS, transform=CELL, provenance={}, units="1",
+                    description=name, dtype="float64")
     return tmp_path, paths, models, disp
 
 
@@ -138,8 +138,8 @@ def test_dispersion_in_other_crs_is_refused(site):
                        thresholds=[0.005, 0.01], provenance={})
     other = CRS.from_proj4("+proj=stere +lat_0=90 +lon_0=0 +R=1737400 +units=m +no_defs").to_wkt()
     for name in ("p0", "p1"):
-        write_raster(disp[name], np.full((8, 8), 1 / 64), crs_wkt=other, transform=CELL, provenance={},
-                     units="1", description=name, dtype="float64")
+        write_array(disp[name], np.full((8, 8), 1 / 64), crs_wkt=other, transform=CELL, provenance={},
+                    units="1", description=name, dtype="float64")
     with pytest.raises(ValueError, match="different CRS"):
         build_safety(out, disp)
 

@@ -11,7 +11,7 @@ from test_run import CELL, MOON_SPS, PIX, site  # noqa: F401 (the fixture: a syn
 from landsafe.assessment.failure_maps import MODES, classify, fit_description
 from landsafe.assessment.run import build_failure_maps, build_safety, read_terrain
 from landsafe.assessment.safety import CellAggregate, landing_safety
-from landsafe.io import write_raster
+from landsafe.raster import write_array
 
 
 def test_classes_of_fig_8_9_at_and_between_the_thresholds():
@@ -39,8 +39,8 @@ def test_fit_description_of_every_kind(model, text):
 
 
 def _write(path, data, transform):
-    write_raster(path, data, crs_wkt=MOON_SPS, transform=transform, provenance={}, units="1", description="x",
-                 dtype="float64")
+    write_array(path, data, crs_wkt=MOON_SPS, transform=transform, provenance={}, units="1", description="x",
+                dtype="float64")
 
 
 @pytest.mark.parametrize("shift", [Affine.translation(2, 0), Affine.identity()])

@@ -13,7 +13,8 @@ import rasterio
 from affine import Affine
 
 from landsafe.dispersion.config import DispersionConfig
-from landsafe.io import read_table, write_raster
+from landsafe.io import read_table
+from landsafe.raster import write_array
 
 REPO = Path(__file__).resolve().parents[2]
 WKT = ('PROJCS["Moon_South_Pole_Stereographic",GEOGCS["Moon",DATUM["D_Moon",SPHEROID["Moon",1737400,0]],'
@@ -36,8 +37,8 @@ def synthetic_terrain(folder: Path) -> None:
     }
     transform = Affine(2.0, 0, 10000.0, 0, -2.0, 50000.0)
     for name, values in maps.items():
-        write_raster(folder / f"{name}.tif", values, crs_wkt=WKT, transform=transform, provenance={},
-                     units="1", description=name)
+        write_array(folder / f"{name}.tif", values, crs_wkt=WKT, transform=transform, provenance={},
+                    units="1", description=name)
 
 
 @pytest.mark.workflow

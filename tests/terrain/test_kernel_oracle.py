@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from landsafe.terrain.characterize import OUTPUTS, characterize_array, window_size
-from landsafe.terrain.robust_plane import _triplet_tables, consensus_windows, kernel_tables
+from landsafe.terrain.consensus import consensus_windows, triplet_tables
+from landsafe.terrain.robust_plane import kernel_tables
 from oracle_robust_plane import robust_filter as oracle_filter
 
 
@@ -65,7 +66,7 @@ def test_float32_prefilter_is_exact_where_float32_is_coarse(n):
 def _first_least_median(w, n, inv_p2):
     """LMedS by the plain loop: every triplet's median of the others' squared residuals over its
     norm, the first minimum wins."""
-    tri, mats, others, x, y = _triplet_tables(n)
+    tri, mats, others, x, y = triplet_tables(n)
     best, plane = np.inf, None
     for t in range(tri.shape[0]):
         gx, gy, b0 = (mats[t, r, 0] * w[tri[t, 0]] + mats[t, r, 1] * w[tri[t, 1]] + mats[t, r, 2] * w[tri[t, 2]]
@@ -98,7 +99,7 @@ def test_consensus_windows_is_the_first_least_median(n, kind):
     inv_p2 = 0.0 if kind == "integer ties" else 0.25
     # the windows side by side, overlapping by none, as one row of windows n columns apart
     side = np.ascontiguousarray(W.reshape(n_win, n, n).transpose(1, 0, 2).reshape(n, n_win * n))
-    tri, mats, others, x, y = _triplet_tables(n)
+    tri, mats, others, x, y = triplet_tables(n)
     got = np.empty((4, n_win))
     consensus_windows(side, 0, 0, n, n_win, n, False, True, np.inf, mats, tri, x, y, inv_p2, *got)
     for j in range(n_win):
@@ -127,7 +128,7 @@ def test_median_of_row_against_numpy(n):
     ties (integer heights: the selection fallback) and without, whatever the known pivots: none,
     one between the two middle values (the search ends at once), just above or far below them,
     the bound and no bound."""
-    from landsafe.terrain.robust_plane import _median_of_row
+    from landsafe.terrain.consensus import _median_of_row
 
     mats, tri, others, x, y, *_ = kernel_tables(n, 2.0, 2.0 * n)
     nn = n * n

@@ -7,7 +7,8 @@ import pytest
 
 from landsafe.terrain.plane_sigma import (C_GRID, calibrated_sigmas, calibrated_sigmas_rows, noise_variance,
                                          noise_variance_rows)
-from landsafe.terrain.robust_plane import _triplet_tables, footprint_mask, kernel_tables, robust_filter
+from landsafe.terrain.consensus import footprint_mask, triplet_tables
+from landsafe.terrain.robust_plane import kernel_tables, robust_filter
 from landsafe.terrain.sigma_calibration import _table, forced_threshold_fits, unit_noise_table
 
 
@@ -34,7 +35,7 @@ def test_calibration_runs_the_production_estimator(n):
 def test_no_truncation_reproduces_least_squares_theory(n):
     """At c = inf (plain least squares) the Monte Carlo gives eq. 7.5's covariance (f = 1) and, for
     a footprint of the centre node alone, E[R^2] = 1 - leverage of the centre = 1 - 1/n^2."""
-    tri, mats, others, x, y = _triplet_tables(n)
+    tri, mats, others, x, y = triplet_tables(n)
     centre = np.zeros(n * n, bool)
     centre[n * n // 2] = True
     w = np.random.default_rng(1).normal(size=(20000, n * n))

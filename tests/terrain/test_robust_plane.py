@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from landsafe.terrain.characterize import characterize_array
-from landsafe.terrain.robust_plane import fit_window, outlier_free_probability, triplets
+from landsafe.terrain.consensus import outlier_free_probability, triplets
+from landsafe.terrain.robust_plane import fit_window
 
 WINDOWS = [3, 5, 7, 9, 11]
 
@@ -203,7 +204,7 @@ def test_window_touching_nodata_is_nodata():
 
 
 def test_median6_against_numpy():
-    from landsafe.terrain.robust_plane import _median6_values
+    from landsafe.terrain.consensus import _median6_values
 
     rng = np.random.default_rng(4)
     for _ in range(300):

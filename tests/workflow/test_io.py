@@ -11,8 +11,9 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from landsafe.io import atomic_output, read_table, write_json, write_netcdf, write_raster, write_table
+from landsafe.io import atomic_output, read_table, write_json, write_netcdf, write_table
 from landsafe.provenance import config_hash, provenance
+from landsafe.raster import write_array
 
 LUNAR_WKT = ('PROJCS["Moon south polar stereographic",GEOGCS["Moon",DATUM["D_Moon",SPHEROID["Moon",1737400,0]],'
              'PRIMEM["Reference_Meridian",0],UNIT["degree",0.0174532925199433]],PROJECTION["Polar_Stereographic"],'
@@ -49,8 +50,8 @@ def test_raster_passes_planetary_crs_and_transform_through(tmp_path):
     import rasterio
 
     transform = affine.Affine(2.0, 0.0, -15472.0, 0.0, -2.0, 150986.0)
-    write_raster(tmp_path / "r.tif", np.arange(12.0).reshape(3, 4), crs_wkt=LUNAR_WKT, transform=transform,
-                 provenance={"case_study": "x"}, units="deg", description="slope")
+    write_array(tmp_path / "r.tif", np.arange(12.0).reshape(3, 4), crs_wkt=LUNAR_WKT, transform=transform,
+                provenance={"case_study": "x"}, units="deg", description="slope")
     with rasterio.open(tmp_path / "r.tif") as src:
         assert src.transform == transform
         assert src.crs.to_dict().get("R", src.crs.to_dict().get("a")) in (1737400, 1737400.0) or "1737400" in src.crs.to_wkt()

@@ -57,3 +57,52 @@ def test_no_stage_validates_its_config_again():
             if p.name not in ("config.py", "schema.py") and p.parent.name != "bench"
             for i, line in enumerate(p.read_text().splitlines(), 1) if "Config.model_validate" in line]
     assert hits == []
+
+
+#: A param is one of these: a typed section, or a per-wildcard typed section from a targets module.
+TYPED_PARAM = re.compile(r"Section\(CONFIG\.\w+(, exclude=\{[^}]*\})?\)"
+                         r"|partial\(\w+_files\.\w+_params, CONFIG\)"
+                         r"|lambda wildcards: \w+_files\.\w+\(CONFIG, wildcards\.\w+\)")
+#: Plain config values still passed on purpose: the run-wide seed, a scalar, not a section.
+PLAIN_PARAMS = {"seed": 'config["run"]["seed"]'}
+
+
+def _rule_params() -> dict[str, dict[str, str]]:
+    """rule -> {param: its source text}, from the ``params:`` blocks of workflow/rules/*.smk."""
+    out = {}
+    for smk in (REPO / "workflow" / "rules").glob("*.smk"):
+        for rule, body in re.findall(r"^rule (\w+):\n(.*?)(?=^rule |\Z)", smk.read_text(), re.M | re.S):
+            block = re.search(r"^    params:\n((?:        .*\n)+)", body, re.M)
+            if block:
+                out[rule] = dict(re.findall(r"^        (\w+)=(.*),$", block.group(1), re.M))
+    return out
+
+
+def test_every_rule_param_is_a_typed_section():
+    params = _rule_params()
+    assert {"failure_maps", "safety", "dispersion"} <= set(params)
+    plain = {f"{rule}.{name}": text for rule, p in params.items() for name, text in p.items()
+             if not TYPED_PARAM.fullmatch(text) and PLAIN_PARAMS.get(name) != text}
+    assert plain == {}
+    assert params["failure_maps"] == {"assessment": 'Section(CONFIG.assessment, exclude={"sites"})',
+                                      "landing_zone": "partial(terrain_files.landing_zone_params, CONFIG)"}
+    assert params["dispersion"]["landing_zone"] == "partial(terrain_files.landing_zone_params, CONFIG)"
+
+
+def test_a_section_leaves_out_the_keys_no_job_reads():
+    from landsafe.assessment.config import AssessmentConfig
+
+    model = AssessmentConfig(sites=["a"], plot_dpi=72)
+    section = Section(model, exclude={"sites"})
+    assert "sites" not in section and section["plot_dpi"] == 72
+    assert dict(section) == {k: v for k, v in model.model_dump(mode="json").items() if k != "sites"}
+    assert typed(pickle.loads(pickle.dumps(section)), AssessmentConfig) == model
+
+
+def test_the_assessment_stage_takes_its_typed_sections():
+    """run_failure_maps / run_safety read their settings from the typed sections (no plain keys)."""
+    source = (REPO / "landsafe" / "assessment" / "stage.py").read_text()
+    reads = set(re.findall(r"job\.params\.(\w+)", source))
+    assert reads == {"assessment", "landing_zone"}
+    assert "typed(job.params.assessment, AssessmentConfig)" in source
+    assert "typed(job.params.landing_zone, LandingZoneConfig)" in source

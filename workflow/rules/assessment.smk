@@ -3,10 +3,13 @@
 #
 # failure_maps reads the terrain rasters and failure models; safety reads the maps and the
 # dispersions. A change to the GNC or HDA dispersion therefore reruns `safety` only.
+# Both take the typed section `assessment` without `sites` (it only chooses the targets, so
+# editing it reruns nothing); failure_maps also the site's landing zone.
 
 from functools import partial
 
 from landsafe.assessment import targets as assessment_files
+from landsafe.terrain import targets as terrain_files
 
 assessment_targets = partial(assessment_files.assessment_targets, config)
 
@@ -41,12 +44,8 @@ rule failure_maps:
             labels={"site": "{site}", "figure": "failure classes per mode and composite"},
         ),
     params:
-        lander=config["assessment"]["lander"],
-        failure_models=config["assessment"]["failure_models"],
-        confidence=config["assessment"]["confidence"],
-        class_thresholds=config["assessment"]["class_thresholds"],
-        plot_dpi=config["assessment"]["plot_dpi"],
-        landing_zone=lambda wildcards: config["sites"][wildcards.site]["landing_zone"],
+        assessment=Section(CONFIG.assessment, exclude={"sites"}),
+        landing_zone=partial(terrain_files.landing_zone_params, CONFIG),
     log:
         "logs/failure_maps/{site}.log",
     benchmark:
@@ -89,8 +88,7 @@ rule safety:
             labels={"site": "{site}", "figure": "P_land x P_fail per cell"},
         ),
     params:
-        lander=config["assessment"]["lander"],
-        plot_dpi=config["assessment"]["plot_dpi"],
+        assessment=Section(CONFIG.assessment, exclude={"sites"}),
     log:
         "logs/safety/{site}.log",
     benchmark:

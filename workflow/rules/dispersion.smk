@@ -4,6 +4,7 @@
 from functools import partial
 
 from landsafe.dispersion import targets as dispersion_files
+from landsafe.terrain import targets as terrain_files
 
 
 dispersion_targets = partial(dispersion_files.dispersion_targets, config)
@@ -30,7 +31,7 @@ rule dispersion:
                              category="5 Dispersion", labels={"site": "{site}", "figure": "encounter curves"}),
     params:
         dispersion=Section(CONFIG.dispersion),
-        landing_zone=lambda wildcards: config["sites"][wildcards.site]["landing_zone"],
+        landing_zone=partial(terrain_files.landing_zone_params, CONFIG),
     log:
         "logs/dispersion/{site}.log",
     benchmark:
