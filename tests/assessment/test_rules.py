@@ -130,6 +130,7 @@ def test_dispersion_change_reruns_only_safety(wd):
 def test_rerun_triggers_are_the_sections_read(wd, edit, reruns):
     """The rules take the typed sections they read (``assessment`` without ``sites``, the
     site's landing zone): editing one of them reruns the stage, editing anything else does not."""
+    snakemake(wd)                   # up to date first (an earlier test may have left a job to run)
     original = (wd / "config.yaml").read_text()
     cfg = yaml.safe_load(original)
     for section, values in edit.items():
