@@ -23,14 +23,14 @@ import math
 import os
 from collections.abc import Iterator, Mapping
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from affine import Affine
 
 from landsafe.io import atomic_output
 
-__all__ = ["as_raster", "open_raster", "check_same_grid", "write_raster", "write_array", "raster_writer", "zone_centre",
+__all__ = ["as_raster", "open_raster", "check_same_grid", "RasterGrid", "write_raster", "write_array", "raster_writer", "zone_centre",
            "zone_window", "plot_extent", "cell_means", "TILE"]
 
 #: Tile edge (px) of every GeoTIFF; the overviews halve the grid until it fits one tile.
@@ -65,11 +65,12 @@ def _grid(da) -> tuple[str, Affine]:
     return da.rio.crs.to_wkt(), da.rio.transform()
 
 
-def open_raster(path: str | Path, *, masked: bool = True, name: str | None = None):
+def open_raster(path: str | Path, *, masked: bool = True, name: str | None = None, raw: bool = False):
     """Band 1 of a raster file as float64 DataArray (:func:`as_raster`'s layout).
 
     ``masked``: the declared nodata value and non-finite values become NaN (terrain rasters);
     False keeps the raw values (a probability raster, in which no value may turn into NaN).
+    ``raw``: the band as stored, in its own dtype and unmasked (quality codes, 8-bit images).
     ``units`` and ``long_name`` come from the band's ``units`` tag and description.
     """
     import rioxarray
@@ -81,19 +82,38 @@ def open_raster(path: str | Path, *, masked: bool = True, name: str | None = Non
     try:
         if src.rio.crs is None:
             raise ValueError(f"{path}: the raster has no CRS; assign one (e.g. gdal_edit.py -a_srs)")
-        raw = src.isel(band=0).values
+        raw_values = src.isel(band=0).values
         nodata, crs_wkt, transform = src.rio.nodata, src.rio.crs.to_wkt(), src.rio.transform()
         units, long_name = str(src.attrs.get("units", "1")), str(src.attrs.get("long_name", ""))
     finally:
         src.close()
-    values = raw.astype(np.float64)
-    if masked:
+    values = raw_values if raw else raw_values.astype(np.float64)
+    if masked and not raw:
         bad = ~np.isfinite(values)
         if nodata is not None and math.isfinite(nodata):
-            bad |= raw == nodata
+            bad |= raw_values == nodata
         values[bad] = np.nan
     return as_raster(values, crs_wkt=crs_wkt, transform=transform, units=units, long_name=long_name,
                      name=name or path.stem, attrs={"source": str(path)})
+
+
+class RasterGrid(NamedTuple):
+    """The grid of a raster not held in memory (a DTM read in row blocks): what
+    :func:`check_same_grid` compares."""
+
+    source: str
+    shape: tuple[int, int]
+    transform: Affine
+    crs_wkt: str
+
+
+def _grid_parts(r) -> tuple[str, tuple[int, ...], Affine, Any]:
+    """(source, shape, transform, CRS) of a DataArray of :func:`as_raster`'s layout or a :class:`RasterGrid`."""
+    if isinstance(r, RasterGrid):
+        from rasterio.crs import CRS
+
+        return r.source, tuple(r.shape), r.transform, CRS.from_wkt(r.crs_wkt)
+    return r.attrs.get("source", r.name), r.shape, r.rio.transform(), r.rio.crs
 
 
 def _same_crs(a, b) -> bool:
@@ -101,12 +121,14 @@ def _same_crs(a, b) -> bool:
 
 
 def check_same_grid(ref, other) -> None:
-    """Raise ValueError (naming both sources) unless ``other`` lies on the grid and CRS of ``ref``."""
-    a, b = ref.attrs.get("source", ref.name), other.attrs.get("source", other.name)
-    if other.shape != ref.shape or not other.rio.transform().almost_equals(ref.rio.transform()):
-        raise ValueError(f"raster {b} is not on the grid of {a}: shape {other.shape} vs {ref.shape}, transform "
-                         f"{tuple(other.rio.transform())[:6]} vs {tuple(ref.rio.transform())[:6]}")
-    if not _same_crs(ref.rio.crs, other.rio.crs):
+    """Raise ValueError (naming both sources) unless ``other`` lies on the grid and CRS of ``ref``
+    (each a DataArray of :func:`as_raster`'s layout or a :class:`RasterGrid`)."""
+    a, ref_shape, ref_t, ref_crs = _grid_parts(ref)
+    b, shape, t, crs = _grid_parts(other)
+    if shape != ref_shape or not t.almost_equals(ref_t):
+        raise ValueError(f"raster {b} is not on the grid of {a}: shape {shape} vs {ref_shape}, transform "
+                         f"{tuple(t)[:6]} vs {tuple(ref_t)[:6]}")
+    if not _same_crs(ref_crs, crs):
         raise ValueError(f"raster {b} has a different CRS than {a}")
 
 

@@ -14,30 +14,28 @@ from pathlib import Path
 import numpy as np
 
 from landsafe.assessment.failure_maps import MODES
+from landsafe.raster import check_same_grid, open_raster
 
 __all__ = ["check_assessment_outputs"]
 
 
 def check_assessment_outputs(results: str | Path, site: str, tol: float = 1e-9) -> list[str]:
-    import rasterio
-
     results = Path(results)
     base = results / "assessment" / site
     problems: list[str] = []
-    with rasterio.open(results / "terrain" / site / "slope.tif") as ref:
-        ref_crs, ref_transform, ref_shape = ref.crs, ref.transform, ref.shape
+    ref = open_raster(results / "terrain" / site / "slope.tif")
     maps = [f"failure_{m}.tif" for m in MODES] + ["composite.tif", "composite_classes.tif"]
     for name in maps:
         path = base / name
         if not path.exists():
             problems.append(f"{path}: missing")
             continue
-        with rasterio.open(path) as src:
-            if src.crs != ref_crs:
-                problems.append(f"{path}: CRS differs from the terrain rasters")
-            if src.shape != ref_shape or not src.transform.almost_equals(ref_transform):
-                problems.append(f"{path}: grid {src.shape} {tuple(src.transform)[:6]} differs from the terrain's")
-            data = src.read(1).astype(float)
+        raster = open_raster(path, masked=False)
+        try:
+            check_same_grid(ref, raster)
+        except ValueError as exc:
+            problems.append(f"{path}: {exc}")
+        data = raster.values
         finite = data[np.isfinite(data)]
         upper = 255 if name == "composite_classes.tif" else 1.0
         if finite.size and (finite.min() < 0 or finite.max() > upper):

@@ -89,6 +89,13 @@ class DemSource:
         self.units = ds.tags(1).get("units", "m")
         self.description = ds.descriptions[0] or "terrain height"
 
+    @property
+    def grid(self):
+        """The DTM's grid (``landsafe.raster.RasterGrid``), what ``check_same_grid`` compares."""
+        from landsafe.raster import RasterGrid
+
+        return RasterGrid(str(self.path), (self.height, self.width), self.transform, self.crs_wkt)
+
     def close(self) -> None:
         self._ds.close()
 
@@ -150,14 +157,13 @@ def read_dem(path: str | Path, quality: str | Path | None = None):
 
 
 def _read_quality(path: str | Path, dem) -> np.ndarray:
-    import rasterio
+    """The codes of the quality raster ``path``, refused unless it lies on the grid and CRS of
+    ``dem`` (a DataArray or a ``RasterGrid``)."""
+    from landsafe.raster import check_same_grid, open_raster
 
-    t = dem.rio.transform()
-    with rasterio.open(_resolve(path)) as q:
-        if (q.height, q.width) != dem.shape or not q.transform.almost_equals(t):
-            raise ValueError(f"quality raster {path}: grid {q.height}x{q.width} {tuple(q.transform)[:6]} differs "
-                             f"from the DTM's {dem.shape[0]}x{dem.shape[1]} {tuple(t)[:6]}")
-        return q.read(1)
+    quality = open_raster(_resolve(path), raw=True)
+    check_same_grid(dem, quality)
+    return quality.values
 
 
 def ingest_dem(path: str | Path, out_path: str | Path, *, provenance: dict, quality: str | Path | None = None,
@@ -167,7 +173,6 @@ def ingest_dem(path: str | Path, out_path: str | Path, *, provenance: dict, qual
     Block by block (rasters larger than memory). The quality raster, if given, is checked against
     the grid and copied to ``quality_out`` (uint8). Returns the grid's shape and pixel size.
     """
-    import rasterio
     from rasterio.windows import Window
 
     from landsafe.raster import raster_writer
@@ -187,11 +192,9 @@ def ingest_dem(path: str | Path, out_path: str | Path, *, provenance: dict, qual
             if not any_valid:
                 raise ValueError(f"{src.path}: the DTM holds no valid height (all pixels are nodata)")
         if quality is not None:
-            with rasterio.open(_resolve(quality)) as q:
-                if (q.height, q.width) != (src.height, src.width) or not q.transform.almost_equals(src.transform):
-                    raise ValueError(f"quality raster {quality}: its grid differs from the DTM's {src.path}")
-                with raster_writer(quality_out, **grid, units="1", description="DTM quality code", nodata=None,
-                                   dtype="uint8", provenance=prov) as dst:
-                    dst.write(q.read(1).astype("uint8"), 1)
-                    dst.update_tags(1, meanings=QUALITY_MEANINGS)
+            codes = _read_quality(quality, src.grid)
+            with raster_writer(quality_out, **grid, units="1", description="DTM quality code", nodata=None,
+                               dtype="uint8", provenance=prov) as dst:
+                dst.write(codes.astype("uint8"), 1)
+                dst.update_tags(1, meanings=QUALITY_MEANINGS)
         return {"shape": (src.height, src.width), "pixel_size": src.pixel_size}

@@ -16,7 +16,7 @@ import numpy as np
 
 from landsafe.io import write_table
 from landsafe.logs import setup_logging
-from landsafe.raster import open_raster, write_raster, zone_window
+from landsafe.raster import check_same_grid, open_raster, write_raster, zone_window
 from landsafe.provenance import provenance
 from landsafe.schema import typed
 from landsafe.terrain.config import SiteConfig, TerrainConfig
@@ -123,23 +123,20 @@ def site_statistics(inputs: dict, table_out, maps_out, distributions_out, site: 
 def site_illumination(dem_path, illumination_out, hillshade_out, site: SiteConfig, config: dict, name: str,
                       log: logging.Logger = _LOG) -> None:
     """illumination.tif (a user image on the DTM grid, or computed: shadow + incidence) and hillshade.tif."""
-    import rasterio
-
     from landsafe.terrain.dem import read_dem
     from landsafe.terrain.illumination import ILLUMINATION_SHADOW, hillshade, illumination_map
 
     cfg = typed(site, SiteConfig)
     dem = read_dem(dem_path)
-    t, p = dem.rio.transform(), dem.attrs["pixel_size"]
+    p = dem.attrs["pixel_size"]
     prov = provenance(config, site=name, stage="terrain", sun_azimuth_deg=cfg.sun_azimuth,
                       sun_elevation_deg=cfg.sun_elevation)
     if cfg.illumination is not None:
-        with rasterio.open(cfg.illumination) as img:
-            if (img.height, img.width) != dem.shape or not img.transform.almost_equals(t):
-                raise ValueError(f"illumination image {cfg.illumination}: its grid differs from the DTM of site {name}")
-            if img.dtypes[0] != "uint8":
-                raise ValueError(f"illumination image {cfg.illumination}: expected 8-bit (uint8), got {img.dtypes[0]}")
-            image = img.read(1)
+        img = open_raster(cfg.illumination, raw=True)
+        check_same_grid(dem, img)
+        if img.dtype != np.uint8:
+            raise ValueError(f"illumination image {cfg.illumination}: expected 8-bit (uint8), got {img.dtype}")
+        image = img.values
         desc = f"illumination image supplied by the user ({cfg.illumination})"
         log.info("site %s: illumination from %s", name, cfg.illumination)
     else:

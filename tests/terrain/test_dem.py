@@ -39,7 +39,7 @@ def test_quality_raster_carried_and_checked(tmp_path):
     d = read_dem(write_geotiff(tmp_path / "d.tif", z), quality=q)
     assert d.quality.shape == (6, 6) and int(d.quality.max()) == 2
     other = write_geotiff(tmp_path / "q2.tif", np.zeros((5, 6)), dtype="uint8", nodata=None)
-    with pytest.raises(ValueError, match="quality raster"):
+    with pytest.raises(ValueError, match=r"raster .*q2.tif is not on the grid of .*d.tif"):
         read_dem(tmp_path / "d.tif", quality=other)
 
 
