@@ -63,6 +63,13 @@ class Tube(StrictModel):
     length: float = field(unit="m", description="Length L (Annex A2).", gt=0)
     mass: float = field(unit="kg", description="Mass m (Annex A2), fittings included (3.3.1).", gt=0)
 
+    @model_validator(mode="after")
+    def _wall(self) -> "Tube":
+        if not self.inner_radius < self.outer_radius:
+            raise ValueError(f"inner_radius {self.inner_radius} m must be below outer_radius {self.outer_radius} m "
+                             "(a tube wall of positive thickness)")
+        return self
+
 
 class LegPoint(StrictModel):
     """A point in the leg's plane: height x above the baseplate and radial distance r."""
@@ -125,8 +132,14 @@ class PrimaryAbsorber(StrictModel):
     def _increasing(self) -> "PrimaryAbsorber":
         forces = [s.limit_force for s in self.stages]
         if forces != sorted(forces):
-            raise ValueError(f"stages must engage in increasing limit_force order, got {forces} N")
+            raise ValueError(f"stages must engage in increasing limit_force order (stages[k].limit_force <= "
+                             f"stages[k + 1].limit_force), got {forces} N")
         return self
+
+    @property
+    def total_stroke(self) -> float:
+        """Crush stroke of all stages together [m] (3.3.2.1)."""
+        return left_sum(s.stroke for s in self.stages)
 
 
 class SecondaryAbsorber(StrictModel):
@@ -159,7 +172,7 @@ class Engine(StrictModel):
     """Main-engine thrust profile of eq. 3.9 (3.3.2.5); off by default."""
 
     enabled: bool = field(False, unit="1", description="Apply the thrust profile (off: unpropelled drop, chapter 5).")
-    thrust: float | None = field(None, unit="N", description="F_THRUST before MECO; null = vehicle weight (hover).")
+    thrust: float | None = field(None, unit="N", description="F_THRUST before MECO; null = vehicle weight (hover).", gt=0)
     meco_delay: float = field(0.0, unit="s", description="t_DELAY = t_MECO - t_0 after first contact.", ge=0)
     decay_time: float = field(0.1, unit="s", description="Thrust decay time constant T_D.", gt=0)
 
@@ -197,16 +210,40 @@ class LanderSpec(StrictModel):
     def _geometry(self) -> "LanderSpec":
         leg = self.leg
         a, p = leg.primary_attachment, leg.footpad_joint
+        upper, lower = leg.upper_tube, leg.lower_tube
         strut = math.hypot(a.height - p.height, p.radial - a.radial)
+        stroke = self.limits.primary_stroke
         if not p.height < a.height:
-            raise ValueError("leg.footpad_joint.height must be below leg.primary_attachment.height")
-        if leg.upper_tube.length + leg.lower_tube.length <= strut:
-            raise ValueError(f"leg tubes ({leg.upper_tube.length} + {leg.lower_tube.length} m) do not "
-                             f"overlap over the strut length {strut:.4f} m")
+            raise ValueError(f"leg.footpad_joint.height {p.height} m must be below leg.primary_attachment.height "
+                             f"{a.height} m")
+        if lower.outer_radius > upper.inner_radius:
+            raise ValueError(f"leg.lower_tube.outer_radius {lower.outer_radius} m exceeds leg.upper_tube.inner_radius "
+                             f"{upper.inner_radius} m: the lower tube cannot slide in the upper one")
+        if upper.length + lower.length <= strut:
+            raise ValueError(f"leg tubes (leg.upper_tube.length {upper.length} + leg.lower_tube.length "
+                             f"{lower.length} m) do not overlap over the strut length {strut:.4f} m")
+        # at full stroke the strut is `stroke` shorter: neither tube may run into the far joint
+        if strut - lower.length < stroke:
+            raise ValueError(f"leg.lower_tube.length {lower.length} m leaves {strut - lower.length:.4f} m to the "
+                             f"primary attachment, less than limits.primary_stroke {stroke} m (strut length "
+                             f"{strut:.4f} m): the lower tube would hit the attachment joint")
+        if upper.length > strut - stroke:
+            raise ValueError(f"leg.upper_tube.length {upper.length} m exceeds the strut length at full stroke "
+                             f"{strut - stroke:.4f} m ({strut:.4f} m - limits.primary_stroke {stroke} m): the upper "
+                             f"tube would hit the footpad joint")
         if leg.junction_distance >= strut:
             raise ValueError(f"leg.junction_distance {leg.junction_distance} m >= strut length {strut:.4f} m")
+        carrier, tube = (("upper_tube", upper) if self.kinematics == "cantilever" else ("lower_tube", lower))
+        if leg.junction_distance > tube.length:
+            raise ValueError(f"leg.junction_distance {leg.junction_distance} m exceeds leg.{carrier}.length "
+                             f"{tube.length} m: the secondary struts of a {self.kinematics} leg join the {carrier}")
+        crush = self.primary_absorber.total_stroke
+        if stroke > crush * (1.0 + 1e-9):
+            raise ValueError(f"limits.primary_stroke {stroke} m exceeds the honeycomb's crush stroke, the sum of "
+                             f"primary_absorber.stages[*].stroke = {crush:.6g} m")
         if self.belly.height <= p.height - leg.footpad.thickness:
-            raise ValueError("belly.height is below the footpad soles: no ground clearance")
+            raise ValueError(f"belly.height {self.belly.height} m is below the footpad soles "
+                             f"({p.height - leg.footpad.thickness:.4f} m): no ground clearance")
         return self
 
     @property

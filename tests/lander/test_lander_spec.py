@@ -99,3 +99,68 @@ def test_cli_prints_the_comparison_with_the_reference_table(capsys):
     assert main(["--schema"]) == 0
     schema = json.loads(capsys.readouterr().out)
     assert schema["$defs"]["Limits"]["properties"]["primary_stroke"]["unit"] == "m"
+
+
+def _edit(key: str, value):
+    """lem4c.yaml with the dotted ``key`` set to ``value``."""
+    data = yaml.safe_load((LANDERS / "lem4c.yaml").read_text())
+    *path, last = key.split(".")
+    node = data
+    for part in path:
+        node = node[int(part)] if part.isdigit() else node[part]
+    node[last] = value
+    return data
+
+
+# (edited key, value, the message: it names the keys and the values)
+BAD_SPECS = [
+    # radii: the issue's example, a lower tube wall turned inside out
+    ("leg.lower_tube.inner_radius", 0.045,
+     r"leg\.lower_tube: .*inner_radius 0\.045 m must be below outer_radius 0\.034 m"),
+    ("leg.upper_tube.inner_radius", 0.04, r"leg\.upper_tube: .*inner_radius 0\.04 m must be below outer_radius 0\.04 m"),
+    ("leg.secondary_tube.inner_radius", 0.02,
+     r"leg\.secondary_tube: .*inner_radius 0\.02 m must be below outer_radius 0\.017 m"),
+    # the lower tube must slide inside the upper one (upper inner radius 0.035 m)
+    ("leg.lower_tube.outer_radius", 0.037,
+     r"leg\.lower_tube\.outer_radius 0\.037 m exceeds leg\.upper_tube\.inner_radius 0\.035 m"),
+    # tube overlap against the stroke (strut 1.4457 m, limits.primary_stroke 0.231 m)
+    ("leg.lower_tube.length", 1.3,
+     r"leg\.lower_tube\.length 1\.3 m leaves 0\.1457 m .* less than limits\.primary_stroke 0\.231 m"),
+    ("leg.upper_tube.length", 1.3,
+     r"leg\.upper_tube\.length 1\.3 m exceeds the strut length at full stroke 1\.2147 m"),
+    ("leg.junction_distance", 0.9, r"leg\.junction_distance 0\.9 m exceeds leg\.upper_tube\.length 0\.84 m"),
+    # stage strokes and forces
+    ("limits.primary_stroke", 0.3,
+     r"limits\.primary_stroke 0\.3 m exceeds .* primary_absorber\.stages\[\*\]\.stroke = 0\.231 m"),
+    ("primary_absorber.stages.1.limit_force", 3000.0,
+     r"primary_absorber: .*increasing limit_force.*\[3700\.0, 3000\.0, 10900\.0\] N"),
+    ("primary_absorber.stages.2.stroke", 0.0, r"primary_absorber\.stages\.2\.stroke: .*greater than 0"),
+    # limits positive
+    ("limits.primary_stroke", 0.0, r"limits\.primary_stroke: .*greater than 0"),
+    ("limits.secondary_tension", -0.01, r"limits\.secondary_tension: .*greater than 0"),
+    ("limits.secondary_compression", 0.0, r"limits\.secondary_compression: .*greater than 0"),
+    ("engine.thrust", -100.0, r"engine\.thrust: .*greater than 0"),
+]
+
+
+@pytest.mark.parametrize("key, value, message", BAD_SPECS, ids=[f"{k}={v}" for k, v, _ in BAD_SPECS])
+def test_a_bad_spec_is_refused_by_name(tmp_path, key, value, message):
+    with pytest.raises(ValueError, match=message):
+        load_lander_spec(_write(tmp_path, _edit(key, value)))
+
+
+def test_the_junction_of_an_inverted_tripod_is_on_the_lower_tube(tmp_path):
+    data = yaml.safe_load((LANDERS / "lem4it.yaml").read_text())
+    data["leg"]["junction_distance"] = 0.85        # < upper tube (0.84 m)? no: > lower tube 0.83 m
+    with pytest.raises(ValueError, match=r"leg\.junction_distance 0\.85 m exceeds leg\.lower_tube\.length 0\.83 m"):
+        load_lander_spec(_write(tmp_path, data))
+
+
+def test_the_limits_at_their_bounds_load(tmp_path):
+    """Each check is a bound, not a margin: the shipped landers sit on two of them (the RLL's
+    tubes are flush, r_lower = R_upper = 0.035 m; LEM-4C's stroke limit is its three stages)."""
+    rll = load_lander_spec(LANDERS / "rll.yaml")
+    assert rll.leg.lower_tube.outer_radius == rll.leg.upper_tube.inner_radius
+    lem = load_lander_spec(LANDERS / "lem4c.yaml")
+    assert lem.limits.primary_stroke == pytest.approx(lem.primary_absorber.total_stroke)
+    load_lander_spec(_write(tmp_path, _edit("leg.lower_tube.inner_radius", 0.0)))   # a solid rod is a tube too
