@@ -20,10 +20,19 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
+import rioxarray  # noqa: F401  (registers the .rio accessor: a DTM built as a plain DataArray has it)
 
 from landsafe.terrain.robust_plane import kernel_tables, robust_filter
 
-__all__ = ["window_size", "characterize", "characterize_array", "characterize_file", "OUTPUTS"]
+__all__ = ["window_size", "characterize", "characterize_array", "characterize_file", "OUTPUTS", "DTM_REQUIREMENTS"]
+
+#: What :func:`characterize` needs of its DTM, quoted by every refusal.
+DTM_REQUIREMENTS = (
+    "a DTM is a 2-D xarray.DataArray with dims ('y', 'x') carrying its CRS (.rio.crs, projected, in m), its "
+    "grid (pixel-centre x / y coordinates or a transform: north-up, square pixels, the pixel size in m) and "
+    "heights in m (attrs['units']); landsafe.terrain.dem.read_dem(path) reads one from a file, "
+    "landsafe.raster.as_raster(values, crs_wkt=..., transform=...) builds one from an array, and "
+    "da.rio.write_crs(wkt) adds the CRS to a DataArray with x / y coordinates")
 
 _BANDS_PER_THREAD = 8   # row bands per thread of characterize_array (load balance vs. per-band set-up)
 
@@ -99,18 +108,40 @@ def characterize_array(z: np.ndarray, pixel_size: float, footprint_m: float, rej
     return outs
 
 
+def _has_grid(dem) -> bool:
+    """Whether the DataArray fixes its grid: x / y coordinates, or a GeoTransform on its grid mapping
+    (rioxarray falls back to a unit grid otherwise, which would give a pixel size of 1 m)."""
+    if dem.rio.x_dim in dem.coords and dem.rio.y_dim in dem.coords:
+        return True
+    mapping = dem.encoding.get("grid_mapping", dem.attrs.get("grid_mapping", "spatial_ref"))
+    return mapping in dem.coords and "GeoTransform" in dem.coords[mapping].attrs
+
+
 def _check_dem(dem) -> float:
+    """The pixel size (m) of a DTM that meets :data:`DTM_REQUIREMENTS`; else an error quoting them."""
+    import xarray as xr
+    from rioxarray.exceptions import MissingSpatialDimensionError
+
     from landsafe.terrain.dem import pixel_size_of
 
+    source = dem.attrs.get("source", "DTM") if isinstance(dem, xr.DataArray) else "DTM"
+    if not isinstance(dem, xr.DataArray):
+        raise TypeError(f"DTM must be an xarray.DataArray, got {type(dem).__name__}: {DTM_REQUIREMENTS}")
+    if dem.ndim != 2:
+        raise ValueError(f"DTM must be 2-D, got dims {dem.dims}: {DTM_REQUIREMENTS}")
+    try:
+        dem.rio.x_dim, dem.rio.y_dim
+    except MissingSpatialDimensionError:
+        raise ValueError(f"DTM {source} has dims {dem.dims}, no spatial x / y dims: {DTM_REQUIREMENTS}") from None
     if dem.rio.crs is None:
-        raise ValueError("DTM has no CRS: read it with landsafe.terrain.dem.read_dem from a georeferenced file, "
-                         "or build it with landsafe.raster.as_raster")
-    p = pixel_size_of(dem.rio.transform(), dem.attrs.get("source", "DTM"))
+        raise ValueError(f"DTM {source} has no CRS: {DTM_REQUIREMENTS}")
+    if not _has_grid(dem):
+        raise ValueError(f"DTM {source} has no grid (neither x / y coordinates nor a transform), so no pixel size: "
+                         f"{DTM_REQUIREMENTS}")
+    p = pixel_size_of(dem.rio.transform(), source)
     units = dem.attrs.get("units", "m")
     if units not in ("m", "metre", "meter", "metres", "meters"):
         raise ValueError(f"DTM {dem.attrs.get('source', '')}: heights must be in m, got units {units!r}")
-    if dem.ndim != 2:
-        raise ValueError(f"DTM must be 2-D, got dims {dem.dims}")
     if not np.isfinite(dem.values).any():
         raise ValueError(f"DTM {dem.attrs.get('source', '')} holds no valid height (all NaN)")
     return p
@@ -119,7 +150,12 @@ def _check_dem(dem) -> float:
 def characterize(dem, footprint_m: float, reject_outliers: bool = True, outlier_threshold: float = 1.0,
                  threads: int = 1):
     """Slope/roughness Dataset of a DTM DataArray (from ``read_dem``) for footprint d_FP in m;
-    ``threads`` bands of rows run concurrently (same numbers for any value)."""
+    ``threads`` bands of rows run concurrently (same numbers for any value).
+
+    The DTM must meet :data:`DTM_REQUIREMENTS` (CRS, grid, heights in m); a DataArray that does
+    not is refused with them. A plain ``xr.DataArray`` with x / y coordinates and a CRS written
+    by ``da.rio.write_crs`` does (this module registers rioxarray's ``.rio`` accessor).
+    """
     import xarray as xr
 
     p = _check_dem(dem)
