@@ -93,6 +93,5 @@ def case_provenance_attrs(case_id: str, config: Mapping, lander_file: str | Path
         "lander_spec": str(lander_file),
         "lander_spec_sha256": scope["lander_spec_sha256"],
         "config_hash_scope": "run.seed, sampling (without shard_size), touchdown, lander spec",
-        "Conventions": "CF-1.10",
     }
     return scope, attrs

@@ -107,7 +107,7 @@ def shard_dataset(idx, conditions, values, status, reasons, measures) -> xr.Data
                        "flag_values": np.array(list(STATUS_FLAGS.values()), dtype=np.int8),
                        "flag_meanings": " ".join(STATUS_FLAGS)})
     data["reason"] = ("sample", np.asarray(reasons, dtype=object),
-                      {"long_name": "why a simulation failed or ended early (empty if it did not)", "units": "1"})
+                      {"long_name": "why a simulation failed or ended early (empty if it did not)"})
     coords = {"sample": ("sample", np.asarray(idx, dtype=np.int64),
                          {"standard_name": "realization", "long_name": "sample index i of the case (6.2)",
                           "units": "1"})}

@@ -17,7 +17,11 @@ from landsafe.logs import setup_logging
 from landsafe.provenance import provenance
 from landsafe.schema import typed
 
-__all__ = ["run_simulate_shard", "run_aggregate_case"]
+__all__ = ["run_simulate_shard", "run_aggregate_case", "CAMPAIGN_SOURCE"]
+
+#: CF ``source`` of the campaign files: the model that produced the samples.
+CAMPAIGN_SOURCE = ("landsafe touchdown simulation (multibody lander model, thesis ch. 3) over the sampling shell "
+                   "of thesis 6.2, one simulation per sample")
 
 
 def run_simulate_shard(job) -> None:
@@ -26,7 +30,9 @@ def run_simulate_shard(job) -> None:
     case, shard = job.wildcards.case, int(job.wildcards.shard)
     ds = run_case_shard(case, shard, job.params.seed, job.params.sampling, job.input.lander, job.params.touchdown,
                         logger=log)
-    write_netcdf(ds, job.output[0], provenance(job.config, case_id=case, shard=shard))
+    write_netcdf(ds, job.output[0], provenance(job.config, case_id=case, shard=shard),
+                 title=f"touchdown campaign {case}, shard {shard}: one row per sample (thesis 6.2)",
+                 source=CAMPAIGN_SOURCE)
     log.info("wrote %s (%d samples, %d failed)", job.output[0], ds.sizes["sample"],
              int((ds["status"] == STATUS_FLAGS["failed"]).sum()))
 
@@ -40,5 +46,7 @@ def run_aggregate_case(job) -> None:
     scope, attrs = case_provenance_attrs(job.wildcards.case, config, job.input.lander)
     counts = status_counts(ds)
     attrs.update({f"n_{k}": v for k, v in counts.items()}, case_study=job.config["run"]["case_study"])
-    write_netcdf(ds, job.output[0], provenance(scope, **attrs))
+    write_netcdf(ds, job.output[0], provenance(scope, **attrs),
+                 title=f"touchdown campaign {job.wildcards.case}: touchdown conditions and performance measures "
+                       f"of every sample (thesis 6.2)", source=CAMPAIGN_SOURCE)
     log.info("wrote %s: %s", job.output[0], counts)

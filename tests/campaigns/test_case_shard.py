@@ -131,8 +131,7 @@ def test_case_provenance_attrs():
         "sampling_ranges_units": "m s-1 (velocities), deg (angles)", "n_samples": 12,
         "position_radius_m": pytest.approx(position_radius(parse_case("RLL-S20-C40-S-L"), spec), rel=1e-15),
         "lander_spec": str(RLL), "lander_spec_sha256": sha,
-        "config_hash_scope": "run.seed, sampling (without shard_size), touchdown, lander spec",
-        "Conventions": "CF-1.10"}
+        "config_hash_scope": "run.seed, sampling (without shard_size), touchdown, lander spec"}
     no_touchdown = {k: v for k, v in config.items() if k != "touchdown"}
     flat_scope, flat = case_provenance_attrs("RLL-S00-F-R-L", no_touchdown, RLL)
     assert flat_scope["touchdown"] == {}

@@ -34,7 +34,7 @@ def run_case(case, n, shard_size, tmp_path):
         idx = list(shard_indices(n, shard_size, s))
         ds = run_shard(sample_conditions(3, case, idx, RANGES), idx, analytic, MEASURES)
         p = tmp_path / f"{shard_size}" / f"{s:04d}.nc"
-        write_netcdf(ds, p, {"case_id": case})
+        write_netcdf(ds, p, {"case_id": case}, title="t")
         paths.append(p)
     return aggregate_shards(paths, n, RANGES)
 
@@ -76,7 +76,7 @@ def test_aggregated_reasons_are_strings_read_back_from_netcdf(tmp_path):
     object-of-str variable whatever the source (xarray would otherwise keep fixed-width bytes)."""
     idx = [0, 1]
     ds = run_shard(sample_conditions(3, "RLL-S10-F-R-L", idx, RANGES), idx, analytic, MEASURES)
-    write_netcdf(ds, tmp_path / "s.nc", {"case_id": "RLL-S10-F-R-L"})
+    write_netcdf(ds, tmp_path / "s.nc", {"case_id": "RLL-S10-F-R-L"}, title="t")
     agg = aggregate_shards([tmp_path / "s.nc"], 2, RANGES)
     assert agg["reason"].dtype == object and all(isinstance(r, str) for r in agg["reason"].values)
 

@@ -30,7 +30,7 @@ def _dataset():
 
 def test_netcdf_carries_provenance_and_cf_attributes(tmp_path):
     prov = provenance({"run": {"seed": 3}}, case_id="RLL-S00-F-R-L")
-    write_netcdf(_dataset(), tmp_path / "a.nc", prov)
+    write_netcdf(_dataset(), tmp_path / "a.nc", prov, title="a test file")
     with xr.open_dataset(tmp_path / "a.nc") as ds:
         assert ds.attrs["case_id"] == "RLL-S00-F-R-L" and ds.attrs["seed"] == 3
         assert ds.attrs["config_hash"] == config_hash({"run": {"seed": 3}})
@@ -42,7 +42,7 @@ def test_netcdf_without_units_is_refused_and_nothing_written(tmp_path):
     ds = _dataset()
     ds["v_vertical"].attrs.pop("units")
     with pytest.raises(ValueError, match="v_vertical"):
-        write_netcdf(ds, tmp_path / "a.nc", {})
+        write_netcdf(ds, tmp_path / "a.nc", {}, title="t")
     assert list(tmp_path.iterdir()) == []
 
 

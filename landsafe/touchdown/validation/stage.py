@@ -47,7 +47,10 @@ def run_validation(spec: LanderSpec, cfg: ValidationConfig, settings: TouchdownC
         if result.timeseries is None:
             raise RuntimeError(f"drop test {number} produced no time series: {result.status} {result.reason}")
         ds = result.timeseries.assign_attrs(drop_test=number, status=result.status, reason=result.reason)
-        write_netcdf(ds, outdir / f"test{number}.nc", provenance)
+        write_netcdf(ds, outdir / f"test{number}.nc", provenance,
+                     title=f"{spec.name} drop test {number}: simulated touchdown time series (thesis 4.3, 5.2)",
+                     source=f"landsafe touchdown simulation ({settings.engine} engine) of drop test {number} of "
+                            f"thesis Table 4-2")
         plot_drop_test(ds, number, outdir / f"test{number}.png")
         measured = Path(cfg.measured_dir) / f"test{number}.csv" if cfg.measured_dir else None
         if measured is not None and measured.is_file():
