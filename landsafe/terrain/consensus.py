@@ -13,12 +13,21 @@ by counting).
 from __future__ import annotations
 
 import math
+from collections import namedtuple
 
 import numba
 import numpy as np
 
 __all__ = ["check_window", "triplet_spacings", "triplets", "footprint_mask", "outlier_free_probability",
-           "triplet_tables", "lmeds_row3", "consensus_windows"]
+           "triplet_tables", "lmeds_row3", "consensus_windows", "TripletTables", "ReferencePlanes"]
+
+#: The constant inputs of :func:`consensus_windows` for one window size: per triplet the inverse
+#: design matrix ``mats`` (N x 3 x 3) and its three node indices ``tri`` (N x 3), and the node
+#: coordinates ``x``, ``y`` (pixels). A namedtuple of arrays, which numba passes as one argument.
+TripletTables = namedtuple("TripletTables", "mats tri x y")
+#: Where :func:`consensus_windows` writes each window's reference plane: ``gx``, ``gy``, ``b`` and
+#: the least median ``med`` (one 1-D array each, a row of the caller's state).
+ReferencePlanes = namedtuple("ReferencePlanes", "gx gy b med")
 
 # The 12 triplets of Fig. 7-6 on the 3 x 3 lattice, as (row, column) offsets in units of s.
 _CORNERS = [(-1, -1), (-1, 1), (1, 1), (1, -1)]
@@ -274,13 +283,14 @@ def _median_of_row(sqs, bits, t, tri, nn, thr, p1, c1, p2, c2, sq, sqb, small):
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def consensus_windows(src, i, j0, step, m, n, centred, carry, guess, mats, tri, x, y, inv_p2, gx_out, gy_out,
-                      b_out, med_out):
+def consensus_windows(src, i, j0, step, m, n, centred, carry, guess, tables, inv_p2, planes):
     """LMedS reference planes (step 1 of 7.2) of the n x n windows of ``src`` with top-left node
-    (i, j0 + j * step), j = 0 .. m - 1: the first triplet (in table order) of least median of the
-    point-to-plane distances of the other nodes (vertical residuals scaled by cos(slope), in
-    units of the heights). Writes g_x, g_y, b (per pixel, heights relative to the centre node if
-    ``centred``) and the least median; a window with a NaN or infinite height gets 0, 0, 0, NaN.
+    (i, j0 + j * step), j = 0 .. m - 1: the first triplet (in table order, ``tables``: a
+    :data:`TripletTables`) of least median of the point-to-plane distances of the other nodes
+    (vertical residuals scaled by cos(slope), in units of the heights; ``inv_p2`` = 1 / pixel^2).
+    Writes g_x, g_y, b (per pixel, heights relative to the centre node if ``centred``) and the
+    least median into ``planes`` (a :data:`ReferencePlanes`); a window with a NaN or infinite
+    height gets 0, 0, 0, NaN.
 
     Exact, with few medians. ``carry``: the bound starts at 1.5 times the previous window's least
     median (windows of a row overlap, so it is close; ``guess``: that of the window before the
@@ -304,6 +314,8 @@ def consensus_windows(src, i, j0, step, m, n, centred, carry, guess, mats, tri, 
     The winner is the triplet the plain loop "first minimum wins" finds, up to rounding of the
     bound times the norm. Returns the last window's least median (the bound of the next chunk).
     """
+    mats, tri, x, y = tables
+    gx_out, gy_out, b_out, med_out = planes
     nn = n * n
     npad = -(-nn // 16) * 16             # whole float32 / float64 vectors, no scalar remainder
     h = (n - 1) // 2

@@ -48,12 +48,14 @@ never make an outlier. When fewer than phi + 1 = 4 inliers remain (or they are c
 from __future__ import annotations
 
 import math
+from collections import namedtuple
 from dataclasses import dataclass
 
 import numba
 import numpy as np
 
-from landsafe.terrain.consensus import check_window, consensus_windows, footprint_mask, lmeds_row3, triplet_tables
+from landsafe.terrain.consensus import (ReferencePlanes, TripletTables, check_window, consensus_windows, footprint_mask,
+                                       lmeds_row3, triplet_tables)
 from landsafe.terrain.least_squares import cofactors, least_squares
 from landsafe.terrain.plane_sigma import calibrated_sigmas_rows, noise_variance_rows
 from landsafe.terrain.sigma_calibration import unit_noise_table
@@ -257,13 +259,23 @@ def _residual_variance(rss, eta):
     return rss / (eta - N_PLANE_PARAMETERS)
 
 
+#: Per-window state rows that :func:`_write_rows` reads (the fit of eq. 7.2-7.6 and p* of eq.
+#: 7.9-7.11), the rows it uses as scratch (eq. 7.5, 7.12, 7.13 and the calibration), and the
+#: five output rows it writes: namedtuples of 1-D arrays, which numba passes as one argument each.
+FitRows = namedtuple("FitRows", "bad rss eta gx gy i00 i01 i02 i11 i12 i22 kbest sig2 sigw pbest rbest")
+SigmaRows = namedtuple("SigmaRows", "qg quad cw iw var_g var_r")
+OutputRows = namedtuple("OutputRows", "slope slope_sigma rough rough_sigma n_inliers")
+
+
 @numba.njit(cache=True, nogil=True, error_model="numpy")
-def _write_rows(n, pixel_size, angle_scale, reject, cal, bad, rss, eta, gx, gy, i00, i01, i02, i11, i12, i22, kbest,
-                sig2, sigw, pbest, rbest, qg, quad, cw, iw, var_g, var_r, slope, slope_sigma, rough, rough_sigma,
-                n_inliers, m):
-    """:func:`_write_outputs` on the state rows of windows 0 .. m - 1 into output rows, the
+def _write_rows(n, pixel_size, angle_scale, reject, cal, fit, scratch, out, m):
+    """:func:`_write_outputs` on the state rows of windows 0 .. m - 1 (``fit``: a :data:`FitRows`,
+    ``scratch``: a :data:`SigmaRows`) into output rows (``out``: an :data:`OutputRows`), the
     windows as the vectorised inner loop: every value is computed and the one that applies
     kept (NaN for nodata); the arctangent, a library call, runs in a loop of its own."""
+    bad, rss, eta, gx, gy, i00, i01, i02, i11, i12, i22, kbest, sig2, sigw, pbest, rbest = fit
+    qg, quad, cw, iw, var_g, var_r = scratch
+    slope, slope_sigma, rough, rough_sigma, n_inliers = out
     h = (n - 1) // 2
     for j in range(m):
         a00, a01, a02, a11, a12, a22 = i00[j], i01[j], i02[j], i11[j], i12[j], i22[j]
@@ -304,11 +316,12 @@ def _write_outputs(i, j0, n, pixel_size, angle_scale, reject, cal, st, m, slope,
     windows j0 .. j0 + m - 1 of row i; NaN where the window touches nodata. With outlier detection
     the sigmas are calibrated for its truncation (:mod:`landsafe.terrain.plane_sigma`)."""
     jj = slice(j0, j0 + m)
-    _write_rows(n, pixel_size, angle_scale, reject, cal, st[_BAD, :m], st[_RSS, :m], st[_ETA, :m], st[_GX, :m],
-                st[_GY, :m], st[_I00, :m], st[_I01, :m], st[_I02, :m], st[_I11, :m], st[_I12, :m], st[_I22, :m],
-                st[_KBEST, :m], st[_SIG2, :m], st[_SIGW, :m], st[_PBEST, :m], st[_RBEST, :m], st[_QG, :m],
-                st[_QUAD, :m], st[_CW, :m], st[_IW, :m], st[_VARG, :m], st[_VARR, :m], slope[i, jj],
-                slope_sigma[i, jj], rough[i, jj], rough_sigma[i, jj], n_inliers[i, jj], m)
+    fit = FitRows(st[_BAD, :m], st[_RSS, :m], st[_ETA, :m], st[_GX, :m], st[_GY, :m], st[_I00, :m], st[_I01, :m],
+                  st[_I02, :m], st[_I11, :m], st[_I12, :m], st[_I22, :m], st[_KBEST, :m], st[_SIG2, :m],
+                  st[_SIGW, :m], st[_PBEST, :m], st[_RBEST, :m])
+    scratch = SigmaRows(st[_QG, :m], st[_QUAD, :m], st[_CW, :m], st[_IW, :m], st[_VARG, :m], st[_VARR, :m])
+    out = OutputRows(slope[i, jj], slope_sigma[i, jj], rough[i, jj], rough_sigma[i, jj], n_inliers[i, jj])
+    _write_rows(n, pixel_size, angle_scale, reject, cal, fit, scratch, out, m)
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
@@ -341,6 +354,7 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, cal, rejec
     use_all = np.empty(nn, dtype=np.bool_)
     inv = np.empty((3, 3))
     inv_p2 = 1.0 / (pixel_size * pixel_size)
+    tables = TripletTables(mats, tri, x, y)
     for i in range(rows):
         guess = math.inf
         for j0 in range(0, cols, ch):
@@ -355,8 +369,8 @@ def robust_filter(zpad, pixel_size, n, mats, tri, others, x, y, foot, cal, rejec
                     lmeds_row3(zpad, i, j0, mats, tri, others, x, y, inv_p2, st[_BEST, :m], st[_GXR, :m],
                                 st[_GYR, :m], st[_BR, :m])
                 else:
-                    guess = consensus_windows(zpad, i, j0, 1, m, n, True, True, guess, mats, tri, x, y, inv_p2,
-                                              st[_GXR, :m], st[_GYR, :m], st[_BR, :m], st[_BEST, :m])
+                    guess = consensus_windows(zpad, i, j0, 1, m, n, True, True, guess, tables, inv_p2,
+                                              ReferencePlanes(st[_GXR, :m], st[_GYR, :m], st[_BR, :m], st[_BEST, :m]))
                 _outlier_bound(zpad, i, j0, n, x, y, k_sigma, st[_ZC, :m], st[_GXR, :m], st[_GYR, :m], st[_BR, :m],
                                st[_MEAN, :m], st[_VAR, :m], st[_SIGW, :m], e, m)
                 noise_variance_rows(e, st[_MEAN, :m], st[_VAR, :m], cal, top, val, acc, cand, st[_SIG2, :m], m)

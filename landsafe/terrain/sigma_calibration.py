@@ -30,7 +30,7 @@ import sys
 import numba
 import numpy as np
 
-from landsafe.terrain.consensus import consensus_windows, footprint_mask, triplet_tables
+from landsafe.terrain.consensus import ReferencePlanes, TripletTables, consensus_windows, footprint_mask, triplet_tables
 from landsafe.terrain.least_squares import least_squares
 from landsafe.terrain.plane_sigma import ALPHA, C_GRID
 
@@ -66,8 +66,8 @@ def forced_threshold_fits(W, thr, mats, tri, others, x, y, foot, inv_p2, out, de
             for c in range(n):
                 side[a, t * n + c] = W[t, a * n + c]
     ref = np.empty((4, n_win))
-    consensus_windows(side, 0, 0, n, n_win, n, False, False, math.inf, mats, tri, x, y, inv_p2, ref[0], ref[1],
-                      ref[2], ref[3])
+    consensus_windows(side, 0, 0, n, n_win, n, False, False, math.inf, TripletTables(mats, tri, x, y), inv_p2,
+                      ReferencePlanes(ref[0], ref[1], ref[2], ref[3]))
     for t in range(n_win):
         w = W[t]
         bgx, bgy, bb = ref[0, t], ref[1, t], ref[2, t]

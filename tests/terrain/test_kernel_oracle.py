@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from landsafe.terrain.characterize import OUTPUTS, characterize_array, window_size
-from landsafe.terrain.consensus import consensus_windows, triplet_tables
+from landsafe.terrain.consensus import ReferencePlanes, TripletTables, consensus_windows, triplet_tables
 from landsafe.terrain.robust_plane import kernel_tables
 from oracle_robust_plane import robust_filter as oracle_filter
 
@@ -101,7 +101,8 @@ def test_consensus_windows_is_the_first_least_median(n, kind):
     side = np.ascontiguousarray(W.reshape(n_win, n, n).transpose(1, 0, 2).reshape(n, n_win * n))
     tri, mats, others, x, y = triplet_tables(n)
     got = np.empty((4, n_win))
-    consensus_windows(side, 0, 0, n, n_win, n, False, True, np.inf, mats, tri, x, y, inv_p2, *got)
+    consensus_windows(side, 0, 0, n, n_win, n, False, True, np.inf, TripletTables(mats, tri, x, y), inv_p2,
+                      ReferencePlanes(*got))
     for j in range(n_win):
         assert tuple(got[:, j]) == _first_least_median(W[j], n, inv_p2), (kind, j)
 
