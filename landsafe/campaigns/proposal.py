@@ -30,6 +30,7 @@ import numpy as np
 from landsafe.campaigns.sampling import CONDITIONS
 from landsafe.schema import typed
 from landsafe.stats.config import GncConfig
+from landsafe.stats.gnc_law import gnc_density, gnc_distributions
 
 __all__ = ["PROPOSALS", "Proposal"]
 
@@ -89,7 +90,6 @@ class Proposal:
 
     # --- law ----------------------------------------------------------------------------------
     def _design(self) -> dict:
-        from landsafe.stats.weights import gnc_distributions
         return gnc_distributions(self.design)
 
     def volume(self) -> float:
@@ -119,12 +119,7 @@ class Proposal:
 
     def design_density(self, conditions: Mapping[str, np.ndarray]) -> np.ndarray:
         """d_B(x): the design GNC law cut to the box (product of truncated marginals, eq. 6.17 form)."""
-        from landsafe.stats.weights import condition_weights
-        dens = None
-        for name, d in self._design().items():
-            w = condition_weights(conditions[name], d, self.ranges[name])
-            dens = w if dens is None else dens * w
-        return dens
+        return gnc_density(conditions, self._design(), self.ranges)
 
     def density(self, conditions: Mapping[str, np.ndarray]) -> np.ndarray:
         """q(x) at the samples (SI): alpha d_B(x) + (1 - alpha) / |B| inside the box, 0 outside."""
