@@ -48,8 +48,8 @@ def test_face_stands_at_the_leading_rims_plus_the_offset(lem4c, number):
 
 TEST_1_SWAY = pytest.mark.xfail(strict=True, reason=(
     "issue 21, measured (docs/touchdown.md, 'Why compiled test 1 misses'): the compiled lumped pad lies "
-    "parallel to the ramp and meets it only at sole height, 8 ms after the Drake engine's level pad body "
-    "lands its uphill rim (r sin 15 deg = 39 mm lower); in those 8 ms the legs' sway carries it 1.6 cm "
+    "parallel to the ramp and meets it only at sole height, 8 ms after the Drake engine's pad body, pitched "
+    "20 deg on its ball joint by the leg's ringing, lands its uphill rim; in those 8 ms the legs' sway carries it 1.6 cm "
     "uphill, so it lands short of the face and sticks (mu 0.5) until 0.16 s: 59.5 ms. A face at its "
     "landing point catches it on the top edge; no honest placement, top rule or first-pass end "
     "condition closes the gap (a pad-attitude model would)"))
