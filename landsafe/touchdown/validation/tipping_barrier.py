@@ -39,8 +39,8 @@ from landsafe.lander import leg_points, mass_properties
 from landsafe.lander.spec import LanderSpec
 from landsafe.touchdown.config import TouchdownConfig
 from landsafe.touchdown.plant import C_PB, build_model
-from landsafe.touchdown.simulate import (STEP_AT_REST, STEP_DIVERGED, STEP_OK, STEP_UNSTABLE, TouchdownConditions,
-                                         _Run, attitude_angles, attitude_matrix)
+from landsafe.touchdown.kernel import STEP_AT_REST, STEP_DIVERGED, STEP_OK, STEP_UNSTABLE
+from landsafe.touchdown.simulate import TouchdownConditions, _Run, attitude_angles, attitude_matrix
 from landsafe.touchdown.slots import LO_PAD, OUT_LEG, OUT_PER_LEG, T_SP
 from landsafe.touchdown.soils import GRAVITY
 from landsafe.touchdown.terrain import Terrain
