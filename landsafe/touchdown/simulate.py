@@ -369,7 +369,7 @@ def _dataset(rows, n, name):
                    {"units": "m", "long_name": "system centre of mass (world)"})
     ds = xr.Dataset({k: xr.Variable(*v) for k, v in data.items()},
                     coords={"time": ("time", time, {"units": "s", "long_name": "time since start"}),
-                            "axis": ("axis", np.array(["x", "y", "z"]), {"units": "1", "long_name": "world axis"}),
+                            "axis": ("axis", np.arange(3), {"units": "1", "long_name": "world axis (0: x, 1: y, 2: z)"}),
                             "leg": ("leg", leg, {"units": "1", "long_name": "leg number"}),
                             "strut": ("strut", strut, {"units": "1", "long_name": "secondary strut (a: +delta, b: -delta)"})})
     ds.attrs["lander"] = name

@@ -112,7 +112,7 @@ def test_a_truncated_shard_is_refused_by_name_with_its_rebuild(tmp_path):
     case = "RLL-S10-F-R-L"
     idx = list(range(6))
     shard = tmp_path / "results" / "campaigns" / "shards" / case / "0000.nc"
-    write_netcdf(run_shard(sample_conditions(3, case, idx, RANGES), idx, analytic, MEASURES), shard, {"case_id": case})
+    write_netcdf(run_shard(sample_conditions(3, case, idx, RANGES), idx, analytic, MEASURES), shard, {"case_id": case}, title="t")
     assert read_campaign_file(shard).sizes["sample"] == 6
     data = shard.read_bytes()
     shard.write_bytes(data[: len(data) // 2])

@@ -42,7 +42,7 @@ def _shard_and_case(tmp_path: Path) -> list[Path]:
             return SampleResult("failed", "diverged at t = 0.1 s", {"primary_stroke": float("nan")})
         return SampleResult("stable", "", {"primary_stroke": 0.01 * cond["v_vertical"]})
 
-    sampling = {"n_samples": 6, "shard_size": 6}
+    sampling = {"n_samples": 6, "shard_size": 6, "proposal": "shell"}   # the seed-11 draws hold one v_v > 2.5
     ds = run_case_shard("RLL-S10-F-R-L", 0, 11, sampling, RLL, simulate=fake,
                         measures={"primary_stroke": ("m", "maximum primary-strut stroke (eq. 6.14)")})
     shard = tmp_path / "shard.nc"
