@@ -9,12 +9,23 @@ Each failure mode's map holds P_fail | land in pixel i on the DTM grid:
 - ``primary_stroke``, ``secondary_compression``: the trend eq. 8.3 at S_ub;
   ``secondary_tension``: the trend eq. 8.3 at S_lb.
 
-The composite map is the probability of *any* failure, 1 - prod_m (1 - P_m), which assumes the
-modes independent given the pixel (stated assumption: the thesis maps them separately, Fig.
-8-9 (f), and gives no joint model; independence under-states the composite when modes are
-negatively dependent and over-states it when they share causes, e.g. steep ground driving
-instability and primary stroke together). A pixel where any modelled mode is NaN (terrain
-nodata) is NaN in the composite: nodata is never read as safe.
+Every map comes twice: the ``estimate`` and the 95 % ``upper`` bound, from the model's two specs
+(``landsafe.stats.failure_models``; a model without them, e.g. written by hand, is both). A
+``table`` spec (the bootstrap band, the per-case bound model) is interpolated linearly in slope
+at both ends of the slope confidence interval (eq. 8.2) and the larger value is taken; a
+``clearance_box`` spec (the ground-contact bound) is eq. 8.7 at the box corner that maximises it.
+
+The composite map is the probability of *any* failure. The slope-driven modes (instability and
+the three strokes) are measured on the same touchdowns, so their union is counted per touchdown
+and fitted as its own curve (the failure model's ``joint``): no dependence among them is
+assumed (:func:`joint_composite`). Ground contact comes from another case (the flat clearance
+case) and depends on the roughness, not on the slope; it is combined with the joint slope
+modes as independent given the pixel, 1 - (1 - P_joint)(1 - P_contact). Where the slope modes
+come from different groups (no joint curve), the composite falls back to the product rule
+1 - prod_m (1 - P_m) over all modes, which assumes every mode independent given the pixel
+(:func:`composite_map`; it over-states the composite when the modes share causes, e.g. steep
+ground driving instability and primary stroke together, and stacks their floors). A pixel where
+any modelled mode is NaN (terrain nodata) is NaN in the composite: nodata is never read as safe.
 
 Failure-model JSON (results/failure_models/{group}.json): a mode is one
 of ``{"kind": "cdf", "family": "lognormal"|"weibull", "params": {...}}``,
@@ -34,7 +45,8 @@ from typing import Mapping
 import numpy as np
 
 from landsafe.assessment.contact import contact_probability
-from landsafe.assessment.instability import instability_probability, weibull_instability_probability
+from landsafe.assessment.instability import (instability_probability, slope_confidence_bounds,
+                                               weibull_instability_probability)
 from landsafe.assessment.stroke import STROKE_MODES, stroke_probability_map, trend_probability_map
 
 __all__ = [
@@ -47,8 +59,14 @@ __all__ = [
     "failure_map",
     "failure_maps",
     "composite_map",
+    "joint_composite",
+    "load_joint_model",
     "classify",
+    "ESTIMATES",
 ]
+
+#: The two maps of every mode: the estimate and the 95 % upper bound (keys of a model's specs).
+ESTIMATES = ("estimate", "upper")
 
 #: Failure modes in the row order of Table 8-8.
 MODES = ("instability", "ground_contact", "primary_stroke", "secondary_compression", "secondary_tension")
@@ -59,20 +77,28 @@ MODE_LABELS = {
     "primary_stroke": "Exceedance of primary strut stroke limit",
     "secondary_compression": "Exceedance of secondary strut stroke limit (compression)",
     "secondary_tension": "Exceedance of secondary strut stroke limit (tension)",
-    "any": "Any failure (composite, modes independent)",
+    "any": "Any failure (composite)",
 }
+
+#: Slope-driven modes: measured on the same touchdowns, their union is the joint curve.
+SLOPE_MODES = ("instability", "primary_stroke", "secondary_compression", "secondary_tension")
 
 #: Panel order of Fig. 8-9 (a)-(e); (f) is the composite.
 FIGURE_8_9_ORDER = ("instability", "ground_contact", "secondary_tension", "secondary_compression",
                     "primary_stroke")
 
 _KINDS = {
-    "instability": {"cdf", "trend"},
+    "instability": {"cdf", "trend", "case_bounds"},
     "ground_contact": {"clearance_normal"},
-    "primary_stroke": {"trend"},
-    "secondary_compression": {"trend"},
-    "secondary_tension": {"trend"},
+    "primary_stroke": {"trend", "case_bounds"},
+    "secondary_compression": {"trend", "case_bounds"},
+    "secondary_tension": {"trend", "case_bounds"},
+    "any": {"trend", "case_bounds"},
 }
+#: Kinds of the ``estimate`` / ``upper`` specs per mode.
+_SPEC_KINDS = {mode: ({"clearance_normal", "clearance_box"} if mode == "ground_contact" else
+                      {"cdf", "trend", "table"} if mode == "instability" else {"trend", "table"})
+               for mode in _KINDS}
 
 
 @dataclass(frozen=True)
@@ -120,6 +146,8 @@ def validate_mode_model(mode: str, model: Mapping, where: str = "failure model")
     if kind not in _KINDS[mode]:
         raise ValueError(f"{where}: kind {kind!r} cannot be mapped; expected one of "
                          f"{sorted(_KINDS[mode] | {'none'})}")
+    if kind == "case_bounds" and not all(w in model for w in ESTIMATES):
+        raise ValueError(f"{where}: a case_bounds model needs its 'estimate' and 'upper' tables")
     if kind == "cdf":
         family = model.get("family")
         params = model.get("params", {})
@@ -141,11 +169,40 @@ def validate_mode_model(mode: str, model: Mapping, where: str = "failure model")
         if model.get("slope_unit", "deg") != "deg":
             raise ValueError(f"{where}: slope_unit {model.get('slope_unit')!r}; the fits are in deg")
     elif kind == "clearance_normal":
-        _require(model, "mean", where)
-        if _require(model, "std", where) < 0:
-            raise ValueError(f"{where}: std must be >= 0")
-        if model.get("units", "m") != "m":
-            raise ValueError(f"{where}: units {model.get('units')!r}; expected 'm'")
+        _check_clearance(model, where, ("std",))
+    for which in ESTIMATES:
+        if which in model:
+            _validate_spec(mode, model[which], f"{where} {which}")
+
+
+def _check_clearance(spec: Mapping, where: str, stds) -> None:
+    _require(spec, "mean", where)
+    for key in stds:
+        if _require(spec, key, where) < 0:
+            raise ValueError(f"{where}: {key} must be >= 0")
+    if spec.get("units", "m") != "m":
+        raise ValueError(f"{where}: units {spec.get('units')!r}; expected 'm'")
+
+
+def _validate_spec(mode: str, spec: Mapping, where: str) -> None:
+    """An ``estimate`` / ``upper`` spec (module doc)."""
+    kind = spec.get("kind") if isinstance(spec, Mapping) else None
+    if kind not in _SPEC_KINDS[mode]:
+        raise ValueError(f"{where}: kind {kind!r} cannot be mapped; expected one of {sorted(_SPEC_KINDS[mode])}")
+    if kind == "table":
+        s, p = np.asarray(spec.get("slope_deg", []), float), np.asarray(spec.get("p", []), float)
+        if s.ndim != 1 or s.size == 0 or s.shape != p.shape:
+            raise ValueError(f"{where}: table needs slope_deg and p of one non-zero length")
+        if np.any(np.diff(s) < 0) or not np.all(np.isfinite(s)):
+            raise ValueError(f"{where}: table slope_deg must be finite and increasing")
+        if not np.all((p >= 0) & (p <= 1)):
+            raise ValueError(f"{where}: table p must lie in [0, 1]")
+    elif kind == "clearance_box":
+        _check_clearance(spec, where, ("std_lower", "std_upper"))
+    elif kind == "clearance_normal":
+        _check_clearance(spec, where, ("std",))
+    else:
+        validate_mode_model("instability" if kind == "cdf" else "primary_stroke", spec, where)
 
 
 def fit_description(model: Mapping) -> str:
@@ -157,8 +214,18 @@ def fit_description(model: Mapping) -> str:
     if model.get("n"):
         size = f", N = {int(model['n'])}" + (f" (ESS {float(model['ess']):.0f})" if model.get("ess") else "")
     if kind == "clearance_normal":
-        return f"normal clearance fit of {model.get('case', 'the flat case')}{size}"
+        band = "; bound: bootstrap box" if model.get("upper", {}).get("kind") == "clearance_box" else ""
+        return f"normal clearance fit of {model.get('case', 'the flat case')}{size}{band}"
+    if kind == "case_bounds":
+        why = ("no exceedance observed" if model.get("bound_only")
+               else f"fit refused: {model.get('fit_rejected', '')}")
+        return f"per-case bound model ({why}){size}"
     what = f"{model.get('family', '')} fit" if kind == "cdf" else "trend a e^(bS)"
+    if model.get("fit") == "mle":
+        return (f"{what} by weighted MLE over the touchdowns, bootstrap 95 % band, "
+                f"{model.get('n_exceedances', '?')} exceedances{size}")
+    if model.get("fit") == "qq95":
+        return f"{what} by QQ regression (estimate: nominal points, bound: 95 % points){size}"
     if model.get("bound_only"):
         return f"bound only: {what} to zero-failure bounds, no exceedance observed{size}"
     return f"{what} to {model.get('bound', 'upper95')} points, {model.get('n_exceedances', '?')} exceedances{size}"
@@ -181,18 +248,42 @@ def load_failure_model(path: str | Path, mode: str) -> dict:
     return model
 
 
-def failure_map(mode: str, model: Mapping, terrain: TerrainLayers, confidence: float = 0.95) -> np.ndarray:
-    """P_fail | land in pixel for one failure mode on the DTM grid (float64, NaN = unassessed)."""
+def _spec(model: Mapping, which: str) -> Mapping:
+    if which not in ESTIMATES:
+        raise ValueError(f"which must be one of {ESTIMATES}, got {which!r}")
+    return model.get(which, model)  # a model without specs (hand-written, older files) is both
+
+
+def _table_map(spec: Mapping, terrain: TerrainLayers, confidence: float) -> np.ndarray:
+    """A tabulated P(S) at both ends of the slope interval (eq. 8.2), the larger one."""
+    lower, upper = slope_confidence_bounds(terrain.slope_deg, terrain.slope_sigma_deg, terrain.n_inliers, confidence)
+    s, p = np.asarray(spec["slope_deg"], float), np.asarray(spec["p"], float)
+    out = np.maximum(np.interp(np.nan_to_num(lower), s, p), np.interp(np.nan_to_num(upper), s, p))
+    return np.where(np.isfinite(lower) & np.isfinite(upper), out, np.nan)
+
+
+def failure_map(mode: str, model: Mapping, terrain: TerrainLayers, confidence: float = 0.95,
+                which: str = "estimate") -> np.ndarray:
+    """P_fail | land in pixel for one failure mode on the DTM grid (float64, NaN = unassessed).
+
+    ``which``: ``estimate`` or ``upper`` (the 95 % bound), the model's spec of that name.
+    """
     validate_mode_model(mode, model)
-    kind = model["kind"]
-    if kind == "none":
+    if model["kind"] == "none":
         return np.full(terrain.shape, np.nan)
-    if mode == "instability" and kind == "trend":
+    spec = _spec(model, which)
+    kind = spec["kind"]
+    if kind == "table":
+        out = _table_map(spec, terrain, confidence)
+    elif kind == "clearance_box":
+        out = np.maximum(*(contact_probability(terrain.roughness_m, terrain.roughness_sigma_m, float(spec["mean"]),
+                                               float(spec[k])) for k in ("std_lower", "std_upper")))
+    elif kind == "trend" and mode in ("instability", "any"):
         out = trend_probability_map(terrain.slope_deg, terrain.slope_sigma_deg, terrain.n_inliers,
-                                    float(model["a"]), float(model["b"]), confidence)
+                                    float(spec["a"]), float(spec["b"]), confidence)
     elif mode == "instability":
-        p = model["params"]
-        if model["family"] == "lognormal":
+        p = spec["params"]
+        if spec["family"] == "lognormal":
             out = instability_probability(terrain.slope_deg, terrain.slope_sigma_deg, terrain.n_inliers,
                                           float(p["mu"]), float(p["sigma"]), confidence)
         else:
@@ -200,25 +291,25 @@ def failure_map(mode: str, model: Mapping, terrain: TerrainLayers, confidence: f
                                                   float(p["k"]), float(p["lambda"]), confidence)
     elif mode == "ground_contact":
         out = contact_probability(terrain.roughness_m, terrain.roughness_sigma_m,
-                                  float(model["mean"]), float(model["std"]))
+                                  float(spec["mean"]), float(spec["std"]))
     else:
         assert mode in STROKE_MODES
         out = stroke_probability_map(mode, terrain.slope_deg, terrain.slope_sigma_deg, terrain.n_inliers,
-                                     float(model["a"]), float(model["b"]), confidence)
+                                     float(spec["a"]), float(spec["b"]), confidence)
     return np.asarray(out, dtype=float)
 
 
 def failure_maps(models: Mapping[str, Mapping], terrain: TerrainLayers,
-                 confidence: float = 0.95) -> dict[str, np.ndarray]:
+                 confidence: float = 0.95, which: str = "estimate") -> dict[str, np.ndarray]:
     """Maps of every mode in :data:`MODES` (``models`` must hold all five)."""
     missing = [m for m in MODES if m not in models]
     if missing:
         raise ValueError(f"failure models missing for modes {missing}")
-    return {mode: failure_map(mode, models[mode], terrain, confidence) for mode in MODES}
+    return {mode: failure_map(mode, models[mode], terrain, confidence, which) for mode in MODES}
 
 
 def composite_map(maps: Mapping[str, np.ndarray], modelled: list[str] | None = None) -> np.ndarray:
-    """Probability of any failure, 1 - prod (1 - P_m), modes independent (see module doc).
+    """The product rule 1 - prod (1 - P_m): every mode independent given the pixel (module doc).
 
     ``modelled`` = the modes that have a fitted model (default: all in ``maps``); a pixel where
     any of them is NaN is NaN.
@@ -230,6 +321,32 @@ def composite_map(maps: Mapping[str, np.ndarray], modelled: list[str] | None = N
     for m in modes:
         survive = survive * (1.0 - np.asarray(maps[m], dtype=float))
     return 1.0 - survive
+
+
+def joint_composite(joint_map: np.ndarray, contact_map: np.ndarray | None) -> np.ndarray:
+    """Any failure: the joint slope-mode map (counted per touchdown) and ground contact, the latter
+    independent given the pixel (another case; roughness, not slope): 1 - (1 - P_joint)(1 - P_contact).
+    ``contact_map`` None (unfitted) leaves the joint map alone."""
+    joint = np.asarray(joint_map, dtype=float)
+    if contact_map is None:
+        return joint.copy()
+    return 1.0 - (1.0 - joint) * (1.0 - np.asarray(contact_map, dtype=float))
+
+
+def load_joint_model(path: str | Path) -> dict | None:
+    """The ``joint`` ("any slope-mode failure") model of a failure-model JSON, validated; None if absent."""
+    path = Path(path)
+    try:
+        doc = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError) as exc:
+        raise ValueError(f"cannot read failure model {path}: {exc}") from exc
+    joint = doc.get("joint")
+    if joint is None:
+        return None
+    model = dict(joint)
+    validate_mode_model("any", model, where=f"failure model {path} joint")
+    model.setdefault("group", doc.get("group"))
+    return model
 
 
 def classify(p_fail: np.ndarray, thresholds) -> np.ndarray:

@@ -110,15 +110,23 @@ def landing_safety(p_land: np.ndarray, cells: CellAggregate) -> SafetyResult:
 def safety_table(results: Mapping[str, Mapping[str, SafetyResult]], labels: Mapping[str, str]) -> list[dict]:
     """Rows in the layout of Table 8-8: one per mode, columns per dispersion (``p0``, ``p1``).
 
-    ``results[mode][dispersion]``; values are fractions (unit "1"); ``thesis_*`` columns carry
-    Table 8-8 for orientation (a different site: Connecting Ridge, not ours).
+    ``results[name][dispersion]``: ``name`` a mode (the estimate map) or ``{mode}_upper`` (its
+    95 % bound map), which fills the row's ``p_fail_upper_*`` and ``p_safe_lower_*`` (NaN when a
+    mode has no bound map). Values are fractions (unit "1"); ``thesis_*`` columns carry Table 8-8
+    for orientation (a different site: Connecting Ridge, not ours).
     """
     rows = []
     for mode, by_disp in results.items():
+        if mode.endswith("_upper"):
+            continue
         row: dict = {"mode": mode, "label": labels.get(mode, mode)}
+        upper = results.get(f"{mode}_upper", {})
         for disp, res in by_disp.items():
             for key, value in asdict(res).items():
                 row[f"{key}_{disp}"] = value
+            ub = upper.get(disp)
+            row[f"p_fail_upper_{disp}"] = ub.p_fail if ub else float("nan")
+            row[f"p_safe_lower_{disp}"] = ub.p_safe if ub else float("nan")
             row[f"p_safe_if_unassessed_safe_{disp}"] = res.p_safe_if_unassessed_safe
         ref = THESIS_TABLE_8_8.get(mode)
         row["thesis_p_safe_p0"] = ref[0] / 100 if ref else float("nan")

@@ -28,7 +28,8 @@ def run_failure_maps(job) -> None:
     prov = provenance(job.config, stage="assessment", site=site, lander=params.lander,
                       failure_models=dict(params.failure_models))
     out_maps = {mode: job.output[mode] for mode in MODES}
-    out_maps["any"] = job.output.composite
+    out_maps.update({f"{mode}_upper": job.output[f"{mode}_upper"] for mode in MODES})
+    out_maps["any"], out_maps["any_upper"] = job.output.composite, job.output.composite_upper
     thresholds = list(params.class_thresholds)
     result = build_failure_maps(
         {name: job.input[name] for name in TERRAIN_LAYERS}, {mode: job.input[f"model_{mode}"] for mode in MODES},
@@ -37,9 +38,11 @@ def run_failure_maps(job) -> None:
     summary = result["summary"]
     write_json(job.output.summary, {"site": site, "lander": params.lander, "confidence": params.confidence,
                                     "class_thresholds": thresholds, **summary}, prov)
-    plot_failure_maps(result["maps"], result["grid"].rio.transform(), thresholds, job.output.png,
+    # the figure shows the 95 % bound maps, as Fig. 8-9 maps the 95 % curves (8.2)
+    bounds = {name: result["maps"][f"{name}_upper"] for name in (*MODES, "any")}
+    plot_failure_maps(bounds, result["grid"].rio.transform(), thresholds, job.output.png,
                       hillshade=open_raster(job.input.hillshade).values, window=result["window"],
-                      title=f"{params.lander} at {site}, landing zone: zones of failure probability (Fig. 8-9)",
+                      title=f"{params.lander} at {site}, landing zone: zones of failure probability, 95 % bounds (Fig. 8-9)",
                       dpi=int(params.plot_dpi), fits=summary["fits"],
                       unassessed=list(summary["unfitted"]) + ([] if summary["composite_modes"] else ["any"]),
                       bound_only=summary["bound_only"])
@@ -56,13 +59,14 @@ def run_safety(job) -> None:
                       aggregation="mean of pixel P_fail with centres in the cell; "
                                   "nodata and outside-zone mass unassessed")
     maps = {mode: job.input[mode] for mode in MODES}
-    maps["any"] = job.input.composite
+    maps.update({f"{mode}_upper": job.input[f"{mode}_upper"] for mode in MODES})
+    maps["any"], maps["any_upper"] = job.input.composite, job.input.composite_upper
     rows, agg = build_safety(maps, {"p0": job.input.p0, "p1": job.input.p1})
     write_table(job.output.csv, rows, units={c: "1" for c in SAFETY_COLUMNS}, provenance=prov,
                 descriptions=SAFETY_COLUMNS)
     with atomic_output(job.output.md) as tmp:
         tmp.write_text(safety_markdown(rows, site, lander, summary.get("unfitted"), summary.get("bound_only"),
-                                       summary.get("fits"))
+                                       summary.get("fits"), summary.get("composite_rule"))
                        + f"\nProvenance: config_hash {prov['config_hash']}, landsafe {prov['landsafe_version']}.\n")
     disp = agg["dispersion"]
     plot_contributions(agg["cells"]["any"].p_fail, agg["cells"]["any"].assessed,

@@ -15,8 +15,8 @@ from landsafe.stats.targets import FAILURE_MODEL
 
 __all__ = ["assessment_sites", "failure_model_file", "assessment_targets", "SITE_OUTPUTS"]
 
-#: Per-site outputs besides failure_{mode}.tif.
-SITE_OUTPUTS = ("composite.tif", "composite_classes.tif", "failure_maps.json", "failure_maps.png",
+#: Per-site outputs besides failure_{mode}.tif and failure_{mode}_upper.tif (the 95 % bound maps).
+SITE_OUTPUTS = ("composite.tif", "composite_upper.tif", "composite_classes.tif", "failure_maps.json", "failure_maps.png",
                 "safety.csv", "safety.json", "safety.md", "contributions.png")
 
 
@@ -50,6 +50,7 @@ def assessment_targets(config: Mapping[str, Any]) -> list[str]:
     """Every final output of the stage for the current config."""
     targets = []
     for site in assessment_sites(config):
-        targets += [results("assessment/{site}/failure_{mode}.tif", site=site, mode=mode) for mode in MODES]
+        targets += [results("assessment/{site}/failure_{mode}{upper}.tif", site=site, mode=mode, upper=upper)
+                    for mode in MODES for upper in ("", "_upper")]
         targets += [results("assessment/{site}/{name}", site=site, name=name) for name in SITE_OUTPUTS]
     return targets

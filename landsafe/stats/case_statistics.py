@@ -101,6 +101,7 @@ def case_statistics(ds: xr.Dataset, limits: Mapping[str, float], gnc: GncConfig 
         modes[mode] = {"measure": measure, "units": ds[measure].attrs.get("units", ""), "status": "ok",
                        **exc.to_dict()}
         distributions[measure] = identify_distribution(values, weights, support=MEASURE_SUPPORT[measure]).to_dict()
+    joint = _joint(ds, modes, weights, failed, missing, settings)
     return {
         "case": ds.attrs.get("case_id", ""),
         "n_samples": int(ds.sizes["sample"]),
@@ -110,5 +111,24 @@ def case_statistics(ds: xr.Dataset, limits: Mapping[str, float], gnc: GncConfig 
         "gnc_mass_in_sampled_range": mass,
         "confidence": settings.confidence,
         "modes": modes,
+        "joint": joint,
         "distributions": distributions,
     }
+
+
+def _joint(ds, modes, weights, failed, missing, settings) -> dict:
+    """"Any slope-mode failure" counted per touchdown (``landsafe.stats.touchdown_failures``), with the
+    same estimate and bound as a mode, and beside it the product rule 1 - prod(1 - P_m) of the same modes."""
+    from landsafe.stats.touchdown_failures import JOINT, SLOPE_MODES, touchdown_failures
+
+    indicators, kept = touchdown_failures(ds, {"modes": modes}, settings.failed_runs)
+    if JOINT not in indicators:
+        return {"status": "not_measured"}
+    values = np.full(failed.shape, np.nan)
+    values[kept] = indicators[JOINT].astype(float)
+    values[failed] = np.nan  # a failed run is handled by ``missing`` exactly as in every mode
+    exc = exceedance_probability(values, weights, limit=1.0, side="above", confidence=settings.confidence,
+                                 missing=missing, sample_size=settings.bound_sample_size)
+    used = [m for m in SLOPE_MODES if m in indicators]
+    product = 1.0 - float(np.prod([1.0 - modes[m]["estimate"] for m in used]))
+    return {"status": "ok", "modes": used, "product_of_modes": product, **exc.to_dict()}

@@ -95,3 +95,14 @@ class StatisticsConfig(StrictModel):
     max_untested_mass: float = field(
         0.02, unit="1", ge=0, le=1,
         description="Warn when the GNC probability mass outside the sampled ranges exceeds this (6.3.1).")
+    curve_fit: Literal["mle", "qq95"] = field(
+        "mle", unit="1",
+        description="P_fail(slope) curves: weighted maximum likelihood over all touchdowns of a group with a "
+                    "bootstrap band (SPEC-INDEX 6.2/6.10), or the thesis's QQ regression on the per-case nominal "
+                    "and 95 % points (Tables 6-4, 6-5).")
+    curve_bootstrap_samples: int = field(
+        400, unit="1", ge=20,
+        description="Bootstrap resamples (touchdowns within each case) of the 95 % band of an MLE curve.")
+    curve_bootstrap_seed: int = field(
+        20261224, unit="1", ge=0,
+        description="Seed of the bootstrap (with the group and mode names): the band is deterministic.")

@@ -47,12 +47,23 @@ def run_failure_models(job) -> None:
     """Rule ``failure_models``: the case statistics of a group -> failure_models/{group}.json + plot (6.3.2, 8.2)."""
     log = setup_logging(job.log[0])
 
-    from landsafe.stats.failure_models import build_failure_model
+    import xarray as xr
+
+    from landsafe.stats.failure_models import build_failure_model, campaign_touchdowns
     from landsafe.stats.plots import plot_failure_model
 
+    def touchdowns(campaign, record):
+        with xr.open_dataset(campaign, engine="netcdf4") as ds:
+            return campaign_touchdowns(ds.load(), record, job.params.gnc, job.params.statistics)
+
     records = [json.loads(Path(p).read_text()) for p in job.input.cases]
-    clearance = json.loads(Path(job.input.clearance).read_text()) if "clearance" in job.input.keys() else None
-    model = build_failure_model(job.params.group, records, clearance, job.params.statistics)
+    group_touchdowns = [touchdowns(c, r) for c, r in zip(job.input.campaigns, records)]
+    clearance, clearance_touchdowns = None, None
+    if "clearance" in job.input.keys():
+        clearance = json.loads(Path(job.input.clearance).read_text())
+        clearance_touchdowns = touchdowns(job.input.clearance_campaign, clearance)
+    model = build_failure_model(job.params.group, records, clearance, job.params.statistics, group_touchdowns,
+                                clearance_touchdowns)
     for mode, m in model["modes"].items():
         log.info("%s: %s %s", mode, m["kind"], m.get("reason", ""))
     write_json(job.output.json, model, provenance(job.config, group=job.wildcards.group))

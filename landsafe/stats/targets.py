@@ -18,6 +18,8 @@ CASE_ECDF = "statistics/plots/{case}_ecdf.png"
 CASE_QQ = "statistics/plots/{case}_qq.png"
 FAILURE_MODEL = "failure_models/{group}.json"
 GROUP_PFAIL = "statistics/plots/{group}_pfail.png"
+#: A case's campaign (``workflow/rules/campaigns.smk``'s ``aggregate_case`` output).
+CAMPAIGN = "campaigns/{case}.nc"
 
 
 def statistics_targets(config: Mapping) -> list[str]:
@@ -49,12 +51,16 @@ def group_section(config, name: str):
 
 
 def group_statistics_files(config: Mapping, name: str) -> dict[str, list[str] | str]:
-    """Inputs of a group's failure model: its cases' statistics and, if any, its clearance case's."""
+    """Inputs of a group's failure model: its cases' statistics and campaigns (the MLE curves fit the
+    touchdowns) and, if any, its clearance case's."""
     group = analysis_group(config, name)
-    files: dict[str, list[str] | str] = {"cases": [results(CASE_STATISTICS, case=c) for c in group_cases(group)]}
+    cases = group_cases(group)
+    files: dict[str, list[str] | str] = {"cases": [results(CASE_STATISTICS, case=c) for c in cases],
+                                         "campaigns": [results(CAMPAIGN, case=c) for c in cases]}
     clearance = clearance_case_of(group)
     if clearance:
         files["clearance"] = results(CASE_STATISTICS, case=clearance)
+        files["clearance_campaign"] = results(CAMPAIGN, case=clearance)
     return files
 
 

@@ -11,13 +11,13 @@ import rasterio
 from test_run import site  # noqa: F401 (the fixture: 40 x 40 pixels of 2 m from x 1000, y -2000)
 
 from landsafe.assessment.failure_maps import MODES, classify, failure_map
-from landsafe.assessment.run import build_failure_maps, read_terrain
+from landsafe.assessment.run import build_failure_maps, read_terrain, map_paths
 
 THRESHOLDS = [0.005, 0.01]
 
 
 def _build(tmp, terrain, models, **kw):
-    out = {m: tmp / f"failure_{m}.tif" for m in [*MODES, "any"]}
+    out = map_paths(tmp)
     kw = {"confidence": 0.95, **kw}
     res = build_failure_maps(terrain, models, out, tmp / "classes.tif", lander="RLL", thresholds=THRESHOLDS,
                              provenance={"config_hash": "abc"}, **kw)
@@ -50,7 +50,8 @@ def test_summary_groups_fits_and_raster_tags(site):
     s = res["summary"]
     assert s["groups"] == {m: "g" for m in MODES}
     assert s["composite_modes"] == list(MODES) and s["unfitted"] == {} and s["bound_only"] == []
-    assert s["fits"]["any"] == "composite of 5 modes"
+    # one file per mode: no joint slope-mode curve, so the composite is the product rule, said so
+    assert s["fits"]["any"] == "product of 5 modes" and s["composite_rule"].startswith("1 - prod(1 - P_mode)")
     # the confidence reaches every map (eq. 8.2 at 99 %)
     layers, _ = read_terrain(terrain)
     model = json.loads(models["instability"].read_text())["modes"]["instability"]
@@ -65,8 +66,11 @@ def test_summary_groups_fits_and_raster_tags(site):
     with rasterio.open(out["any"]) as src:
         tags, band = src.tags(), src.tags(1)
     assert tags["failure_mode"] == "any" and tags["composite_modes"] == ",".join(MODES)
-    assert tags["composite_rule"] == "1 - prod(1 - P_mode), modes independent"
-    assert band["units"] == "1" and band["description"].startswith("P_fail | land in pixel: ")
+    assert tags["composite_rule"] == s["composite_rule"] and "independent" in tags["composite_rule"]
+    assert band["units"] == "1" and band["description"].startswith("P_fail | land in pixel (estimate): ")
+    with rasterio.open(out["any_upper"]) as src:
+        assert src.tags()["estimate"] == "upper"
+        assert src.tags(1)["description"].startswith("P_fail | land in pixel (95 % upper bound): ")
     with rasterio.open(tmp / "classes.tif") as src:
         tags, band = src.tags(), src.tags(1)
     assert band["units"] == "1" and band["description"].startswith("Fig. 8-9 class of the composite")
@@ -86,7 +90,7 @@ def test_bound_only_and_unfitted_modes_in_the_summary(site):
     s = _build(tmp, terrain, models)[0]["summary"]
     assert s["bound_only"] == ["primary_stroke"] and s["unfitted"] == {"secondary_tension": "no campaign"}
     assert s["composite_modes"] == [m for m in MODES if m != "secondary_tension"]
-    assert s["fits"]["any"] == "composite of 4 modes, upper bound (includes bound-only modes)"
+    assert s["fits"]["any"] == "product of 4 modes"
 
 
 def test_a_site_without_any_model_is_unassessed_everywhere(site):

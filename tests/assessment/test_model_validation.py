@@ -16,7 +16,7 @@ GC = {"kind": "clearance_normal", "mean": 0.5, "std": 0.1}
 @pytest.mark.parametrize("mode, model, message", [
     ("tilt", LOGN, "failure model: mode 'tilt': unknown failure mode; known: ['instability', "),
     ("instability", {"kind": "clearance_normal"}, "failure model: mode 'instability': kind 'clearance_normal' cannot "
-     "be mapped; expected one of ['cdf', 'none', 'trend']"),
+     "be mapped; expected one of ['case_bounds', 'cdf', 'none', 'trend']"),
     ("instability", {**LOGN, "params": {"sigma": 0.3}}, "failure model: mode 'instability' params: missing key 'mu'"),
     ("instability", {"kind": "cdf", "family": "lognormal"}, "mode 'instability' params: missing key 'mu'"),
     ("primary_stroke", {"kind": "trend", "b": 0.1}, "failure model: mode 'primary_stroke': missing key 'a'"),

@@ -11,7 +11,7 @@ from rasterio.crs import CRS
 from landsafe.assessment.contact import contact_probability
 from landsafe.assessment.failure_maps import MODES
 from landsafe.assessment.plots import plot_contributions, plot_failure_maps
-from landsafe.assessment.run import TERRAIN_LAYERS, build_failure_maps, build_safety, safety_markdown
+from landsafe.assessment.run import TERRAIN_LAYERS, build_failure_maps, build_safety, safety_markdown, map_paths
 from landsafe.io import write_raster
 
 MOON_SPS = CRS.from_proj4("+proj=stere +lat_0=-90 +lon_0=0 +k=1 +x_0=0 +y_0=0 +R=1737400 +units=m +no_defs").to_wkt()
@@ -70,8 +70,7 @@ def _reads(cell: str, value: float) -> bool:
 
 def test_chain(site):
     tmp, terrain, models, disp = site
-    out = {m: tmp / f"failure_{m}.tif" for m in MODES}
-    out["any"] = tmp / "composite.tif"
+    out = map_paths(tmp)
     res = build_failure_maps(terrain, models, out, tmp / "classes.tif", lander="RLL", confidence=0.95,
                              thresholds=[0.005, 0.01], provenance={"config_hash": "x"})
     for path in [*out.values(), tmp / "classes.tif"]:
@@ -100,9 +99,12 @@ def test_chain(site):
     # the P_safe columns hold this site's results; the thesis's Table 8-8 only its own last column
     inst = next(line for line in md.splitlines() if line.startswith("| Instability |")).split("|")[1:-1]
     ours = by["instability"]
-    assert _reads(inst[1], ours["p_safe_p0"]) and _reads(inst[2], ours["p_safe_p1"])
-    fail0, fail1 = inst[3].split("/")
-    assert _reads(fail0, ours["p_fail_p0"]) and _reads(fail1, ours["p_fail_p1"])
+    # every cell "estimate / 95 % bound"; these hand-written models have no band: both are the curve
+    for cell, key in ((inst[1], "p_safe_p0"), (inst[2], "p_safe_p1"), (inst[3], "p_fail_p0"), (inst[4], "p_fail_p1")):
+        est, bound = cell.split("/")
+        assert _reads(est, ours[key]), key
+        assert ours[key.replace("_p", "_lower_p" if "safe" in key else "_upper_p", 1)] == pytest.approx(ours[key],
+                                                                                                      rel=1e-12)
     assert ours["p_safe_p0"] != pytest.approx(ours["thesis_p_safe_p0"], abs=5e-5)  # not the reference
 
 
@@ -124,7 +126,7 @@ def test_wrong_lander_and_crs(site):
     tmp, terrain, models, disp = site
     models["instability"].write_text(json.dumps({"group": "g", "lander": "LEM-4C",
                                                  "modes": {"instability": MODELS["instability"]}}))
-    out = {m: tmp / f"failure_{m}.tif" for m in [*MODES, "any"]}
+    out = map_paths(tmp)
     with pytest.raises(ValueError, match="lander 'LEM-4C'"):
         build_failure_maps(terrain, models, out, tmp / "c.tif", lander="RLL", confidence=0.95,
                            thresholds=[0.005, 0.01], provenance={})
@@ -133,7 +135,7 @@ def test_wrong_lander_and_crs(site):
 
 def test_dispersion_in_other_crs_is_refused(site):
     tmp, terrain, models, disp = site
-    out = {m: tmp / f"failure_{m}.tif" for m in [*MODES, "any"]}
+    out = map_paths(tmp)
     build_failure_maps(terrain, models, out, tmp / "c.tif", lander="RLL", confidence=0.95,
                        thresholds=[0.005, 0.01], provenance={})
     other = CRS.from_proj4("+proj=stere +lat_0=90 +lon_0=0 +R=1737400 +units=m +no_defs").to_wkt()
@@ -148,7 +150,7 @@ def test_unfitted_mode_is_unassessed_not_safe(site):
     tmp, terrain, models, disp = site
     models["primary_stroke"].write_text(json.dumps({"group": "g", "lander": "RLL", "modes": {
         "primary_stroke": {"kind": "none", "reason": "fewer than 2 points"}}}))
-    out = {m: tmp / f"failure_{m}.tif" for m in [*MODES, "any"]}
+    out = map_paths(tmp)
     res = build_failure_maps(terrain, models, out, tmp / "c.tif", lander="RLL", confidence=0.95,
                              thresholds=[0.005, 0.01], provenance={})
     assert res["summary"]["unfitted"] == {"primary_stroke": "fewer than 2 points"}

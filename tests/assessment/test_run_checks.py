@@ -9,7 +9,7 @@ from affine import Affine
 from test_run import CELL, MOON_SPS, PIX, site  # noqa: F401 (the fixture: a synthetic site)
 
 from landsafe.assessment.failure_maps import MODES, classify, fit_description
-from landsafe.assessment.run import build_failure_maps, build_safety, read_terrain
+from landsafe.assessment.run import build_failure_maps, build_safety, read_terrain, map_paths
 from landsafe.assessment.safety import CellAggregate, landing_safety
 from landsafe.io import write_raster
 
@@ -54,7 +54,7 @@ def test_a_terrain_raster_off_the_slope_grid_is_named(site, shift):
 
 def test_an_impossible_dispersion_names_both_files(site):
     tmp, terrain, models, disp = site
-    out = {m: tmp / f"failure_{m}.tif" for m in [*MODES, "any"]}
+    out = map_paths(tmp)
     build_failure_maps(terrain, models, out, tmp / "classes.tif", lander="RLL", confidence=0.95,
                        thresholds=[0.005, 0.01], provenance={})
     _write(tmp / "p_big.tif", np.full((8, 8), 0.05), CELL)      # sums to 3.2

@@ -16,11 +16,19 @@ def test_safety_columns_describe_every_column_of_the_table():
     columns = run._safety_columns()
     assert columns == run.SAFETY_COLUMNS
     res = landing_safety(np.array([[0.5, 0.5]]), CellAggregate(np.array([[0.1, 0.0]]), np.ones((1, 2))))
-    rows = safety_table({m: {"p0": res, "p1": res} for m in MODES}, {})
-    assert list(columns) == list(rows[0])
+    rows = safety_table({**{m: {"p0": res, "p1": res} for m in MODES},
+                         **{f"{m}_upper": {"p0": res, "p1": res} for m in MODES}}, {})
+    assert list(columns) == list(rows[0]) and len(rows) == len(MODES)
     for disp, what in (("p0", "without HDA (P0)"), ("p1", "with HDA (P1)")):
-        for key in ("p_safe", "p_fail", "p_nodata", "p_outside", "p_safe_if_unassessed_safe"):
+        for key in ("p_safe", "p_fail", "p_nodata", "p_outside", "p_safe_if_unassessed_safe", "p_fail_upper",
+                    "p_safe_lower"):
             assert what in columns[f"{key}_{disp}"], key
+    # one kind of number per column: the estimate columns say so, the bound columns are 95 % bounds
+    assert "estimate" in columns["p_fail_p0"] and "95 % upper bound" in columns["p_fail_upper_p0"]
+    assert "95 % lower bound" in columns["p_safe_lower_p1"]
+    # a mode without a bound map has NaN bounds, never its estimate in the bound column
+    bare = safety_table({"instability": {"p0": res, "p1": res}}, {})[0]
+    assert np.isnan(bare["p_fail_upper_p0"]) and np.isnan(bare["p_safe_lower_p1"])
     assert "eq. 1.3" in columns["p_safe_p0"] and "orientation only" in columns["thesis_p_safe_p1"]
     assert "without HDA" in columns["thesis_p_safe_p0"] and "with HDA" in columns["thesis_p_safe_p1"]
 

@@ -16,7 +16,9 @@ def cfg(**assessment):
 def test_targets_cover_every_site_and_mode():
     t = assessment_targets(cfg())
     assert "results/assessment/a/failure_instability.tif" in t and "results/assessment/b/safety.md" in t
-    assert len(t) == 2 * (5 + 8)
+    # per site: five modes' estimate and 95 % bound maps and the site outputs (composite and its bound, ...)
+    assert len(t) == 2 * (2 * 5 + 9)
+    assert "results/assessment/a/failure_instability_upper.tif" in t and "results/assessment/b/composite_upper.tif" in t
     assert all("/b/" not in p for p in assessment_targets(cfg(sites=["a"])))
 
 

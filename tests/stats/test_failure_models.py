@@ -14,10 +14,16 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from landsafe.stats.failure_models import TREND_MODES, build_failure_model, clearance_case_of
+from landsafe.stats.failure_models import TREND_MODES, clearance_case_of
+from landsafe.stats.failure_models import build_failure_model as _build
 
 SLOPES = (6, 10, 14, 18, 24)
 GROUP = {"name": "TOY-F-R-L", "lander": "TOY", "slopes_deg": list(SLOPES)}
+
+
+def build_failure_model(group, recs, clearance=None, settings=None):
+    """The thesis's QQ path (``curve_fit: qq95``): these records have no touchdowns to fit."""
+    return _build(group, recs, clearance, {"curve_fit": "qq95", **(settings or {})})
 
 
 def lognormal(mu, sigma):
@@ -178,7 +184,7 @@ def test_model_record_header_and_a_group_without_data():
     model = build_failure_model(group, recs, flat, settings={"confidence": 0.9})
     assert {k: v for k, v in model.items() if k != "modes"} == {
         "group": "TOY-C40-S-E", "lander": "TOY", "feature": "C40", "soil": "S", "gravity": "E",
-        "cases": ["TOY-S06-C40-S-E"], "confidence": 0.9}
+        "cases": ["TOY-S06-C40-S-E"], "confidence": 0.9, "curve_fit": "qq95"}
     inst = model["modes"]["instability"]
     assert (inst["kind"], inst["n_exceedances"], inst["n"], inst["ess"]) == ("none", 0, 0, 0.0)
     assert model["modes"]["ground_contact"]["reason"] == "normal clearance of None: not identified"

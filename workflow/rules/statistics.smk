@@ -49,6 +49,7 @@ rule failure_models:
                     category="3 Statistics", subcategory="P_fail(slope)", labels={"group": "{group}"}),
     params:
         group=lambda wildcards: statistics_files.group_section(CONFIG, wildcards.group),
+        gnc=Section(CONFIG.gnc),
         statistics=Section(CONFIG.statistics),
     log:
         "logs/failure_models/{group}.log",
