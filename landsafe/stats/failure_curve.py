@@ -41,7 +41,7 @@ from typing import Literal, Sequence
 import numpy as np
 from scipy import optimize, special
 
-__all__ = ["BAND_SLOPES_DEG", "CaseFailures", "CurveFit", "CurveRejected", "FAMILIES", "MAX_LOG_SIGMA",
+__all__ = ["BAND_SLOPES_DEG", "CaseFailures", "CurveFit", "CurveRejected", "check_curve", "FAMILIES", "MAX_LOG_SIGMA",
            "MAX_MEDIAN_FACTOR", "MAX_TREND_RATE", "P_CAP", "case_rates", "curve_value", "fit_failure_curve"]
 
 FAMILIES = ("lognormal", "weibull", "trend")
@@ -180,29 +180,35 @@ def _named(family: str, theta: np.ndarray) -> dict:
     return {"k": beta, "lambda": float(np.exp(-alpha / beta))}
 
 
-def _check_range(family: str, theta: np.ndarray, s: np.ndarray, where: str) -> None:
-    """Raise :class:`CurveRejected` when the parameters leave the data's range (module doc)."""
-    params, s_max = _named(family, theta), float(np.max(s))
+def check_curve(family: str, params: dict, slopes, where: str) -> None:
+    """Raise :class:`CurveRejected` when a curve's parameters leave the data's range (module doc).
+
+    ``params``: ``{"a", "b"}`` (trend), ``{"mu", "sigma", ...}`` (lognormal), ``{"k", "lambda", ...}``
+    (Weibull), as :attr:`CurveFit.params` or a QQ fit names them; ``slopes``: the tested slopes (deg).
+    Any fit method goes through it (``statistics.curve_fit`` mle and qq95).
+    """
+    s = np.asarray(slopes, float)
+    s_max = float(np.max(s))
     if family == "trend":
-        b = params["b"]
+        a, b = float(params["a"]), float(params["b"])
         if abs(b) > MAX_TREND_RATE:
             raise CurveRejected(f"{where}: trend a e^(bS) fitted with b = {b:.3g} /deg, steeper than "
                                 f"{MAX_TREND_RATE} /deg: a step, not a trend")
-        top = float(np.max(curve_value(family, theta, s)))
-        if top >= P_CAP:
+        if float(np.max(a * np.exp(b * s))) >= P_CAP:
             raise CurveRejected(f"{where}: trend a e^(bS) reaches 1 inside the tested slopes")
         return
-    if theta[1] <= 0:
+    if "beta" in params:
         raise CurveRejected(f"{where}: {family} P_fail(slope) does not increase with slope "
-                            f"(link slope {theta[1]:.3g})")
+                            f"(link slope {params['beta']:.3g})")
     if family == "lognormal":
         if params["sigma"] > MAX_LOG_SIGMA or params["median"] > MAX_MEDIAN_FACTOR * s_max:
             raise CurveRejected(f"{where}: lognormal fit leaves the data's range: median {params['median']:.3g} deg "
                                 f"(limit {MAX_MEDIAN_FACTOR:g} x the largest slope {s_max:g} deg), sigma "
                                 f"{params['sigma']:.3g} (limit {MAX_LOG_SIGMA:g})")
     elif params["lambda"] > MAX_MEDIAN_FACTOR * s_max or 1.0 / params["k"] > MAX_LOG_SIGMA:
-        raise CurveRejected(f"{where}: Weibull fit leaves the data's range: scale {params['lambda']:.3g} deg, "
-                            f"shape {params['k']:.3g}")
+        raise CurveRejected(f"{where}: Weibull fit leaves the data's range: scale {params['lambda']:.3g} deg "
+                            f"(limit {MAX_MEDIAN_FACTOR:g} x the largest slope {s_max:g} deg), shape "
+                            f"{params['k']:.3g} (1/shape limit {MAX_LOG_SIGMA:g})")
 
 
 @dataclass(frozen=True)
@@ -290,7 +296,7 @@ def fit_failure_curve(cases: Sequence[CaseFailures], family: Literal["lognormal"
     theta, loglik, ok = _maximise(family, s, p, n)
     if not ok:
         raise CurveRejected(f"{where}: the {family} likelihood has no finite maximum (the search did not converge)")
-    _check_range(family, theta, s, where)
+    check_curve(family, _named(family, theta), s, where)
     rng = np.random.default_rng(_seed(seed, where))
     curves = np.empty((int(n_boot), BAND_SLOPES_DEG.size))
     for b in range(int(n_boot)):

@@ -57,13 +57,13 @@ import numpy as np
 from landsafe.campaigns.cases import parse_case
 from landsafe.schema import typed
 from landsafe.stats.config import StatisticsConfig
-from landsafe.stats.failure_curve import BAND_SLOPES_DEG, CaseFailures, CurveRejected, fit_failure_curve
+from landsafe.stats.failure_curve import CaseFailures, CurveRejected, check_curve, fit_failure_curve
 from landsafe.stats.probability_curve import FitError, fit_probability_curve
 from landsafe.stats.touchdown_failures import JOINT, SLOPE_MODES
 from landsafe.stats.trend import fit_trend
 
-__all__ = ["build_failure_model", "group_counts", "group_points", "clearance_case_of", "TREND_MODES",
-           "GroupTouchdowns"]
+__all__ = ["build_failure_model", "campaign_touchdowns", "group_counts", "group_points", "clearance_case_of",
+           "spec_curve", "TREND_MODES", "GroupTouchdowns"]
 
 log = logging.getLogger("landsafe.stats.failure_models")
 
@@ -223,6 +223,24 @@ def _curve_spec(family: str, params: Mapping) -> dict:
     return {"kind": "cdf", "family": family, "params": prm, "slope_unit": "deg"}
 
 
+def spec_curve(spec: Mapping, slope_deg) -> np.ndarray:
+    """P(S) of an ``estimate`` / ``upper`` spec at slopes ``slope_deg`` (deg), without the eq. 8.2 slope bound."""
+    s = np.asarray(slope_deg, float)
+    kind = spec.get("kind")
+    if kind == "table":
+        return np.interp(s, spec["slope_deg"], spec["p"])
+    if kind == "trend":
+        return np.minimum(spec["a"] * np.exp(spec["b"] * s), 1.0)
+    if kind == "cdf":
+        from scipy import stats
+
+        prm = spec["params"]
+        dist = (stats.lognorm(s=prm["sigma"], scale=np.exp(prm["mu"])) if spec["family"] == "lognormal"
+                else stats.weibull_min(c=prm["k"], scale=prm["lambda"]))
+        return dist.cdf(s)
+    return np.full(s.shape, np.nan)
+
+
 def _table(slopes, p) -> dict:
     return {"kind": "table", "slope_deg": [float(s) for s in slopes], "p": [float(q) for q in p], "slope_unit": "deg"}
 
@@ -319,8 +337,24 @@ def _spec_of(fit: Mapping) -> dict | None:
     return None
 
 
-def _qq_specs(model: dict, records, mode: str, settings) -> dict:
-    """``estimate`` (fit to the nominal points) and ``upper`` (fit to the 95 % points) of a QQ model."""
+def _refusal(spec: Mapping | None, slopes, where: str) -> str | None:
+    """Why a QQ spec leaves the data's range (:func:`landsafe.stats.failure_curve.check_curve`), or None."""
+    if spec is None or spec["kind"] == "table" or not len(slopes):
+        return None
+    family = "trend" if spec["kind"] == "trend" else spec["family"]
+    try:
+        check_curve(family, spec if family == "trend" else spec["params"], slopes, where)
+    except CurveRejected as exc:
+        return str(exc)
+    return None
+
+
+def _qq_specs(model: dict, records, mode: str, settings, group: str = "") -> dict:
+    """``estimate`` (fit to the nominal points) and ``upper`` (fit to the 95 % points) of a QQ model.
+
+    A fit outside the data's range is refused as in the MLE path: a refused 95 % fit turns the
+    mode into the per-case bound model, a refused nominal fit leaves the per-case estimates.
+    """
     if model.get("kind") == "none":
         return model
     main = _spec_of(model)
@@ -335,11 +369,22 @@ def _qq_specs(model: dict, records, mode: str, settings) -> dict:
     alt = _spec_of(other) if other else None
     upper, nominal = (main, alt) if model.get("bound") == "upper95" else (alt, main)
     pts = _mode_points(records, mode)
-    if nominal is None or model.get("bound_only"):
-        nominal = _table([q[0] for q in pts], [q[1] for q in pts])
+    slopes = [q[0] for q in pts]
+    where = f"group {group} mode {mode} (qq95)"
+    why = _refusal(upper, slopes, where + " 95 % fit")
+    if why:
+        log.warning("%s -> per-case bound model", why)
+        counts = {k: model[k] for k in ("n_exceedances", "n", "ess", "bound_only") if k in model}
+        return {**_case_bounds(pts, counts, why + " -> per-case bound model"), "fit": "qq95"}
+    refused_nominal = _refusal(nominal, slopes, where + " nominal fit")
+    if nominal is None or model.get("bound_only") or refused_nominal:
+        nominal = _table(slopes, [q[1] for q in pts])
     if upper is None:
-        upper = _table([q[0] for q in pts], [q[2] for q in pts])
-    return {**model, "fit": "qq95", "estimate": nominal, "upper": upper}
+        upper = _table(slopes, [q[2] for q in pts])
+    out = {**model, "fit": "qq95", "estimate": nominal, "upper": upper}
+    if refused_nominal:
+        out["estimate_refused"] = refused_nominal
+    return out
 
 
 def _joint_model(group: str, records, touchdowns, settings) -> dict:
@@ -355,7 +400,8 @@ def _joint_model(group: str, records, touchdowns, settings) -> dict:
         counts["bound_only"] = counts["n_exceedances"] == 0
         model = _qq_specs(_trend_of([p[0] for p in pts], [p[2] for p in pts], "upper95", counts, settings)
                           if pts else {"kind": "none", "reason": "no joint counts in the case records"},
-                          [{**r, "modes": {**r["modes"], JOINT: r.get("joint", {})}} for r in records], JOINT, settings)
+                          [{**r, "modes": {**r["modes"], JOINT: r.get("joint", {})}} for r in records], JOINT, settings,
+                          group)
     return {**model, "modes": list(SLOPE_MODES), "check_joint_vs_product": check,
             "dependence": "none assumed: counted per touchdown over the slope modes"}
 
@@ -392,9 +438,9 @@ def build_failure_model(group: Mapping, records: Sequence[Mapping], clearance_re
         for mode in TREND_MODES:
             modes[mode] = _mle_mode(name, mode, ["trend"], records, touchdowns, settings)
     else:
-        modes = {"instability": _qq_specs(_instability(records, settings), records, "instability", settings)}
+        modes = {"instability": _qq_specs(_instability(records, settings), records, "instability", settings, name)}
         for mode in TREND_MODES:
-            modes[mode] = _qq_specs(_trend(records, mode, settings), records, mode, settings)
+            modes[mode] = _qq_specs(_trend(records, mode, settings), records, mode, settings, name)
     modes["ground_contact"] = _clearance_band(_clearance(clearance_record, clearance_case_of(group)),
                                               clearance_touchdowns, settings)
     out = {"group": name, "lander": group["lander"], "feature": group.get("feature", "F"),

@@ -92,31 +92,28 @@ def plot_case_qq(ds, weights, record: Mapping, path: str | Path) -> None:
 
 
 def plot_failure_model(model: Mapping, records: Sequence[Mapping], path: str | Path) -> None:
-    """P_fail(slope) per mode: nominal and bound points with the fitted curve or trend.
+    """P_fail(slope) per mode: nominal and bound points with the estimate curve and its 95 % bound.
 
-    The bound points are never 0 (Clopper-Pearson at zero exceedances, ``landsafe.stats.exceedance``),
-    so they show on the log axis of a trend; a bound-only mode says so in its title.
+    The bound points are never 0 (the zero-failure bound, ``landsafe.stats.exceedance``), so they
+    show on the log axis; a bound-only mode, a refused fit say so in the title.
     """
+    from landsafe.stats.failure_models import spec_curve
+
     modes = [m for m in model["modes"] if m != "ground_contact"]
     fig, axes = plt.subplots(1, len(modes), figsize=(4 * len(modes), 3.4), squeeze=False)
     for ax, mode in zip(axes[0], modes):
         spec = model["modes"][mode]
         for bound, marker in (("nominal", "o"), ("upper95", "^")):
             s, p = group_points(records, mode, bound)
-            ax.plot(s, p, marker, ls="none", label=f"observed ({bound})")
+            ax.plot(s, p, marker, ls="none", label=f"per case ({bound})")
         s_all, _ = group_points(records, mode, "nominal")
-        if s_all:
+        if s_all and spec.get("kind") != "none":
             xs = np.linspace(max(0.5, min(s_all) - 5), max(s_all) + 5, 200)
-            if spec.get("kind") == "cdf":
-                from scipy import stats
-                prm = spec["params"]
-                f = (stats.lognorm(s=prm["sigma"], scale=np.exp(prm["mu"])) if spec["family"] == "lognormal"
-                     else stats.weibull_min(c=prm["k"], scale=prm["lambda"]))
-                ax.plot(xs, f.cdf(xs), "k-", label=f"{spec['family']} fit ({spec['bound']})")
-            elif spec.get("kind") == "trend":
-                ax.plot(xs, spec["a"] * np.exp(spec["b"] * xs), "k-", label=f"trend a e^(bS) ({spec['bound']})")
-                ax.set_yscale("log")
-        note = ", bound only: no exceedance observed" if spec.get("bound_only") else ""
+            ax.plot(xs, spec_curve(spec.get("estimate", spec), xs), "k-", label=f"estimate ({spec.get('fit', '')})")
+            ax.plot(xs, spec_curve(spec.get("upper", spec), xs), "k--", label="95 % bound")
+            ax.set_yscale("log")
+        note = (", bound only: no exceedance observed" if spec.get("bound_only")
+                else ", fit refused" if spec.get("fit_rejected") else "")
         size = f"; N >= {spec['n']}, ESS >= {spec['ess']:.0f}" if spec.get("n") else ""
         ax.set_title(f"{mode} ({spec.get('kind')}{note}{size})", fontsize=7)
         ax.set_xlabel("slope [deg]")

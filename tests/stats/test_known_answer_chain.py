@@ -38,7 +38,7 @@ from landsafe.campaigns.sampling import ranges_si, sample_conditions
 from landsafe.campaigns.shards import SampleResult, run_shard
 from landsafe.lander import load_lander_spec
 from landsafe.stats.case_statistics import FAILURE_MODES, case_statistics, lander_limits
-from landsafe.stats.failure_models import build_failure_model
+from landsafe.stats.failure_models import build_failure_model, campaign_touchdowns
 
 RANGES = ranges_si(SamplingConfig().ranges)
 SPEC = load_lander_spec(Path(__file__).resolve().parents[2] / "config" / "landers" / "rll.yaml")
@@ -117,9 +117,25 @@ GROUP = {"name": "RLL-F-R-L", "lander": "RLL", "feature": "F", "soil": "R", "gra
          "slopes_deg": list(SLOPES)}
 
 
+#: The thesis's practice (QQ regression on the per-case points); MLE: the touchdowns (stage 2b).
+QQ = {"curve_fit": "qq95"}
+MLE = {"curve_fit": "mle", "curve_bootstrap_samples": 100}
+
+
 @pytest.fixture(scope="module")
-def records():
-    return [case_statistics(toy_case(s), LIMITS) for s in SLOPES]
+def campaigns():
+    return [toy_case(s) for s in SLOPES]
+
+
+@pytest.fixture(scope="module")
+def records(campaigns):
+    return [case_statistics(ds, LIMITS) for ds in campaigns]
+
+
+@pytest.fixture(scope="module")
+def mle_model(campaigns, records):
+    touchdowns = [campaign_touchdowns(ds, rec) for ds, rec in zip(campaigns, records)]
+    return build_failure_model(GROUP, records, records[0], MLE, touchdowns, touchdowns[0])
 
 
 def _se(p, ess):
@@ -193,7 +209,7 @@ def _points(records, mode, key):
 
 
 def test_failure_model_fits_the_bound_points_and_keeps_the_nominal_alternative(records):
-    model = build_failure_model(GROUP, records, records[0])
+    model = build_failure_model(GROUP, records, records[0], QQ)
     inst = model["modes"]["instability"]
     assert inst["kind"] == "cdf" and inst["family"] == "lognormal" and inst["bound"] == "upper95"
     assert np.array(inst["points"]) == _points(records, "instability", "upper_bound")
@@ -214,7 +230,7 @@ def test_failure_model_fits_the_bound_points_and_keeps_the_nominal_alternative(r
 
 
 def test_nominal_trends_recover_the_toy_exponentials(records):
-    model = build_failure_model(GROUP, records, records[0], {"failure_model_bound": "nominal"})
+    model = build_failure_model(GROUP, records, records[0], {**QQ, "failure_model_bound": "nominal"})
     for mode, (a, b) in TRENDS.items():
         tr = model["modes"][mode]
         assert tr["bound"] == "nominal"
@@ -226,6 +242,45 @@ def test_nominal_trends_recover_the_toy_exponentials(records):
     inst = model["modes"]["instability"]
     assert inst["bound"] == "nominal" and inst["alternative"]["bound"] == "upper95"
     assert inst["params"]["mu"] == pytest.approx(MU_L, abs=0.1)
+
+
+# --- stage 2b: the same failure models by weighted MLE over the touchdowns ----------------------
+def test_mle_curves_recover_the_toy_laws_and_their_bands_cover_them(mle_model):
+    """Every touchdown of the five cases enters; the band is the bootstrap's 95 % point."""
+    modes = mle_model["modes"]
+    inst = modes["instability"]
+    assert (inst["kind"], inst["family"], inst["fit"]) == ("cdf", "lognormal", "mle")
+    # ESS ~ 600 per case, P 10-50 %: per-case SE ~ 0.02; the curve pools five cases
+    assert inst["params"]["mu"] == pytest.approx(MU_L, abs=0.1)
+    assert inst["params"]["sigma"] == pytest.approx(SIGMA_L, rel=0.15)
+    for mode, (a, b) in TRENDS.items():
+        tr = modes[mode]
+        assert (tr["kind"], tr["fit"]) == ("trend", "mle")
+        assert tr["b"] == pytest.approx(b, abs=0.015), mode
+        assert tr["a"] == pytest.approx(a, rel=0.35), mode
+    for mode in ("instability", *TRENDS):
+        m = modes[mode]
+        band = m["upper"]
+        s = np.array(SLOPES, float)
+        up = np.interp(s, band["slope_deg"], band["p"])
+        truth = np.array([p_true(mode, x) for x in s])
+        est = (stats.norm.cdf((np.log(s) - m["params"]["mu"]) / m["params"]["sigma"]) if mode == "instability"
+               else m["a"] * np.exp(m["b"] * s))
+        assert np.all(up >= est) and np.all(up < est + 0.1), mode        # a band above the estimate
+        assert np.all(up > truth - 0.01), mode                           # covering the truth (statistically)
+    # the per-case counts it was fitted to are every touchdown's
+    assert [c[2] for c in inst["cases"]] == [N] * len(SLOPES)
+
+
+def test_joint_any_failure_of_independent_modes_matches_the_product(mle_model, records):
+    """The toy's modes hang on different conditions (v_v, azimuth, roll, v_h): independent, so the
+    union counted per touchdown agrees with 1 - prod(1 - P_m) within Monte Carlo error."""
+    joint = mle_model["joint"]
+    assert joint["modes"] == ["instability", "primary_stroke", "secondary_compression", "secondary_tension"]
+    for (s, est, product), rec in zip(joint["check_joint_vs_product"], records):
+        truth = 1.0 - np.prod([1.0 - p_true(m, s) for m in joint["modes"]])
+        assert est == pytest.approx(truth, abs=4 * _se(truth, rec["ess"])), s
+        assert est == pytest.approx(product, abs=4 * _se(truth, rec["ess"])), s
 
 
 # --- stage 3: one pixel through eq. 8.1-8.7 by hand ----------------------------------------------
@@ -240,8 +295,8 @@ def _terrain():
 
 
 def test_one_pixel_by_hand(records):
-    model = build_failure_model(GROUP, records, records[0])["modes"]
-    maps = failure_maps(model, _terrain())
+    model = build_failure_model(GROUP, records, records[0], QQ)["modes"]
+    maps = failure_maps(model, _terrain(), which="upper")   # the curves fitted to the 95 % points (8.2)
     t = stats.t.ppf(0.95, 19)                      # one-sided, eta - 1 = 19 dof (8.2.1 reading)
     half = 1.2 / math.sqrt(20) * t
     s_ub, s_lb = 11.3 + half, 11.3 - half
@@ -267,8 +322,8 @@ def test_one_pixel_by_hand(records):
 
 def test_maps_of_the_bound_models_sit_above_the_true_law(records):
     """Upper-bound fits at the conservative slope bound: never (statistically) below the toy's truth."""
-    model = build_failure_model(GROUP, records, records[0])["modes"]
-    nominal = build_failure_model(GROUP, records, records[0], {"failure_model_bound": "nominal"})["modes"]
+    model = build_failure_model(GROUP, records, records[0], QQ)["modes"]
+    nominal = build_failure_model(GROUP, records, records[0], {**QQ, "failure_model_bound": "nominal"})["modes"]
     terrain = _terrain()
     # the pixels inside the fitted slope range 8-24 deg
     pix = [(0, 0), (0, 2), (1, 0)]
@@ -276,7 +331,7 @@ def test_maps_of_the_bound_models_sit_above_the_true_law(records):
     half = terrain.slope_sigma_deg / np.sqrt(terrain.n_inliers) * t
     s_ub, s_lb = terrain.slope_deg + half, terrain.slope_deg - half
     for mode in ("instability", "primary_stroke", "secondary_compression", "secondary_tension"):
-        up, nom = failure_map(mode, model[mode], terrain), failure_map(mode, nominal[mode], terrain)
+        up, nom = failure_map(mode, model[mode], terrain, which="upper"), failure_map(mode, nominal[mode], terrain)
         at = s_lb if mode == "secondary_tension" else s_ub
         truth = p_instability(at) if mode == "instability" else p_trend(mode, at)
         for ij in pix:
@@ -287,7 +342,7 @@ def test_maps_of_the_bound_models_sit_above_the_true_law(records):
 
 # --- stage 4: the safety table (eq. 1.3) -------------------------------------------------------
 def test_landing_safety_of_the_maps_by_hand(records):
-    model = build_failure_model(GROUP, records, records[0])["modes"]
+    model = build_failure_model(GROUP, records, records[0], QQ)["modes"]
     maps = failure_maps(model, _terrain())
     p_land = np.array([[0.30, 0.20, 0.10], [0.20, 0.05, 0.10]])     # 0.95 in the zone, 0.05 outside
     grid = Affine(10.0, 0.0, 1000.0, 0.0, -10.0, 2000.0)           # cells = pixels
