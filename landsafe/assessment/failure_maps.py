@@ -20,7 +20,9 @@ the three strokes) are measured on the same touchdowns, so their union is counte
 and fitted as its own curve (the failure model's ``joint``): no dependence among them is
 assumed (:func:`joint_composite`). Ground contact comes from another case (the flat clearance
 case) and depends on the roughness, not on the slope; it is combined with the joint slope
-modes as independent given the pixel, 1 - (1 - P_joint)(1 - P_contact). Where the slope modes
+modes as independent given the pixel, 1 - (1 - P_joint)(1 - P_contact), and never below any
+single mode's map (P(any) >= P(mode): a bound-only mode's zero-failure bound can exceed the joint
+curve's extrapolation to low slopes). Where the slope modes
 come from different groups (no joint curve), the composite falls back to the product rule
 1 - prod_m (1 - P_m) over all modes, which assumes every mode independent given the pixel
 (:func:`composite_map`; it over-states the composite when the modes share causes, e.g. steep

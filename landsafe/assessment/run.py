@@ -94,7 +94,10 @@ def _composite(maps: Mapping[str, np.ndarray], joint: Mapping | None, modelled: 
         return np.full(terrain.shape, np.nan)
     if joint is not None:
         contact = maps["ground_contact"] if "ground_contact" in modelled else None
-        return joint_composite(failure_map("any", joint, terrain, confidence, which), contact)
+        comp = joint_composite(failure_map("any", joint, terrain, confidence, which), contact)
+        # P(any) >= P(each mode): a mode's own (e.g. distribution-free zero-failure) bound may exceed
+        # the joint curve's extrapolation; the larger is kept (NaN, nodata, stays NaN)
+        return np.maximum.reduce([comp, *(maps[m] for m in modelled)])
     return composite_map(maps, modelled)
 
 
