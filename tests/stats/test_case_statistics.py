@@ -64,7 +64,7 @@ def test_failure_model_of_a_group():
     records = [case_statistics(synthetic_case(s, 300), LIMITS) for s in (5, 10, 15, 20, 25)]
     group = {"name": "TOY-F-R-L", "lander": "TOY", "feature": "F", "soil": "R", "gravity": "L",
              "slopes_deg": [5, 10, 15, 20, 25], "clearance_case": None}
-    model = build_failure_model(group, records, records[0])
+    model = build_failure_model(group, records, records[0], {"curve_fit": "qq95"})
     inst = model["modes"]["instability"]
     assert inst["kind"] == "cdf" and inst["family"] == "lognormal" and inst["bound"] == "upper95"
     p = [q for _, q in inst["points"]]
@@ -74,10 +74,35 @@ def test_failure_model_of_a_group():
     assert gc["kind"] == "clearance_normal" and gc["case"] == "TOY-S05-F-R-L"
     assert gc["mean"] == pytest.approx(0.55, abs=0.01)
     for mode in ("primary_stroke", "secondary_tension", "secondary_compression"):
-        assert model["modes"][mode]["kind"] in ("trend", "none")
+        assert model["modes"][mode]["kind"] in ("trend", "none", "case_bounds")  # case_bounds: a refused fit
     # too few usable points -> "none" with a reason, never an exception
-    few = build_failure_model({**group, "slopes_deg": [5]}, records[:1], None)
+    few = build_failure_model({**group, "slopes_deg": [5]}, records[:1], None, {"curve_fit": "qq95"})
     assert few["modes"]["instability"]["kind"] == "none" and few["modes"]["instability"]["reason"]
+
+
+def test_mle_failure_model_of_a_group_needs_and_uses_the_touchdowns():
+    from landsafe.stats.failure_models import campaign_touchdowns
+
+    data = [synthetic_case(s, 300) for s in (5, 10, 15, 20, 25)]
+    records = [case_statistics(ds, LIMITS) for ds in data]
+    group = {"name": "TOY-F-R-L", "lander": "TOY", "feature": "F", "soil": "R", "gravity": "L",
+             "slopes_deg": [5, 10, 15, 20, 25], "clearance_case": None}
+    with pytest.raises(ValueError, match="group TOY-F-R-L: statistics.curve_fit 'mle' fits the touchdowns"):
+        build_failure_model(group, records, records[0])
+    touchdowns = [campaign_touchdowns(ds, rec) for ds, rec in zip(data, records)]
+    settings = {"curve_bootstrap_samples": 40}
+    model = build_failure_model(group, records, records[0], settings, touchdowns, touchdowns[0])
+    inst = model["modes"]["instability"]
+    assert model["curve_fit"] == "mle" and inst["fit"] in ("mle", "case_bounds")
+    assert [c[2] for c in inst.get("cases", [[0, 0, 300]] * 5)] == [300] * 5
+    # every touchdown counted: the exceedances are the records' own
+    assert inst["n_exceedances"] == sum(r["modes"]["instability"]["n_exceeding"] for r in records)
+    assert model["modes"]["ground_contact"]["upper"]["kind"] == "clearance_box"
+    # one slope: no curve; the per-case bound model, labelled with the refusal
+    few = build_failure_model({**group, "slopes_deg": [5]}, records[:1], None, settings, touchdowns[:1])
+    one = few["modes"]["instability"]
+    assert one["kind"] == "case_bounds" and ("needs >= 3 distinct slopes" in one.get("fit_rejected", "")
+                                             or one["bound_only"])
 
 
 def test_plots_are_written(tmp_path):
@@ -90,7 +115,8 @@ def test_plots_are_written(tmp_path):
     plot_case_ecdf(ds, w, records[0], tmp_path / "ecdf.png")
     plot_case_qq(ds, w, records[0], tmp_path / "qq.png")
     group = {"name": "TOY-F-R-L", "lander": "TOY", "slopes_deg": [10, 20, 30]}
-    plot_failure_model(build_failure_model(group, records, records[0]), records, tmp_path / "pfail.png")
+    plot_failure_model(build_failure_model(group, records, records[0], {"curve_fit": "qq95"}), records,
+                       tmp_path / "pfail.png")
     for name in ("ecdf.png", "qq.png", "pfail.png"):
         assert (tmp_path / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
@@ -101,9 +127,10 @@ def test_failure_model_satisfies_the_assessment_reader():
     records = [case_statistics(synthetic_case(s, 200), LIMITS) for s in (5, 10, 15, 20, 25)]
     group = {"name": "TOY-F-R-L", "lander": "TOY", "slopes_deg": [5, 10, 15, 20, 25]}
     for family in ("lognormal", "weibull"):
-        model = build_failure_model(group, records, records[0], {"instability_family": family})
+        model = build_failure_model(group, records, records[0], {"instability_family": family, "curve_fit": "qq95"})
         for mode, spec in model["modes"].items():
             validate_mode_model(mode, spec, where=f"{family}/{mode}")
+        validate_mode_model("any", model["joint"], where=f"{family}/joint")
 
 
 def test_summary_table_lists_cases_by_slope():

@@ -10,8 +10,9 @@ from landsafe.stats.failure_models import build_failure_model
 
 #: the toy never strokes 10 m nor reaches d_stab <= -10 m: both modes see 0 exceedances
 NEVER = {**LIMITS, "instability": -10.0, "primary_stroke": 10.0}
-#: its diverged runs (v_v > 2.97) are left out, so that they are not counted as exceedances
-SETTINGS = {"failed_runs": "exclude"}
+#: its diverged runs (v_v > 2.97) are left out, so that they are not counted as exceedances; the
+#: thesis's QQ fits (the MLE path's bound-only model: tests/stats/test_bound_only_model.py)
+SETTINGS = {"failed_runs": "exclude", "curve_fit": "qq95"}
 GROUP = {"name": "TOY-F-R-L", "lander": "TOY", "feature": "F", "soil": "R", "gravity": "L", "slopes_deg": [5, 10, 20]}
 
 
