@@ -44,7 +44,8 @@ statistics:
   bound_sample_size: conservative
   failed_runs: count_as_failure
   instability_family: lognormal
-  failure_model_bound: upper95
+  failure_model_bound: upper95    # qq95 only
+  curve_fit: mle                  # P_fail(slope) by weighted MLE over the touchdowns (docs/statistics.md)
 
 assessment:
   lander: RLL

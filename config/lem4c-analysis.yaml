@@ -26,6 +26,11 @@ analysis_groups:
   - {name: LEM-4C-C25-R-L, lander: LEM-4C, feature: C25, soil: R, gravity: L, slopes_deg: [0, 5, 10, 15, 20, 25],
      clearance_case: LEM-4C-S00-F-R-L}
 
+# Thesis comparisons (Tables 6-3..6-5) use the thesis's practice (SPEC-INDEX): QQ regression on
+# the per-case 95 % and nominal points.
+statistics:
+  curve_fit: qq95
+
 # No landing site in this study; the failure models that a site assessment would use are named
 # for completeness (the crater group, the most critical case of 6.4.1, as 8.2 does for the RLL).
 assessment:

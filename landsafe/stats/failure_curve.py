@@ -286,11 +286,16 @@ def fit_failure_curve(cases: Sequence[CaseFailures], family: Literal["lognormal"
     if int(n_boot) < 20:
         raise ValueError(f"{where}: n_boot must be >= 20, got {n_boot!r}")
     s, p, n = case_rates(cases)
+    if family != "trend" and np.any(s <= 0):
+        # a CDF of the slope is 0 at 0 deg: a flat case without failure carries no information on
+        # it (its likelihood term is 0) and is left out; a failure there cannot be fitted at all
+        if np.any(p[s <= 0] > 0):
+            raise CurveRejected(f"{where}: failures at {s.min():g} deg, where a {family} CDF of the slope is 0")
+        cases = [c for c in cases if c.slope_deg > 0]
+        s, p, n = case_rates(cases) if cases else (np.empty(0), np.empty(0), np.empty(0))
     if np.unique(s).size < max(2, min_cases):
         raise CurveRejected(f"{where}: a P_fail(slope) fit needs >= {max(2, min_cases)} distinct slopes "
                             f"(got {np.unique(s).size})")
-    if family != "trend" and np.any(s <= 0):
-        raise CurveRejected(f"{where}: the {family} CDF of slope needs slopes > 0 (got {s.min():g} deg)")
     if not np.any(p > 0):
         raise CurveRejected(f"{where}: no failure observed in any case")
     theta, loglik, ok = _maximise(family, s, p, n)

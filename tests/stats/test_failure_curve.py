@@ -140,3 +140,14 @@ def test_no_failure_and_one_slope_are_refused():
         fit_failure_curve(synthetic(lambda s: 0.1, slopes=(20.0,)), "trend", n_boot=20)
     with pytest.raises(ValueError, match="weights must be finite"):
         CaseFailures(10.0, np.array([1.0, -1.0]), np.array([True, False]))
+
+
+def test_a_flat_case_enters_a_cdf_fit_only_without_failures():
+    truth = lognormal(math.log(40.0), 0.3)
+    with_flat = synthetic(truth, seed=1, slopes=(0.0, *SLOPES))      # P(0) = 0: no failure drawn there
+    assert with_flat[0].rate == 0.0
+    fit = fit_failure_curve(with_flat, "lognormal", n_boot=20)
+    assert fit.params == pytest.approx(fit_failure_curve(with_flat[1:], "lognormal", n_boot=20).params, rel=1e-12)
+    assert list(fit.slopes) == list(SLOPES)
+    with pytest.raises(CurveRejected, match="failures at 0 deg, where a lognormal CDF of the slope is 0"):
+        fit_failure_curve(synthetic(lambda s: 0.01 + truth(s), seed=1, slopes=(0.0, *SLOPES)), "lognormal", n_boot=20)
