@@ -59,7 +59,7 @@ from landsafe.schema import typed
 from landsafe.stats.config import StatisticsConfig
 from landsafe.stats.failure_curve import CaseFailures, CurveRejected, check_curve, fit_failure_curve
 from landsafe.stats.probability_curve import FitError, fit_probability_curve
-from landsafe.stats.touchdown_failures import JOINT, SLOPE_MODES
+from landsafe.stats.case_statistics import FAILURE_MODES as FAILURE_MODES_ALL, JOINT, SLOPE_MODES
 from landsafe.stats.trend import fit_trend
 
 __all__ = ["build_failure_model", "campaign_touchdowns", "group_counts", "group_points", "clearance_case_of",
@@ -183,7 +183,7 @@ class GroupTouchdowns:
 
     ``weights``: importance weights of the kept touchdowns (eq. 6.17; ``stats.weights``);
     ``failures``: mode (and ``"any"``) -> bool per kept touchdown
-    (:func:`landsafe.stats.touchdown_failures.touchdown_failures`); ``clearance``: the ground
+    (:func:`landsafe.stats.case_statistics.mode_indicators`, ``joint_indicator``); ``clearance``: the ground
     clearance (m) of the kept touchdowns, NaN for failed runs (the ground-contact band).
     """
 
@@ -196,17 +196,25 @@ class GroupTouchdowns:
 
 def campaign_touchdowns(ds, record: Mapping, gnc=None, settings: StatisticsConfig | Mapping | None = None
                         ) -> GroupTouchdowns:
-    """:class:`GroupTouchdowns` of a campaign and its case record (weights of ``stats.case_statistics``)."""
-    from landsafe.stats.case_statistics import case_weights
+    """:class:`GroupTouchdowns` of a campaign and its case record: the weights p / q and the mode
+    indicators of ``stats.case_statistics`` (limits from the record), the joint indicator, the
+    clearance; runs left out by ``failed_runs: exclude`` are dropped."""
     from landsafe.campaigns.shards import STATUS_FLAGS
-    from landsafe.stats.touchdown_failures import touchdown_failures
+    from landsafe.stats.case_statistics import case_sampling, joint_indicator, mode_indicators
 
     settings = typed(settings, StatisticsConfig)
-    weights, _ = case_weights(ds, gnc)
-    failures, kept = touchdown_failures(ds, record, settings.failed_runs)
+    weights = case_sampling(ds, gnc).weights
+    limits = {m: float(r["limit"]) for m, r in record.get("modes", {}).items() if r.get("status") == "ok"}
+    indicators = {m: v for m, v in mode_indicators(ds, {**dict.fromkeys(FAILURE_MODES_ALL, 0.0), **limits},
+                                                   settings.failed_runs).items() if m in limits}
+    joint = joint_indicator(indicators)
+    if joint is not None:
+        indicators[JOINT] = joint
+    crashed = ds["status"].values == STATUS_FLAGS["failed"]
+    kept = ~crashed if settings.failed_runs == "exclude" else np.ones(crashed.shape, bool)
+    failures = {m: v[kept] > 0 for m, v in indicators.items()}
     clearance = None
     if "ground_clearance" in ds:
-        crashed = ds["status"].values == STATUS_FLAGS["failed"]
         clearance = np.where(crashed, np.nan, ds["ground_clearance"].values.astype(float))[kept]
     case = record.get("case") or ds.attrs.get("case_id", "")
     return GroupTouchdowns(case, float(parse_case(case).slope_deg), weights[kept], failures, clearance)
