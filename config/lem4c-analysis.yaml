@@ -30,6 +30,7 @@ sampling:
 
 statistics:
   bound_sample_size: n
+  curve_fit: qq95          # Tables 6-4, 6-5: QQ regression on the per-case 95 % and nominal points (SPEC-INDEX)
 
 analysis_groups:
   - {name: LEM-4C-F-R-L, lander: LEM-4C, feature: F, soil: R, gravity: L, slopes_deg: [0, 5, 10, 15, 20, 25]}

@@ -37,10 +37,17 @@ from landsafe.campaigns.shards import STATUS_FLAGS
 from landsafe.stats.exceedance import event_bound, kish_ess
 from landsafe.stats.weights import CONDITIONS, gnc_distributions, max_weight, sample_weights, sampled_mass
 
-__all__ = ["FAILURE_MODES", "MEASURE_SUPPORT", "CaseSampling", "case_sampling", "case_weights", "mode_indicators",
-           "case_statistics", "lander_limits"]
+__all__ = ["FAILURE_MODES", "JOINT", "MEASURE_SUPPORT", "SLOPE_MODES", "CaseSampling", "case_sampling", "case_weights",
+           "joint_indicator", "mode_indicators", "case_statistics", "lander_limits"]
 
 log = logging.getLogger("landsafe.stats.case_statistics")
+
+#: The modes whose failure model is a curve of the slope (8.2.1, 8.2.2), measured on the same
+#: touchdowns, so their union is counted per touchdown; ground contact is modelled from the flat
+#: case's clearance and the roughness (8.2.3), not from these touchdowns.
+SLOPE_MODES = ("instability", "primary_stroke", "secondary_compression", "secondary_tension")
+#: Key of the joint indicator ("any of SLOPE_MODES failed").
+JOINT = "any"
 
 #: mode -> (measure, side of the limit that fails)
 FAILURE_MODES = {
@@ -162,6 +169,7 @@ def case_statistics(ds: xr.Dataset, limits: Mapping[str, float], gnc: GncConfig 
         modes[mode] = {"measure": measure, "units": ds[measure].attrs.get("units", ""), "status": "ok",
                        **exc.to_dict()}
         distributions[measure] = identify_distribution(values, weights, support=MEASURE_SUPPORT[measure]).to_dict()
+    joint = _joint(indicators, modes, sampling, failed, settings)
     return {
         "case": ds.attrs.get("case_id", ""),
         "n_samples": int(ds.sizes["sample"]),
@@ -172,5 +180,28 @@ def case_statistics(ds: xr.Dataset, limits: Mapping[str, float], gnc: GncConfig 
         "confidence": settings.confidence,
         "bound_sample_size": settings.bound_sample_size,
         "modes": modes,
+        "joint": joint,
         "distributions": distributions,
     }
+
+
+def joint_indicator(indicators: Mapping[str, np.ndarray]) -> np.ndarray | None:
+    """1_any per touchdown: any of :data:`SLOPE_MODES` failed (the per-touchdown maximum of
+    :func:`mode_indicators`; NaN where a run is left out); None if no slope mode was measured."""
+    used = [indicators[m] for m in SLOPE_MODES if m in indicators]
+    return np.fmax.reduce(used) if used else None
+
+
+def _joint(indicators, modes, sampling: CaseSampling, failed, settings) -> dict:
+    """"Any slope-mode failure" counted per touchdown, with the same estimate and bound as a mode,
+    and beside it the product rule 1 - prod(1 - P_m) of the same modes (docs/statistics.md, "Composite")."""
+    joint = joint_indicator(indicators)
+    if joint is None:
+        return {"status": "not_measured"}
+    keep = ~np.isnan(joint)
+    exc = event_bound(joint[keep] > 0, sampling.weights[keep], settings.confidence, sampling.w_max,
+                      sampling.outside_mass, settings.bound_sample_size, n_missing=int(failed.sum()), limit=1.0,
+                      side="above")
+    used = [m for m in SLOPE_MODES if m in indicators]
+    product = 1.0 - float(np.prod([1.0 - modes[m]["estimate"] for m in used]))
+    return {"status": "ok", "modes": used, "product_of_modes": product, **exc.to_dict()}
