@@ -21,7 +21,7 @@ from affine import Affine
 from rasterio.crs import CRS
 
 from landsafe.assessment.run import build_failure_maps, build_safety, map_paths
-from landsafe.io import write_raster
+from landsafe.raster import write_array
 from landsafe.stats.exceedance import clopper_pearson_upper
 from landsafe.stats.failure_models import GroupTouchdowns, build_failure_model
 from landsafe.terrain.characterize import characterize_array
@@ -96,12 +96,12 @@ def _site(tmp, tilt_deg: float, noise_m: float, seed: int):
     paths = {}
     for name, arr in layers.items():
         paths[name] = tmp / f"{name}.tif"
-        write_raster(paths[name], arr, crs_wkt=MOON, transform=PIX, provenance={}, units="1", description=name)
+        write_array(paths[name], arr, crs_wkt=MOON, transform=PIX, provenance={}, units="1", description=name)
     p0 = np.full((SIZE // 10, SIZE // 10), 1.0 / (SIZE // 10) ** 2)   # P0 uniform over the DTM
     disp = {}
     for name in ("p0", "p1"):
         disp[name] = tmp / f"{name}.tif"
-        write_raster(disp[name], p0, crs_wkt=MOON, transform=CELL, provenance={}, units="1", description=name,
+        write_array(disp[name], p0, crs_wkt=MOON, transform=CELL, provenance={}, units="1", description=name,
                      dtype="float64")
     return paths, disp, layers
 
