@@ -233,13 +233,17 @@ def fit_description(model: Mapping) -> str:
     return f"{what} to {model.get('bound', 'upper95')} points, {model.get('n_exceedances', '?')} exceedances{size}"
 
 
+def _read_model_file(path: Path) -> dict:
+    try:
+        return json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError) as exc:
+        raise ValueError(f"cannot read failure model {path}: {exc}") from exc
+
+
 def load_failure_model(path: str | Path, mode: str) -> dict:
     """Read mode ``mode`` of a failure-model JSON and validate it."""
     path = Path(path)
-    try:
-        doc = json.loads(path.read_text())
-    except (OSError, json.JSONDecodeError) as exc:
-        raise ValueError(f"cannot read failure model {path}: {exc}") from exc
+    doc = _read_model_file(path)
     modes = doc.get("modes")
     if not isinstance(modes, dict) or mode not in modes:
         raise ValueError(f"failure model {path}: no mode {mode!r} (has {sorted(modes or {})})")
@@ -338,10 +342,7 @@ def joint_composite(joint_map: np.ndarray, contact_map: np.ndarray | None) -> np
 def load_joint_model(path: str | Path) -> dict | None:
     """The ``joint`` ("any slope-mode failure") model of a failure-model JSON, validated; None if absent."""
     path = Path(path)
-    try:
-        doc = json.loads(path.read_text())
-    except (OSError, json.JSONDecodeError) as exc:
-        raise ValueError(f"cannot read failure model {path}: {exc}") from exc
+    doc = _read_model_file(path)
     joint = doc.get("joint")
     if joint is None:
         return None
