@@ -2,13 +2,13 @@
 
     python docs/scripts/figures.py RESULTS OUT [--workflow DIR] [--configfile FILE] [--site NAME]
 
-The committed PNGs in ``docs/figures/`` come from the CI case study::
+The committed PNGs in ``docs/figures/`` come from the default case study::
 
-    snakemake --cores 2 --configfile config/ci.yaml
-    python docs/scripts/figures.py results docs/figures --configfile config/ci.yaml
+    snakemake --cores all
+    python docs/scripts/figures.py results docs/figures
 
-and from the default case study the same way (``snakemake --cores all``, then
-``python docs/scripts/figures.py results docs/figures``). Written, each at most
+and, as a two-minute rehearsal, from the CI case study with ``--configfile config/ci.yaml`` on both
+commands. Written, each at most
 ``MAX_BYTES``:
 
 - ``drop_test.png``: a still of the Meshcat animation of drop test 1
@@ -74,7 +74,7 @@ def chromium_still(page: Path, dest: Path, size=(1000, 700)) -> Path:
         shot = Path(tmp) / "shot.png"
         subprocess.run([exe, "--headless=new", "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader",
                         "--use-angle=swiftshader", "--hide-scrollbars", "--no-first-run", f"--user-data-dir={tmp}",
-                        f"--window-size={size[0]},{size[1]}", f"--screenshot={shot}", page.as_uri()],
+                        f"--window-size={size[0]},{size[1]}", f"--screenshot={shot}", page.resolve().as_uri()],
                        check=True, capture_output=True, timeout=120)
         return small_png(shot, dest)
 
