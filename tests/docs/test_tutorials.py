@@ -2,7 +2,7 @@
 
 Each tutorial marks the commands run here with a code block titled "... (tested)"
 (tests/tutorials.py extracts and runs them, bash ``set -euo pipefail``, in page order). The
-full default case study takes about 7 min on 2 cores, so every tutorial also gives the
+full default case study takes about 8-9 min on 2 cores, so every tutorial also gives the
 rehearsal on the CI case study (``--configfile config/ci.yaml``, about 2 min) and those
 rehearsal blocks are what run here; the full-study blocks, and starting / stopping the
 one-node cluster (left to .ci/run), are shown on the page but not run.
