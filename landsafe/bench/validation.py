@@ -163,8 +163,19 @@ CALIBRATION_NEAR = (
 )
 """``--calibrate near``: the mass sweep's set nearest on the peaks (35 %) and its nearest set with
 test 1 at rest (1.15 s), to rerun with ``--engine drake``."""
+_TIPPING_MASS = {"x_com": 0.119, "i_xx": 141.4, "clearance": 0.806}
+CALIBRATION_DRAKE = tuple(
+    {"mu_ramp": mu, "contact_damping_ratio": zeta, "pad_mass": 2.7, "obstacle_height": h, "offset": 0.0, **mass}
+    for mu in (0.2, 0.25, 0.3, 0.4) for zeta in (0.05, 0.2, 1.0) for h in (0.05, 0.1)
+    for mass in ({"rod_yield": 1.0, "x_com": None, "i_xx": None, "clearance": None},
+                 {"rod_yield": 1.1, **_TIPPING_MASS}))
+"""``--calibrate drake`` (for ``--engine drake``): the kerb sweep's ramp friction, contact damping and
+face height, each with the spec's rods and mass properties and with the compiled sweeps' most
+favourable corner (rods +10 %, which lowers test 3's secondary compression, and the mass properties
+of the tipping direction: x_COM 119 mm, I_xx 141.4 kg m2, clearance 806 mm)
+(4 x 3 x 2 x 2 = 48 sets, about 1 h CPU)."""
 CALIBRATIONS = {"kerb": CALIBRATION_GRID, "mass": CALIBRATION_MASS, "refined": CALIBRATION_REFINED,
-                "near": CALIBRATION_NEAR}
+                "near": CALIBRATION_NEAR, "drake": CALIBRATION_DRAKE}
 TARGETS = {(1, "max_tilt"): (21.2, 21.2), (1, "s_p1"): (95.0, 95.0), (3, "s_p1"): (140.0, 140.0),
            (3, "s_s11_compression"): (44.0, 80.0), (3, "s_s12_compression"): (44.0, 80.0),
            (4, "s_s11_tension"): (10.0, 14.0), (4, "s_s12_tension"): (10.0, 14.0), (4, "s_p1"): (84.0, 84.0)}
@@ -229,13 +240,19 @@ def face_delay(result, leading) -> float:
     return worst
 
 
-def _calibration_sets(grid: dict | tuple) -> list[dict]:
-    """The parameter sets of a named calibration: a grid's product, or an explicit tuple of sets."""
+def calibration_sets(grid: dict | tuple, part: tuple[int, int] = (1, 1)) -> list[dict]:
+    """The parameter sets of a named calibration: a grid's product, or an explicit tuple of sets;
+    ``part`` (k, n) keeps every n-th set from the k-th (1-based), so that n processes share a sweep."""
     import itertools
 
+    k, n = part
+    if not 1 <= k <= n:
+        raise ValueError(f"calibration part {k}/{n}: expected 1 <= k <= n")
     if isinstance(grid, dict):
-        return [dict(zip(grid, values)) for values in itertools.product(*grid.values())]
-    return [dict(p) for p in grid]
+        sets = [dict(zip(grid, values)) for values in itertools.product(*grid.values())]
+    else:
+        sets = [dict(p) for p in grid]
+    return sets[k - 1::n]
 
 
 def calibration_sweep(grid: dict | tuple | None = None, engine: str = "compiled") -> list[dict]:
@@ -243,17 +260,18 @@ def calibration_sweep(grid: dict | tuple | None = None, engine: str = "compiled"
     return list(calibration_rows(grid, engine))
 
 
-def calibration_rows(grid: dict | tuple | None = None, engine: str = "compiled", full: bool = False):
+def calibration_rows(grid: dict | tuple | None = None, engine: str = "compiled", full: bool = False,
+                     part: tuple[int, int] = (1, 1)):
     """Yields the rows of the joint sweep (module docstring) on ``engine`` (``touchdown.engine``): the set, each
     test's outcome, peaks and times, the leading pads' delay from ramp to face, the largest
     relative miss of the reported peaks and times and whether the set is admissible. Tests 1,
     3, 4 run where test 2 tips (all sets with ``full``); the dt/2 check (the engine's own step,
-    ``dt`` or ``drake_time_step``) runs on admissible sets."""
+    ``dt`` or ``drake_time_step``) runs on admissible sets; ``part`` as in ``calibration_sets``."""
     from landsafe.touchdown.validation.drop_tests import _ours, drop_test_rows
 
     base = load_lander_spec(LEM4C)
     step_key = "drake_time_step" if engine == "drake" else "dt"
-    for p in _calibration_sets(grid or CALIBRATION_GRID):
+    for p in calibration_sets(grid or CALIBRATION_GRID, part):
         spec = _variant(base, p["pad_mass"], p["rod_yield"], p["x_com"], p["i_xx"], p["clearance"])
         settings = TouchdownConfig(t_max=1.5, record_every=1, contact_damping_ratio=p["contact_damping_ratio"],
                                    engine=engine)
@@ -485,7 +503,8 @@ def main(argv: list[str] | None = None) -> int:
     group.add_argument("--calibrate", nargs="?", const="kerb", choices=tuple(CALIBRATIONS),
                        help="joint sweep of the readings vs drop tests 1-4 (kerb: CALIBRATION_GRID, 270 sets; "
                             "mass: CALIBRATION_MASS, 216 sets; refined: CALIBRATION_REFINED, 48 sets; near: "
-                            "CALIBRATION_NEAR, 2 sets for --engine drake)")
+                            "CALIBRATION_NEAR, 2 sets for --engine drake; drake: CALIBRATION_DRAKE, 48 sets for "
+                            "--engine drake)")
     group.add_argument("--set-down", action="store_true", help="set-down ladder with its per-step account")
     group.add_argument("--leading-impact", action="store_true", help="drop test 2's leading impact per candidate")
     group.add_argument("--pivot", action="store_true", help="pivot-energy diagnostic per run")
@@ -501,6 +520,8 @@ def main(argv: list[str] | None = None) -> int:
                         help="with --tipping: compliance steps also run on the Drake engine (default: the locked "
                              "and the stated model)")
     parser.add_argument("--full", action="store_true", help="with --calibrate: run tests 1, 3, 4 on every set")
+    parser.add_argument("--part", default="1/1", metavar="K/N",
+                        help="with --calibrate: every N-th set from the K-th, to share a sweep among N processes")
     args = parser.parse_args(argv)
     if args.tipping:
         print_tipping(args.drake_steps)
@@ -516,7 +537,14 @@ def main(argv: list[str] | None = None) -> int:
                   f"{math.degrees(r['max_tilt']):.1f} deg  s_p {1e3 * r['primary_stroke']:.0f} mm", flush=True)
     elif args.calibrate is not None:
         rows, cpu = [], time.process_time()
-        for r in calibration_rows(CALIBRATIONS[args.calibrate], args.engine, args.full):
+        try:
+            part = tuple(int(x) for x in args.part.split("/"))
+            if len(part) != 2:
+                raise ValueError
+            calibration_sets((), part)
+        except ValueError:
+            parser.error(f"--part {args.part!r}: expected K/N with 1 <= K <= N")
+        for r in calibration_rows(CALIBRATIONS[args.calibrate], args.engine, args.full, part):
             rows.append(r)
             print(calibration_line(r) + f"  [{time.process_time() - cpu:.0f} s CPU]", flush=True)
             cpu = time.process_time()

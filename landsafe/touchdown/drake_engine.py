@@ -113,6 +113,12 @@ class _Drive:
         self.hold = max(1, int(round(settings.rest_hold / self.dt)))
         self.rows = []
         self.code = STEP_OK
+        # The runaway bound is on the compiled loop's generalised speeds (platform, leg joints, strokes).
+        # A pad's ball-joint rates are not among them: a 2.7 kg pad that slaps flat after landing on
+        # its rim turns at about 100 rad/s (drop test 3 at ramp friction 0.2) without anything diverging.
+        self.lander_speeds = np.ones(built.plant.num_velocities(), dtype=bool)
+        for joint in built.pad_joints:
+            self.lander_speeds[joint.velocity_start():joint.velocity_start() + joint.num_velocities()] = False
 
     def _set_initial(self, x0: np.ndarray, terrain: Terrain) -> None:
         plant = self.b.plant
@@ -167,7 +173,7 @@ class _Drive:
         x = plant.GetPositionsAndVelocities(pc)
         nq = plant.num_positions()
         v = x[nq:]
-        if not np.all(np.isfinite(x)) or np.max(np.abs(v)) > _MAX_SPEED:
+        if not np.all(np.isfinite(x)) or np.max(np.abs(v[self.lander_speeds])) > _MAX_SPEED:
             self.code = STEP_DIVERGED
             return EventStatus.ReachedTermination(self.b.diagram, "diverged")
         q = x[:nq]

@@ -74,6 +74,31 @@ def test_drop_test_3_outcome_agrees(lem4c):
     assert drake.measures["primary_stroke"] == pytest.approx(comp.measures["primary_stroke"], rel=0.25)
 
 
+def test_a_pad_slapping_flat_is_not_a_diverged_run(lem4c, monkeypatch):
+    """Drop test 3 at ramp friction 0.2 and contact damping 0.05: pad 1 lands on its rim and slaps
+    flat on its free ball joint at more than 100 rad/s. That is the pad's own motion, not a
+    runaway lander: the run goes on (the bound is on the compiled loop's generalised speeds)."""
+    import landsafe.touchdown.drake_engine as drake_engine
+    from landsafe.touchdown.config import ValidationConfig
+    from landsafe.touchdown.kernel import _MAX_SPEED
+    from landsafe.touchdown.validation import run_drop_test
+
+    fastest = {"pad": 0.0, "lander": 0.0}
+    monitor = drake_engine._Drive._monitor
+
+    def watched(self, root):
+        v = self.b.plant.GetVelocities(self.pc)
+        fastest["pad"] = max(fastest["pad"], float(np.abs(v[~self.lander_speeds]).max()))
+        fastest["lander"] = max(fastest["lander"], float(np.abs(v[self.lander_speeds]).max()))
+        return monitor(self, root)
+
+    monkeypatch.setattr(drake_engine._Drive, "_monitor", watched)
+    settings = DRAKE.model_copy(update={"t_max": 0.25, "contact_damping_ratio": 0.05})
+    res = run_drop_test(lem4c, 3, settings=settings, cfg=ValidationConfig(mu_ramp=0.2))
+    assert fastest["pad"] > _MAX_SPEED > 10.0 * fastest["lander"]
+    assert res.status != "failed", res.reason
+
+
 def test_unsupported_inputs_name_the_engine_key(lem4c):
     with pytest.raises(ValueError, match="touchdown.engine"):
         simulate_touchdown(lem4c, plane_terrain(0.0), TouchdownConditions(), "S", "L", DRAKE)

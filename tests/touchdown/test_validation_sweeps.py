@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from landsafe.bench.validation import (CALIBRATION_GRID, OFFSETS, SET_DOWN_STARTS, _variant, calibration_rows,
-                                      obstacle_sweep, set_down_account)
+from landsafe.bench.validation import (CALIBRATION_DRAKE, CALIBRATION_GRID, OFFSETS, SET_DOWN_STARTS, _variant,
+                                      calibration_rows, calibration_sets, obstacle_sweep, set_down_account)
 from landsafe.touchdown.config import TouchdownConfig, ValidationConfig
 from landsafe.touchdown.validation import run_drop_test
 
@@ -49,6 +49,18 @@ def test_calibration_sweep_at_the_default_readings_is_the_validation_run(lem4c):
     assert row["T3_s_p1"] == pytest.approx(1e3 * float(ref[3].timeseries.primary_stroke.sel(leg=1).max()), abs=1e-3)
     outcomes_right = (row["T1"], row["T2"], row["T3"], row["T4"]) == ("stable", "unstable", "stable", "stable")
     assert row["admissible"] <= outcomes_right
+
+
+@pytest.mark.parametrize("grid", [CALIBRATION_GRID, CALIBRATION_DRAKE], ids=["kerb-grid", "drake-sets"])
+def test_calibration_parts_partition_the_sweep(grid):
+    """``--part k/n``: the n parts hold every set exactly once, in the sweep's order when interleaved."""
+    whole = calibration_sets(grid)
+    assert len(whole) == (270 if grid is CALIBRATION_GRID else 48)
+    parts = [calibration_sets(grid, (k, 3)) for k in (1, 2, 3)]
+    assert sum(len(p) for p in parts) == len(whole)
+    assert [parts[i % 3][i // 3] for i in range(len(whole))] == whole
+    with pytest.raises(ValueError, match="4/3"):
+        calibration_sets(grid, (4, 3))
 
 
 def test_variant_sets_the_measured_mass_properties(lem4c):
