@@ -225,15 +225,22 @@ def _ours_s_p1(result) -> float:
     return 1e3 * float(result.timeseries.primary_stroke.sel(leg=1).max())
 
 
-def face_delay(result, leading) -> float:
+FACE_LOAD = 1.0e3
+"""N: a face force at least this carries the pad (about a sixth of the 6.3 kN leading-leg force of
+5.2.2). Both engines' catches in tests 2 and 3 reach 5-11 kN within 1 ms of their onset; the
+touches of test 1's landing stay below 0.2 kN (docs/touchdown.md, "Test 1's leading pads")."""
+
+
+def face_delay(result, leading, load: float = 0.0) -> float:
     """Largest |t_face - t_ground| [s] over the ``leading`` legs (1-based), between a pad's first
-    ground contact and its first contact with the obstacle face (inf if one never touches it)."""
+    ground contact and the first time the obstacle face pushes on it with more than ``load`` [N]
+    (0: any touch; ``FACE_LOAD``: a load-bearing contact); inf if one never gets there."""
     ds = result.timeseries
     t = ds.time.values
     worst = -math.inf
     for leg in leading:
         ground = ds.pad_normal_force.sel(leg=leg).values > 0.0
-        face = ds.obstacle_force.sel(leg=leg).values > 0.0
+        face = ds.obstacle_force.sel(leg=leg).values > load
         if not (ground.any() and face.any()):
             return math.inf
         worst = max(worst, abs(float(t[face.argmax()] - t[ground.argmax()])))
@@ -279,14 +286,17 @@ def calibration_rows(grid: dict | tuple | None = None, engine: str = "compiled",
                                obstacle_offset=p["offset"])
         res2 = _drop(spec, 2, settings, record=True, cfg=cfg)
         row = {**p, "T2": res2.status, "T2_min_d_stab": res2.measures["stability_distance"],
-               "T2_end": res2.simulated_time, "face_delay": face_delay(res2, (1, 2))}
+               "T2_end": res2.simulated_time, "face_delay": face_delay(res2, (1, 2)),
+               "face_load_delay": face_delay(res2, (1, 2), FACE_LOAD)}
         ours = {(2, "time_unstable"): _ours(res2, "time_unstable")}
         if res2.status == "unstable" or full:
             for number in (1, 3, 4):
                 res = _drop(spec, number, settings, record=True, cfg=cfg)
                 row[f"T{number}"] = res.status
                 if number != 4:
-                    row["face_delay"] = max(row["face_delay"], face_delay(res, (1, 2) if number == 1 else (1,)))
+                    lead = (1, 2) if number == 1 else (1,)
+                    row["face_delay"] = max(row["face_delay"], face_delay(res, lead))
+                    row["face_load_delay"] = max(row["face_load_delay"], face_delay(res, lead, FACE_LOAD))
                 for r in drop_test_rows(number, res)[1:]:
                     ours[(number, r["quantity"])] = r["ours"]
             miss = 0.0
@@ -483,7 +493,7 @@ def calibration_line(r: dict) -> str:
     """One printed line of the calibration sweep: the set, test 2, and the rest where run."""
     head = "  ".join(f"{k} {r[k]:g}" if r[k] is not None else f"{k} spec" for k in CALIBRATION_GRID)
     line = (f"{head}:  T2 {r['T2']:8s} (min d_stab {r['T2_min_d_stab']:+.3f} m, end {r['T2_end']:.2f} s)  "
-            f"face delay {1e3 * r['face_delay']:.0f} ms")
+            f"face delay {1e3 * r['face_delay']:.0f} ms (> {FACE_LOAD / 1e3:g} kN: {1e3 * r['face_load_delay']:.0f} ms)")
     if "T1" in r:
         peaks = "  ".join(f"{k} {v:.2f}" for k, v in r.items() if k.startswith(("T1_", "T2_t", "T3_", "T4_")))
         line += f"  T1 {r['T1']}  T3 {r['T3']}  T4 {r['T4']}  {peaks}  worst miss {100 * r['worst_miss']:.0f} %"

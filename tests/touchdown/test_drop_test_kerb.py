@@ -13,8 +13,9 @@ import math
 import numpy as np
 import pytest
 
-from landsafe.bench.validation import face_delay
+from landsafe.bench.validation import FACE_LOAD, face_delay
 from landsafe.touchdown.config import TouchdownConfig, ValidationConfig
+from landsafe.touchdown.terrain import Terrain
 from landsafe.touchdown.validation.drop_tests import DROP_TESTS, drop_test_setup, leading_landing, run_drop_test
 
 LEADING = {1: (1, 2), 2: (1, 2), 3: (1,)}
@@ -46,22 +47,58 @@ def test_face_stands_at_the_leading_rims_plus_the_offset(lem4c, number):
     assert terrain.obstacle.depth == cfg.obstacle_depth and terrain.obstacle.height == cfg.obstacle_height
 
 
-TEST_1_SWAY = pytest.mark.xfail(strict=True, reason=(
-    "issue 21, measured (docs/touchdown.md, 'Why compiled test 1 misses'): the compiled lumped pad lies "
-    "parallel to the ramp and meets it only at sole height, 8 ms after the Drake engine's pad body, pitched "
-    "20 deg on its ball joint by the leg's ringing, lands its uphill rim; in those 8 ms the legs' sway carries it 1.6 cm "
-    "uphill, so it lands short of the face and sticks (mu 0.5) until 0.16 s: 59.5 ms. A face at its "
-    "landing point catches it on the top edge; no honest placement, top rule or first-pass end "
-    "condition closes the gap (a pad-attitude model would)"))
+TEST_1_UPHILL = pytest.mark.xfail(strict=True, reason=(
+    "issue 21, measured on both engines (docs/touchdown.md, \"Test 1's leading pads\"): on the 15 deg ramp the "
+    "leading pads come down moving uphill along it (the legs ring after the trailing impact), so a face they "
+    "clear stands 15-18 mm downhill of where they land and a face nearer is overrun (the pads land on its "
+    "top); they stick short of it and first load it 60-80 ms after landing, when their crush is over "
+    "(test_test_1_face_loads_only_after_the_leading_crush)"))
 
 
-@pytest.mark.parametrize("number, engine", [pytest.param(1, "compiled", marks=TEST_1_SWAY), (2, "compiled"),
-                                            (3, "compiled"), (1, "drake"), (2, "drake"), (3, "drake")])
-def test_leading_pads_touch_the_face_at_the_leading_impact(lem4c, number, engine):
-    """Both leading pads touch the face within 20 ms of their first ramp contact, before or after
-    it (issue 21; a pad landing on the kerb's top never touches the face: face_delay is then inf)."""
+def _drop(lem4c, number, engine):
     cfg = ValidationConfig(t_max=1.5 if engine == "compiled" else 0.25)
     result = run_drop_test(lem4c, number, cfg, TouchdownConfig(engine=engine))
     assert result.status != "failed", result.reason
-    delay = face_delay(result, LEADING[number])
-    assert delay <= 0.020, f"test {number} on {engine}: face {1e3 * delay:.1f} ms after the ramp"
+    return result
+
+
+@pytest.mark.parametrize("number, engine", [pytest.param(1, "compiled", marks=TEST_1_UPHILL), (2, "compiled"),
+                                            (3, "compiled"), pytest.param(1, "drake", marks=TEST_1_UPHILL),
+                                            (2, "drake"), (3, "drake")])
+def test_leading_pads_touch_down_into_the_face(lem4c, number, engine):
+    """The face carries both leading pads (more than ``FACE_LOAD``) within 20 ms of their first
+    ramp contact, before or after it (issue 21; a pad on the kerb's top never meets the face:
+    face_delay is then inf). A touch is not enough: test 1's pads graze the face at 5.5 ms on
+    the Drake engine with at most 0.19 kN."""
+    result = _drop(lem4c, number, engine)
+    delay = face_delay(result, LEADING[number], FACE_LOAD)
+    assert delay <= 0.020, f"test {number} on {engine}: face carries the pads {1e3 * delay:.1f} ms after the ramp"
+
+
+def _leading_crush(result, number, leg):
+    """(along-ramp speed of the pad joint over the 2 ms before its first ramp contact [m s-1],
+    + downhill; primary stroke of ``leg`` when the face first pushes with FACE_LOAD, as a
+    fraction of its peak)."""
+    ds = result.timeseries
+    t = ds.time.values
+    terrain = Terrain(slope=math.radians(DROP_TESTS[number].slope_deg))
+    along = ds.pad_position.sel(leg=leg).values @ terrain.downhill
+    i0 = int((ds.pad_normal_force.sel(leg=leg).values > 0.0).argmax())
+    k = int(round(0.002 / (t[1] - t[0])))
+    stroke = ds.primary_stroke.sel(leg=leg).values
+    i_face = int((ds.obstacle_force.sel(leg=leg).values > FACE_LOAD).argmax())
+    return (along[i0] - along[i0 - k]) / (t[i0] - t[i0 - k]), stroke[i_face] / stroke.max()
+
+
+@pytest.mark.parametrize("engine", ("compiled", "drake"))
+def test_test_1_face_loads_only_after_the_leading_crush(lem4c, engine):
+    """Why test 1 misses, on both engines: its leading pads come down moving uphill along the ramp
+    (compiled -1.9, Drake -1.0 m/s), and the face first carries them when their primary struts
+    have done over 90 % of their crush; in tests 2 and 3 it carries them at the crush's onset
+    (under 5 %). A sign error in the along-ramp axis or the face force fails it."""
+    for number, leg in ((1, 1), (1, 2), (2, 1), (3, 1)):
+        speed, crushed = _leading_crush(_drop(lem4c, number, engine), number, leg)
+        if number == 1:
+            assert speed < -0.5 and crushed > 0.9, (number, leg, speed, crushed)
+        else:
+            assert crushed < 0.05, (number, leg, speed, crushed)
