@@ -55,9 +55,15 @@ TEST_1_UPHILL = pytest.mark.xfail(strict=True, reason=(
     "(test_test_1_face_loads_only_after_the_leading_crush)"))
 
 
+_RUNS: dict = {}
+
+
 def _drop(lem4c, number, engine):
-    cfg = ValidationConfig(t_max=1.5 if engine == "compiled" else 0.25)
-    result = run_drop_test(lem4c, number, cfg, TouchdownConfig(engine=engine))
+    """Drop test ``number`` at the defaults on ``engine``, run once for this module's tests."""
+    if (number, engine) not in _RUNS:
+        cfg = ValidationConfig(t_max=1.5 if engine == "compiled" else 0.25)
+        _RUNS[number, engine] = run_drop_test(lem4c, number, cfg, TouchdownConfig(engine=engine))
+    result = _RUNS[number, engine]
     assert result.status != "failed", result.reason
     return result
 
@@ -96,9 +102,11 @@ def test_test_1_face_loads_only_after_the_leading_crush(lem4c, engine):
     (compiled -1.9, Drake -1.0 m/s), and the face first carries them when their primary struts
     have done over 90 % of their crush; in tests 2 and 3 it carries them at the crush's onset
     (under 5 %). A sign error in the along-ramp axis or the face force fails it."""
-    for number, leg in ((1, 1), (1, 2), (2, 1), (3, 1)):
-        speed, crushed = _leading_crush(_drop(lem4c, number, engine), number, leg)
-        if number == 1:
-            assert speed < -0.5 and crushed > 0.9, (number, leg, speed, crushed)
-        else:
-            assert crushed < 0.05, (number, leg, speed, crushed)
+    for number in (1, 2, 3):
+        result = _drop(lem4c, number, engine)
+        for leg in LEADING[number]:
+            speed, crushed = _leading_crush(result, number, leg)
+            if number == 1:
+                assert speed < -0.5 and crushed > 0.9, (number, leg, speed, crushed)
+            else:
+                assert crushed < 0.05, (number, leg, speed, crushed)
