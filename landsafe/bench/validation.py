@@ -62,7 +62,7 @@ from landsafe.touchdown import simulate_touchdown
 from landsafe.touchdown.config import TouchdownConfig, ValidationConfig
 from landsafe.touchdown.plant import build_model
 from landsafe.touchdown.terrain import plane_terrain
-from landsafe.touchdown.validation.drop_tests import DROP_TESTS, drop_test_setup
+from landsafe.touchdown.validation.drop_tests import DROP_TESTS, FACE_LOAD, drop_test_setup, face_delay
 from landsafe.touchdown.validation.pivot_energy import pivot_energy
 from landsafe.touchdown.validation.tipping_barrier import planar_critical_spin, tipping_barrier, tipping_table
 
@@ -225,28 +225,6 @@ def _ours_s_p1(result) -> float:
     return 1e3 * float(result.timeseries.primary_stroke.sel(leg=1).max())
 
 
-FACE_LOAD = 1.0e3
-"""N: a face force at least this carries the pad (about a sixth of the 6.3 kN leading-leg force of
-5.2.2). Both engines' catches in tests 2 and 3 reach 5-11 kN within 1 ms of their onset; the
-touches of test 1's landing stay below 0.2 kN (docs/touchdown.md, "Test 1's leading pads")."""
-
-
-def face_delay(result, leading, load: float = 0.0) -> float:
-    """Largest |t_face - t_ground| [s] over the ``leading`` legs (1-based), between a pad's first
-    ground contact and the first time the obstacle face pushes on it with more than ``load`` [N]
-    (0: any touch; ``FACE_LOAD``: a load-bearing contact); inf if one never gets there."""
-    ds = result.timeseries
-    t = ds.time.values
-    worst = -math.inf
-    for leg in leading:
-        ground = ds.pad_normal_force.sel(leg=leg).values > 0.0
-        face = ds.obstacle_force.sel(leg=leg).values > load
-        if not (ground.any() and face.any()):
-            return math.inf
-        worst = max(worst, abs(float(t[face.argmax()] - t[ground.argmax()])))
-    return worst
-
-
 def calibration_sets(grid: dict | tuple, part: tuple[int, int] = (1, 1)) -> list[dict]:
     """The parameter sets of a named calibration: a grid's product, or an explicit tuple of sets;
     ``part`` (k, n) keeps every n-th set from the k-th (1-based), so that n processes share a sweep."""
@@ -286,15 +264,15 @@ def calibration_rows(grid: dict | tuple | None = None, engine: str = "compiled",
                                obstacle_offset=p["offset"])
         res2 = _drop(spec, 2, settings, record=True, cfg=cfg)
         row = {**p, "T2": res2.status, "T2_min_d_stab": res2.measures["stability_distance"],
-               "T2_end": res2.simulated_time, "face_delay": face_delay(res2, (1, 2)),
-               "face_load_delay": face_delay(res2, (1, 2), FACE_LOAD)}
+               "T2_end": res2.simulated_time, "face_delay": face_delay(res2, DROP_TESTS[2].leading),
+               "face_load_delay": face_delay(res2, DROP_TESTS[2].leading, FACE_LOAD)}
         ours = {(2, "time_unstable"): _ours(res2, "time_unstable")}
         if res2.status == "unstable" or full:
             for number in (1, 3, 4):
                 res = _drop(spec, number, settings, record=True, cfg=cfg)
                 row[f"T{number}"] = res.status
                 if number != 4:
-                    lead = (1, 2) if number == 1 else (1,)
+                    lead = DROP_TESTS[number].leading
                     row["face_delay"] = max(row["face_delay"], face_delay(res, lead))
                     row["face_load_delay"] = max(row["face_load_delay"], face_delay(res, lead, FACE_LOAD))
                 for r in drop_test_rows(number, res)[1:]:

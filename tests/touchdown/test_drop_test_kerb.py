@@ -13,19 +13,18 @@ import math
 import numpy as np
 import pytest
 
-from landsafe.bench.validation import FACE_LOAD, face_delay
 from landsafe.touchdown.config import TouchdownConfig, ValidationConfig
 from landsafe.touchdown.terrain import Terrain
-from landsafe.touchdown.validation.drop_tests import DROP_TESTS, drop_test_setup, leading_landing, run_drop_test
+from landsafe.touchdown.validation.drop_tests import (DROP_TESTS, FACE_LOAD, drop_test_rows, drop_test_setup, face_delay,
+                                                      leading_landing, run_drop_test)
 
-LEADING = {1: (1, 2), 2: (1, 2), 3: (1,)}
-"""Leading legs (1-based): 2-2 orientation (Phi = -45 deg) legs 1 and 2, 1-2-1 (Phi = 0) leg 1 (Table 4-2)."""
 
 
 @pytest.mark.parametrize("number", (1, 2, 3))
 def test_leading_pads_are_the_downhill_ones(lem4c, number):
     lead, t_land, land, reach = leading_landing(lem4c, DROP_TESTS[number], ValidationConfig())
-    assert tuple(lead + 1) == LEADING[number]
+    # 2-2 orientation (Phi = -45 deg): legs 1 and 2; 1-2-1 (Phi = 0): leg 1 (Table 4-2)
+    assert tuple(lead + 1) == DROP_TESTS[number].leading == ((1, 2) if number < 3 else (1,))
     # the trailing pads land at t = 0, the leading ones 0.1-0.15 s later (5.2.2-5.2.4: 0.11-0.16 s)
     assert np.all((t_land > 0.08) & (t_land < 0.17))
     # 2-2: legs 1 and 2 are mirror images about the downhill plane
@@ -77,7 +76,10 @@ def test_leading_pads_touch_down_into_the_face(lem4c, number, engine):
     face_delay is then inf). A touch is not enough: test 1's pads graze the face at 5.5 ms on
     the Drake engine with at most 0.19 kN."""
     result = _drop(lem4c, number, engine)
-    delay = face_delay(result, LEADING[number], FACE_LOAD)
+    delay = face_delay(result, DROP_TESTS[number].leading, FACE_LOAD)
+    # the validation table reports the same delay against the thesis's "at once"
+    (row,) = [r for r in drop_test_rows(number, result) if r["quantity"] == "face_load_delay"]
+    assert row["thesis"] == 0.0 and row["ours"] == pytest.approx(1e3 * delay, abs=1e-4)
     assert delay <= 0.020, f"test {number} on {engine}: face carries the pads {1e3 * delay:.1f} ms after the ramp"
 
 
@@ -104,7 +106,7 @@ def test_test_1_face_loads_only_after_the_leading_crush(lem4c, engine):
     (under 5 %). A sign error in the along-ramp axis or the face force fails it."""
     for number in (1, 2, 3):
         result = _drop(lem4c, number, engine)
-        for leg in LEADING[number]:
+        for leg in DROP_TESTS[number].leading:
             speed, crushed = _leading_crush(result, number, leg)
             if number == 1:
                 assert speed < -0.5 and crushed > 0.9, (number, leg, speed, crushed)

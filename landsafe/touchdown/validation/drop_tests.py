@@ -50,26 +50,30 @@ class DropTest:
     slope_deg: float
     obstacle: bool
     outcome: str                         # "stable" | "unstable"
+    leading: tuple[int, ...]             # legs (1-based) the obstacle blocks: ``leading_pads`` at release
     reported: tuple[tuple[str, float, str, str], ...]  # (quantity, value, unit, thesis source)
 
 
 DROP_TESTS: dict[int, DropTest] = {
-    1: DropTest(1, "stability (marginal stable)", -45.0, 15.0, True, "stable", (
+    1: DropTest(1, "stability (marginal stable)", -45.0, 15.0, True, "stable", (1, 2), (
         ("max_tilt", 21.2, "deg", "5.2.2 t = 0.38 s: effective tilt into the downhill direction"),
         ("time_to_rest", 0.68, "s", "5.2.2 t = 0.68 s: final rest position"),
         ("s_p1", 95.0, "mm", "5.2.2 t = 0.11 s"), ("F_p1", 6.3, "kN", "5.2.2 t = 0.11 s"),
-        ("s_p4", 40.0, "mm", "5.2.2 t = 0.00 s"), ("F_p4", 6.2, "kN", "5.2.2 t = 0.00 s"))),
-    2: DropTest(2, "stability (marginal unstable)", -45.0, 20.0, True, "unstable", (
+        ("s_p4", 40.0, "mm", "5.2.2 t = 0.00 s"), ("F_p4", 6.2, "kN", "5.2.2 t = 0.00 s"),
+        ("face_load_delay", 0.0, "ms", "5.2.2 t = 0.11 s: footpads 1 and 2 touch down into the obstacle"))),
+    2: DropTest(2, "stability (marginal unstable)", -45.0, 20.0, True, "unstable", (1, 2), (
         ("s_p1", 107.0, "mm", "5.2.3 t = 0.14 s"), ("F_p1", 6.7, "kN", "5.2.3 t = 0.14 s"),
         ("s_p4", 35.0, "mm", "5.2.3 t = 0.00 s"), ("F_p4", 6.0, "kN", "5.2.3 t = 0.00 s"),
-        ("time_unstable", 0.66, "s", "5.2.3 t = 0.66 s: crosses its stability boundary"))),
-    3: DropTest(3, "max. primary and secondary strut compression", 0.0, 20.0, True, "stable", (
+        ("time_unstable", 0.66, "s", "5.2.3 t = 0.66 s: crosses its stability boundary"),
+        ("face_load_delay", 0.0, "ms", "5.2.3 t = 0.14 s: impact of the footpads 1 and 2 into the obstacle"))),
+    3: DropTest(3, "max. primary and secondary strut compression", 0.0, 20.0, True, "stable", (1,), (
         ("s_p1", 140.0, "mm", "5.2.4 t = 0.16 s"), ("F_p1", 7.8, "kN", "5.2.4 t = 0.16 s"),
         ("s_s11_compression", 80.0, "mm", "5.2.4 measured (thesis: likely test-set-up outlier)"),
         ("s_s12_compression", 44.0, "mm", "5.2.4 measured; simulation ~ equal on both struts"),
         ("F_s11", 2.9, "kN", "5.2.4"), ("F_s12", 2.7, "kN", "5.2.4"),
-        ("max_tilt", 26.0, "deg", "5.2.4 t = 0.51 s: maximum yaw angle |Psi|"))),
-    4: DropTest(4, "max. secondary strut tension", 0.0, 0.0, False, "stable", (
+        ("max_tilt", 26.0, "deg", "5.2.4 t = 0.51 s: maximum yaw angle |Psi|"),
+        ("face_load_delay", 0.0, "ms", "5.2.4 t = 0.16 s: footpad 1 touches down into the obstacle"))),
+    4: DropTest(4, "max. secondary strut tension", 0.0, 0.0, False, "stable", (), (
         ("s_s11_tension", 14.0, "mm", "5.2.5 t = 0.00 s"), ("s_s12_tension", 10.0, "mm", "5.2.5 t = 0.00 s"),
         ("F_s11", 2.6, "kN", "5.2.5 (tension)"), ("F_s12", 2.3, "kN", "5.2.5 (tension)"),
         ("s_p1", 84.0, "mm", "5.2.5 t = 0.00 s"), ("F_p1", 6.9, "kN", "5.2.5"),
@@ -175,7 +179,32 @@ def run_drop_test(spec: LanderSpec, number: int, cfg: ValidationConfig | None = 
                               record=True, mu=mu)
 
 
-def _ours(result: TouchdownResult, quantity: str) -> float:
+FACE_LOAD = 1.0e3
+"""N: a face force at least this carries the pad (about a sixth of the 6.3 kN leading-leg force of
+5.2.2). Both engines' catches in tests 2 and 3 reach 5-11 kN within 1 ms of their onset; the
+touches of test 1's landing stay below 0.2 kN (docs/touchdown.md, "Test 1's leading pads")."""
+
+
+def face_delay(result: TouchdownResult, leading: tuple[int, ...], load: float = 0.0) -> float:
+    """Largest |t_face - t_ground| [s] over the ``leading`` legs (1-based), between a pad's first
+    ground contact and the first time the obstacle face pushes on it with more than ``load`` [N]
+    (0: any touch; ``FACE_LOAD``: a load-bearing contact); inf if one never gets there."""
+    ds = result.timeseries
+    t = ds.time.values
+    worst = -math.inf
+    for leg in leading:
+        ground = ds.pad_normal_force.sel(leg=leg).values > 0.0
+        face = ds.obstacle_force.sel(leg=leg).values > load
+        if not (ground.any() and face.any()):
+            return math.inf
+        worst = max(worst, abs(float(t[face.argmax()] - t[ground.argmax()])))
+    return worst
+
+
+def _ours(result: TouchdownResult, quantity: str, leading: tuple[int, ...] = ()) -> float:
+    """Our value of a reported quantity (``DropTest.reported``, its unit); ``leading``: the legs the
+    obstacle blocks, for ``face_load_delay`` (the delay from the leading pads' landing to the face
+    carrying them, ``face_delay`` with ``FACE_LOAD``)."""
     ds = result.timeseries
     m = result.measures
     if quantity == "max_tilt":
@@ -184,6 +213,8 @@ def _ours(result: TouchdownResult, quantity: str) -> float:
         return m["time_to_rest"]
     if quantity == "time_unstable":
         return float(ds.time.values[-1]) if result.status == "unstable" else math.nan
+    if quantity == "face_load_delay":
+        return 1e3 * face_delay(result, leading, FACE_LOAD)
     if quantity == "rebound":
         n_contact = (ds.pad_normal_force > 0.0).sum("leg").values
         first = int(np.argmax(n_contact > 0))
@@ -209,7 +240,7 @@ def drop_test_rows(number: int, result: TouchdownResult) -> list[dict]:
     rows = [{"test": number, "quantity": "outcome", "thesis": test.outcome, "ours": result.status, "unit": "1",
              "source": "Table 4-2 / 5.2", "note": result.reason}]
     for quantity, value, unit, source in test.reported:
-        ours = _ours(result, quantity) if result.status != "failed" else math.nan
+        ours = _ours(result, quantity, test.leading) if result.status != "failed" else math.nan
         rows.append({"test": number, "quantity": quantity, "thesis": value, "ours": round(ours, 4),
                      "unit": unit, "source": source, "note": ""})
     return rows
