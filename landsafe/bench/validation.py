@@ -43,6 +43,10 @@
 ``--pad-line``   drop test 2 per candidate of issue #21 item 3, both engines: the COM's distance
                 from the leading-pad line, tilt and leading strokes; figure
                 docs/figures/drop_test_2_pad_line.png (``landsafe.bench.pad_line``).
+``--kerb``       drop tests 1-3, both engines: when the face first touches and first carries each
+                leading pad after its landing, the pad's along-ramp speed as it lands and how much
+                of its crush is done by then; figure docs/figures/drop_test_1_leading_pads.png
+                (``landsafe.bench.kerb``, issue 21 item 1).
 ``--friction SPEC [-n N]``  N Table 6-1 lunar touchdowns of SPEC on rigid planes (0 and 15 deg)
                 per pad friction coefficient: quantiles of the secondary tension stroke
                 (docs/lander.md, RLL).
@@ -499,6 +503,8 @@ def main(argv: list[str] | None = None) -> int:
     group.add_argument("--tipping", action="store_true", help="tipping-barrier benchmark: critical spin per compliance step")
     group.add_argument("--pad-line", action="store_true",
                        help="drop test 2: COM to leading-pad line per candidate, both engines (landsafe.bench.pad_line)")
+    group.add_argument("--kerb", action="store_true",
+                       help="drop tests 1-3: the kerb's catch of the leading pads, both engines (landsafe.bench.kerb)")
     group.add_argument("--friction", metavar="SPEC", help="secondary tension vs pad friction for a lander spec")
     parser.add_argument("-n", type=int, default=60, help="with --friction: touchdowns per case (default 60); with --pivot: lunar "
                                                          "touchdowns per slope (default 60)")
@@ -566,6 +572,22 @@ def main(argv: list[str] | None = None) -> int:
         figure = Path("docs/figures/drop_test_2_pad_line.png")
         figure.parent.mkdir(parents=True, exist_ok=True)
         pad_line_figure(rows, figure)
+        print(f"figure: {figure}")
+    elif args.kerb:
+        from pathlib import Path
+
+        from landsafe.bench.kerb import approach_figure, approach_tracks, kerb_rows
+
+        spec = load_lander_spec(LEM4C)
+        print("| test | leg | engine | ramp [s] | face touch [s] | face > 1 kN [s] | delay [ms] | max face force in 20 ms [kN] "
+              "| speed along the ramp at landing [m/s] | crush done at the load |\n|---|---|---|---|---|---|---|---|---|---|")
+        for r in kerb_rows(spec):
+            print(f"| {r['test']} | {r['leg']} | {r['engine']} | {r['t_ground']:.4f} | {r['t_touch']:.4f} | {r['t_load']:.4f} | "
+                  f"{1e3 * (r['t_load'] - r['t_ground']):.1f} | {1e-3 * r['max_face_force']:.2f} | {r['speed']:+.2f} | "
+                  f"{100 * r['crushed']:.0f} % |", flush=True)
+        figure = Path("docs/figures/drop_test_1_leading_pads.png")
+        figure.parent.mkdir(parents=True, exist_ok=True)
+        approach_figure(approach_tracks(spec), ValidationConfig().obstacle_height, figure)
         print(f"figure: {figure}")
     elif args.pivot:
         rows = pivot_table(args.n)

@@ -13,8 +13,8 @@ import math
 import numpy as np
 import pytest
 
+from landsafe.bench.kerb import approach_figure, approach_tracks, leading_contacts
 from landsafe.touchdown.config import TouchdownConfig, ValidationConfig
-from landsafe.touchdown.terrain import Terrain
 from landsafe.touchdown.validation.drop_tests import (DROP_TESTS, FACE_LOAD, drop_test_rows, drop_test_setup, face_delay,
                                                       leading_landing, run_drop_test)
 
@@ -83,21 +83,6 @@ def test_leading_pads_touch_down_into_the_face(lem4c, number, engine):
     assert delay <= 0.020, f"test {number} on {engine}: face carries the pads {1e3 * delay:.1f} ms after the ramp"
 
 
-def _leading_crush(result, number, leg):
-    """(along-ramp speed of the pad joint over the 2 ms before its first ramp contact [m s-1],
-    + downhill; primary stroke of ``leg`` when the face first pushes with FACE_LOAD, as a
-    fraction of its peak)."""
-    ds = result.timeseries
-    t = ds.time.values
-    terrain = Terrain(slope=math.radians(DROP_TESTS[number].slope_deg))
-    along = ds.pad_position.sel(leg=leg).values @ terrain.downhill
-    i0 = int((ds.pad_normal_force.sel(leg=leg).values > 0.0).argmax())
-    k = int(round(0.002 / (t[1] - t[0])))
-    stroke = ds.primary_stroke.sel(leg=leg).values
-    i_face = int((ds.obstacle_force.sel(leg=leg).values > FACE_LOAD).argmax())
-    return (along[i0] - along[i0 - k]) / (t[i0] - t[i0 - k]), stroke[i_face] / stroke.max()
-
-
 @pytest.mark.parametrize("engine", ("compiled", "drake"))
 def test_test_1_face_loads_only_after_the_leading_crush(lem4c, engine):
     """Why test 1 misses, on both engines: its leading pads come down moving uphill along the ramp
@@ -106,9 +91,29 @@ def test_test_1_face_loads_only_after_the_leading_crush(lem4c, engine):
     (under 5 %). A sign error in the along-ramp axis or the face force fails it."""
     for number in (1, 2, 3):
         result = _drop(lem4c, number, engine)
-        for leg in DROP_TESTS[number].leading:
-            speed, crushed = _leading_crush(result, number, leg)
+        rows = leading_contacts(result, number)
+        assert [r["leg"] for r in rows] == list(DROP_TESTS[number].leading)
+        assert max(r["t_load"] - r["t_ground"] for r in rows) == pytest.approx(
+            face_delay(result, DROP_TESTS[number].leading, FACE_LOAD), abs=1e-12)
+        for r in rows:
             if number == 1:
-                assert speed < -0.5 and crushed > 0.9, (number, leg, speed, crushed)
+                assert r["speed"] < -0.5 and r["crushed"] > 0.9 and r["max_face_force"] < FACE_LOAD, r
             else:
-                assert crushed < 0.05, (number, leg, speed, crushed)
+                assert r["crushed"] < 0.05 and r["max_face_force"] > 5.0 * FACE_LOAD, r
+
+
+def test_test_1_leading_pad_sways_uphill_onto_the_ramp(lem4c, tmp_path):
+    """``approach_tracks`` (the figure of ``bench validation --kerb``): with the kerb out of reach,
+    test 1's pad 1 is farther downhill at the kerb's height than where it first meets the ramp:
+    15 mm on the compiled engine, 1.4 mm on the Drake engine, whose tilted pad meets it with its
+    uphill rim while a flat pad's sole would still be 45 mm up, and then turns flat, its joint going on 5 mm
+    uphill. The placement's face stands 16 mm downhill of the compiled landing point."""
+    height = ValidationConfig().obstacle_height
+    tracks = approach_tracks(lem4c)
+    for engine, (along, sole, face) in tracks.items():
+        at_top = along[np.argmin(np.abs(sole - height))]
+        assert at_top > (0.010 if engine == "compiled" else 0.0), (engine, at_top)
+    assert tracks["drake"][0][-1] < -0.003
+    assert tracks["compiled"][2] == pytest.approx(0.0162, abs=2e-3)
+    approach_figure(tracks, height, tmp_path / "approach.png")
+    assert (tmp_path / "approach.png").stat().st_size > 10_000
