@@ -30,3 +30,6 @@ BANDS = {
 #: Table 4-2 / 5.2 outcomes; 5.2.5: test 4 bounces off the plate (rebound = 1)
 OUTCOMES = {1: "stable", 3: "stable", 4: "stable"}
 REBOUND = {4: 1.0}
+#: ms: the face carries the leading pad within this of its landing (issue 21 item 1; 5.2.4: footpad 1
+#: "touches down into the obstacle"). Test 1 misses on both engines (tests/touchdown/test_drop_test_kerb.py).
+CAUGHT = {3: 20.0}

@@ -178,8 +178,17 @@ face height, each with the spec's rods and mass properties and with the compiled
 favourable corner (rods +10 %, which lowers test 3's secondary compression, and the mass properties
 of the tipping direction: x_COM 119 mm, I_xx 141.4 kg m2, clearance 806 mm)
 (4 x 3 x 2 x 2 = 48 sets, about 1 h CPU)."""
+CALIBRATION_DRAKE_PADS = tuple(
+    {"mu_ramp": mu, "contact_damping_ratio": 0.2, "pad_mass": m, "obstacle_height": 0.05, "offset": offset,
+     "rod_yield": 1.1, **_TIPPING_MASS, "i_xx": i_xx}
+    for mu in (0.2, 0.25) for m, i_xx in ((2.7, 141.4), (4.0, None)) for offset in (-0.02, 0.02))
+"""``--calibrate drake-pads`` (for ``--engine drake``): what ``drake`` holds fixed, pad mass 2.7 / 4.0 kg
+and the face 2 cm either side of the landing point, at the ramp frictions where test 2 tips on the
+Drake engine, with the favourable corner (2 x 2 x 2 = 8 sets). With 4 kg pads I_xx cannot come
+down to 141.4 kg m2 (``_variant`` says by how much), so those sets keep the trim masses where they
+are (I_xx 160.6 kg m2)."""
 CALIBRATIONS = {"kerb": CALIBRATION_GRID, "mass": CALIBRATION_MASS, "refined": CALIBRATION_REFINED,
-                "near": CALIBRATION_NEAR, "drake": CALIBRATION_DRAKE}
+                "near": CALIBRATION_NEAR, "drake": CALIBRATION_DRAKE, "drake-pads": CALIBRATION_DRAKE_PADS}
 TARGETS = {(1, "max_tilt"): (21.2, 21.2), (1, "s_p1"): (95.0, 95.0), (3, "s_p1"): (140.0, 140.0),
            (3, "s_s11_compression"): (44.0, 80.0), (3, "s_s12_compression"): (44.0, 80.0),
            (4, "s_s11_tension"): (10.0, 14.0), (4, "s_s12_tension"): (10.0, 14.0), (4, "s_p1"): (84.0, 84.0)}
@@ -215,7 +224,12 @@ def _variant(spec, pad_mass: float, rod_yield: float, x_com: float | None = None
 
         r0 = math.hypot(trim["positions"][0][1], trim["positions"][0][2]) ** 2
         i0, i1 = ixx(r0), ixx(r0 + 0.01)
-        ixx(r0 + 0.01 * (i_xx - i0) / (i1 - i0))
+        r2 = r0 + 0.01 * (i_xx - i0) / (i1 - i0)
+        if not r2 >= 0.0:
+            floor = i0 - r0 * (i1 - i0) / 0.01
+            raise ValueError(f"I_xx {i_xx:g} kg m2 is out of reach with pad mass {pad_mass:g} kg: the trim masses "
+                             f"on the axis still give {floor:.1f} kg m2")
+        ixx(r2)
     props = mass_properties(type(spec).model_validate(data))
     if x_com is not None:
         movers = [parts["center_mass"], parts["gripper_flange"]]
@@ -495,8 +509,8 @@ def main(argv: list[str] | None = None) -> int:
     group.add_argument("--calibrate", nargs="?", const="kerb", choices=tuple(CALIBRATIONS),
                        help="joint sweep of the readings vs drop tests 1-4 (kerb: CALIBRATION_GRID, 270 sets; "
                             "mass: CALIBRATION_MASS, 216 sets; refined: CALIBRATION_REFINED, 48 sets; near: "
-                            "CALIBRATION_NEAR, 2 sets for --engine drake; drake: CALIBRATION_DRAKE, 48 sets for "
-                            "--engine drake)")
+                            "CALIBRATION_NEAR, 2 sets for --engine drake; drake: CALIBRATION_DRAKE, 48 sets, and "
+                            "drake-pads: CALIBRATION_DRAKE_PADS, 8 sets, for --engine drake)")
     group.add_argument("--set-down", action="store_true", help="set-down ladder with its per-step account")
     group.add_argument("--leading-impact", action="store_true", help="drop test 2's leading impact per candidate")
     group.add_argument("--pivot", action="store_true", help="pivot-energy diagnostic per run")

@@ -48,10 +48,11 @@ def test_face_stands_at_the_leading_rims_plus_the_offset(lem4c, number):
 
 TEST_1_UPHILL = pytest.mark.xfail(strict=True, reason=(
     "issue 21, measured on both engines (docs/touchdown.md, \"Test 1's leading pads\"): on the 15 deg ramp the "
-    "leading pads come down moving uphill along it (the legs ring after the trailing impact), so a face they "
-    "clear stands 15-18 mm downhill of where they land and a face nearer is overrun (the pads land on its "
-    "top); they stick short of it and first load it 60-80 ms after landing, when their crush is over "
-    "(test_test_1_face_loads_only_after_the_leading_crush)"))
+    "leading pads come down moving uphill along it (the legs ring after the trailing impact); the shared "
+    "placement puts the face where the compiled pads clear it, 16 mm downhill of their landing, and both "
+    "engines' pads stick short of it and first load it 60-80 ms later, when their crush is over. The Drake "
+    "engine's tilted pads are caught 1 cm further uphill (test_only_a_tilted_pad_is_caught_uphill_of_the_"
+    "placement); the compiled engine's pads, parallel to the ramp, land on the kerb's top at any face uphill"))
 
 
 _RUNS: dict = {}
@@ -117,3 +118,25 @@ def test_test_1_leading_pad_sways_uphill_onto_the_ramp(lem4c, tmp_path):
     assert tracks["compiled"][2] == pytest.approx(0.0162, abs=2e-3)
     approach_figure(tracks, height, tmp_path / "approach.png")
     assert (tmp_path / "approach.png").stat().st_size > 10_000
+
+
+def test_only_a_tilted_pad_is_caught_uphill_of_the_placement(lem4c):
+    """With the face 1 cm uphill of the shared placement (offset -0.01 m) the Drake engine's pads,
+    tilted on their free ball joints, land on the kerb's edge and are caught in tests 1-3 within
+    20 ms (test 1: 5.5 ms, 2.7 kN), while the compiled engine's pads, parallel to the ramp, land on
+    its top in every test from an offset of -5 mm and never meet the face. So no one placement
+    catches test 1's pads on both engines."""
+    for number in (1, 2, 3):
+        leading = DROP_TESTS[number].leading
+        drake = run_drop_test(lem4c, number, ValidationConfig(t_max=0.25, obstacle_offset=-0.01),
+                              TouchdownConfig(engine="drake"))
+        assert face_delay(drake, leading, FACE_LOAD) <= 0.020, number
+        compiled = run_drop_test(lem4c, number, ValidationConfig(obstacle_offset=-0.005))
+        assert face_delay(compiled, leading) == math.inf, number
+        # where they first land they stand on the top: their soles a kerb's height above the ramp
+        ds = compiled.timeseries
+        normal = drop_test_setup(lem4c, DROP_TESTS[number], ValidationConfig())[0].plane_normal
+        for leg in leading:
+            i0 = int((ds.pad_normal_force.sel(leg=leg).values > 0.0).argmax())
+            sole = ds.pad_position.sel(leg=leg).values[i0] @ normal - lem4c.leg.footpad.thickness
+            assert sole == pytest.approx(ValidationConfig().obstacle_height, abs=0.005), (number, leg, sole)

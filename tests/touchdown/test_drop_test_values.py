@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import pytest
 
-from drop_test_bands import BANDS, OUTCOMES, REBOUND
+from drop_test_bands import BANDS, CAUGHT, OUTCOMES, REBOUND
 from landsafe.touchdown.validation import drop_test_rows, run_drop_test
 
 
@@ -33,6 +33,10 @@ def test_drop_test_peak_in_thesis_band(drop_rows, key):
     (lo, hi), source = BANDS[key]
     ours = drop_rows[number][1][quantity]["ours"]
     assert lo <= ours <= hi, f"test {number} {quantity} = {ours:.1f} mm outside [{lo:.1f}, {hi:.1f}] ({source})"
+
+
+def test_drop_test_3_pad_caught_by_the_kerb(drop_rows):
+    assert 0.0 <= drop_rows[3][1]["face_load_delay"]["ours"] <= CAUGHT[3]
 
 
 def test_drop_test_4_rebounds(drop_rows):

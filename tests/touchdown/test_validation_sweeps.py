@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from landsafe.bench.validation import (CALIBRATION_DRAKE, CALIBRATION_GRID, OFFSETS, SET_DOWN_STARTS, _variant,
+from landsafe.bench.validation import (CALIBRATION_GRID, CALIBRATIONS, OFFSETS, SET_DOWN_STARTS, _variant,
                                       calibration_rows, calibration_sets, obstacle_sweep, set_down_account)
 from landsafe.touchdown.config import TouchdownConfig, ValidationConfig
 from landsafe.touchdown.validation import run_drop_test
@@ -51,16 +51,23 @@ def test_calibration_sweep_at_the_default_readings_is_the_validation_run(lem4c):
     assert row["admissible"] <= outcomes_right
 
 
-@pytest.mark.parametrize("grid", [CALIBRATION_GRID, CALIBRATION_DRAKE], ids=["kerb-grid", "drake-sets"])
-def test_calibration_parts_partition_the_sweep(grid):
-    """``--part k/n``: the n parts hold every set exactly once, in the sweep's order when interleaved."""
+@pytest.mark.parametrize("name, size", [("kerb", 270), ("drake", 48), ("drake-pads", 8)])
+def test_calibration_parts_partition_the_sweep(name, size):
+    """``--part k/n``: the n parts hold every set exactly once, in the sweep's order when interleaved;
+    every set names every reading of the sweep."""
+    grid = CALIBRATIONS[name]
     whole = calibration_sets(grid)
-    assert len(whole) == (270 if grid is CALIBRATION_GRID else 48)
+    assert len(whole) == size and all(set(p) == set(CALIBRATION_GRID) for p in whole)
     parts = [calibration_sets(grid, (k, 3)) for k in (1, 2, 3)]
     assert sum(len(p) for p in parts) == len(whole)
     assert [parts[i % 3][i // 3] for i in range(len(whole))] == whole
     with pytest.raises(ValueError, match="4/3"):
         calibration_sets(grid, (4, 3))
+
+
+def test_variant_names_an_unreachable_inertia(lem4c):
+    with pytest.raises(ValueError, match="I_xx 100 kg m2 is out of reach with pad mass 4 kg"):
+        _variant(lem4c, 4.0, 1.0, None, 100.0, None)
 
 
 def test_variant_sets_the_measured_mass_properties(lem4c):

@@ -7,7 +7,7 @@ import json
 import pytest
 import yaml
 
-from drop_test_bands import BANDS, OUTCOMES, REBOUND
+from drop_test_bands import BANDS, CAUGHT, OUTCOMES, REBOUND
 from workflow_helpers import REPO, run_snakemake
 
 pytestmark = pytest.mark.workflow
@@ -132,3 +132,5 @@ def test_end_to_end_values_are_in_range(ci_run):
         assert lo <= float(ours[(number, quantity)]) <= hi, (number, quantity, source)
     for number, rebound in REBOUND.items():
         assert float(ours[(number, "rebound")]) == rebound
+    for number, limit in CAUGHT.items():
+        assert 0.0 <= float(ours[(number, "face_load_delay")]) <= limit, number
