@@ -18,7 +18,7 @@ import numpy as np
 
 from landsafe.touchdown.config import TouchdownConfig, ValidationConfig
 from landsafe.touchdown.terrain import Terrain
-from landsafe.touchdown.validation.drop_tests import DROP_TESTS, FACE_LOAD, drop_test_setup, run_drop_test
+from landsafe.touchdown.validation.drop_tests import DROP_TESTS, FACE_LOAD, drop_test_setup, first_contacts, run_drop_test
 
 _WINDOW = 0.020      # s: the criterion's window after the landing (issue 21 item 1)
 _APPROACH = 0.002    # s: the pad's along-ramp speed is taken over this time before its landing
@@ -36,23 +36,21 @@ def leading_contacts(result, number: int) -> list[dict]:
     t = ds.time.values
     downhill = Terrain(slope=math.radians(test.slope_deg)).downhill
     rows = []
+    k = max(1, int(round(_APPROACH / (t[1] - t[0]))))
     for leg in test.leading:
-        ground = ds.pad_normal_force.sel(leg=leg).values > 0.0
+        i0, i_touch = first_contacts(result, leg)
+        _, i_load = first_contacts(result, leg, FACE_LOAD)
         face = ds.obstacle_force.sel(leg=leg).values
-        i0 = int(ground.argmax())
-        k = max(1, int(round(_APPROACH / (t[1] - t[0]))))
         along = ds.pad_position.sel(leg=leg).values @ downhill
         stroke = ds.primary_stroke.sel(leg=leg).values
-        loaded = face > FACE_LOAD
-        i_load = int(loaded.argmax())
         window = (t >= t[i0]) & (t <= t[i0] + _WINDOW)
         rows.append({
             "test": number, "leg": leg, "t_ground": float(t[i0]),
-            "t_touch": float(t[int((face > 0.0).argmax())]) if (face > 0.0).any() else math.nan,
-            "t_load": float(t[i_load]) if loaded.any() else math.nan,
+            "t_touch": float(t[i_touch]) if i_touch is not None else math.nan,
+            "t_load": float(t[i_load]) if i_load is not None else math.nan,
             "max_face_force": float(face[window].max()),
             "speed": float((along[i0] - along[i0 - k]) / (t[i0] - t[i0 - k])),
-            "crushed": float(stroke[i_load] / stroke.max()) if loaded.any() else math.nan,
+            "crushed": float(stroke[i_load] / stroke.max()) if i_load is not None else math.nan,
         })
     return rows
 
@@ -85,7 +83,7 @@ def approach_tracks(spec, engines=("compiled", "drake")) -> dict:
         p = ds.pad_position.sel(leg=1).values
         along = p @ terrain.downhill
         sole = p @ terrain.plane_normal - spec.leg.footpad.thickness
-        i0 = int((ds.pad_normal_force.sel(leg=1).values > 0.0).argmax())
+        i0, _ = first_contacts(result, 1)
         t = ds.time.values
         keep = (sole < 0.1) & (t < t[i0] + 0.03)
         tracks[engine] = (along[keep] - along[i0], sole[keep], s_face - spec.leg.footpad.radius - along[i0])

@@ -185,19 +185,26 @@ FACE_LOAD = 1.0e3
 touches of test 1's landing stay below 0.2 kN (docs/touchdown.md, "Test 1's leading pads")."""
 
 
+def first_contacts(result: TouchdownResult, leg: int, load: float = 0.0) -> tuple[int | None, int | None]:
+    """Record rows of pad ``leg``'s (1-based) first ground contact and of the first time the
+    obstacle face pushes on it with more than ``load`` [N]; None where that never happens."""
+    ds = result.timeseries
+    ground = ds.pad_normal_force.sel(leg=leg).values > 0.0
+    face = ds.obstacle_force.sel(leg=leg).values > load
+    return (int(ground.argmax()) if ground.any() else None, int(face.argmax()) if face.any() else None)
+
+
 def face_delay(result: TouchdownResult, leading: tuple[int, ...], load: float = 0.0) -> float:
     """Largest |t_face - t_ground| [s] over the ``leading`` legs (1-based), between a pad's first
     ground contact and the first time the obstacle face pushes on it with more than ``load`` [N]
     (0: any touch; ``FACE_LOAD``: a load-bearing contact); inf if one never gets there."""
-    ds = result.timeseries
-    t = ds.time.values
+    t = result.timeseries.time.values
     worst = -math.inf
     for leg in leading:
-        ground = ds.pad_normal_force.sel(leg=leg).values > 0.0
-        face = ds.obstacle_force.sel(leg=leg).values > load
-        if not (ground.any() and face.any()):
+        i_ground, i_face = first_contacts(result, leg, load)
+        if i_ground is None or i_face is None:
             return math.inf
-        worst = max(worst, abs(float(t[face.argmax()] - t[ground.argmax()])))
+        worst = max(worst, abs(float(t[i_face] - t[i_ground])))
     return worst
 
 
